@@ -1,0 +1,2 @@
+//! The `synergrasp` command line.
+fn main() {}

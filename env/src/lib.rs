@@ -1,0 +1,2 @@
+//! synergrasp-env: the synergrasp world in MuJoCo.
+pub mod quality;
