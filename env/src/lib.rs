@@ -1,2 +1,12 @@
 //! synergrasp-env: the synergrasp world in MuJoCo.
+pub mod control;
+pub mod error;
+pub mod hand;
+pub mod objects;
+pub mod preshape;
 pub mod quality;
+pub mod scene;
+pub mod world;
+
+pub use error::{EnvError, Result};
+pub use world::World;

@@ -1,0 +1,290 @@
+//! Force control through the tendons: 18 target normal forces (N) -> 18 tendon actuator
+//! controls, once per physics step, without allocation.
+//!
+//! **Feed-forward.** Channel k is to press with force f_k along the direction n_k at the point
+//! p_k: its contact point and normal while it touches (force-weighted over its contacts, from
+//! `mj_contactForce`), its site centre and palmar direction before. The joint torques that do
+//! this are tau = sum_k f_k J_k(p_k)^T n_k, plus the passive spring torque of each tendon-driven
+//! joint (gravity is compensated in the model, `gravcomp`). Each digit's tendons are then solved
+//! from tau by back-substitution from the distal joint, which only the distal tendon crosses, to
+//! the knuckle, using the tendon Jacobian (the fixed tendons' moment arms); forces are clipped
+//! to the actuator range (tendons pull, they do not push).
+//!
+//! **Feedback.** A PI loop on each channel's touch sensor, low-pass filtered, corrects the
+//! commanded force: f_cmd = f* + Kp (f* - f) + Ki int (f* - f) dt. It integrates only while the
+//! channel touches (a free finger has no force to track) and its integral is bounded, so a
+//! target that cannot be reached (the channel cannot touch in this grasp) does not wind up.
+
+use mujoco_rs::mujoco_c::{mj_contactForce, mj_jac};
+use mujoco_rs::prelude::*;
+use mujoco_rs::wrappers::mj_model::MjtObjBase as MjtObj;
+use synergrasp_synergies::{CHANNELS, NUM_CHANNELS};
+
+/// Settings of the force controller.
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct ForceControlConfig {
+    /// Proportional gain on the force error (default 0.3).
+    pub kp: f64,
+    /// Integral gain, 1/s (default 15).
+    pub ki: f64,
+    /// Time constant of the touch sensors' low-pass filter, s (default 0.004).
+    pub filter_tau: f64,
+    /// A channel touches when its filtered reading exceeds this, N (default 0.05).
+    pub contact_threshold: f64,
+    /// Bound of the integral term, N (default 10).
+    pub integral_limit: f64,
+}
+
+impl Default for ForceControlConfig {
+    fn default() -> Self {
+        ForceControlConfig { kp: 0.3, ki: 15.0, filter_tau: 0.004, contact_threshold: 0.05, integral_limit: 10.0 }
+    }
+}
+
+/// A tendon's place in its digit's back-substitution: the dof it alone (among the tendons not
+/// yet solved) crosses.
+#[derive(Clone, Copy, Debug)]
+struct Solve {
+    channel: usize,
+    dof: usize,
+}
+
+/// The force controller of one world. Built once per model; `reset` per episode.
+#[derive(Clone, Debug)]
+pub struct ForceController {
+    cfg: ForceControlConfig,
+    /// Channel of each geom (or none): phalanx capsules and pads, palm pads.
+    geom_channel: Vec<Option<u8>>,
+    /// Body of each channel's site, the site id.
+    site_body: [usize; NUM_CHANNELS],
+    site: [usize; NUM_CHANNELS],
+    /// sensordata address of each touch sensor.
+    touch_adr: [usize; NUM_CHANNELS],
+    /// Actuator of each channel.
+    actuator: [usize; NUM_CHANNELS],
+    /// Moment arm of each channel's tendon on each dof (row-major 18 x nv): the fixed
+    /// tendons' coefficients, constant, read from the model once.
+    arm: Vec<f64>,
+    /// Back-substitution order, distal first within each digit.
+    order: Vec<Solve>,
+    /// Dofs driven by tendons, with their stiffness and spring reference qpos address.
+    driven: Vec<(usize, f64, usize, f64)>,
+    ctrl_max: f64,
+    nv: usize,
+    // state
+    filtered: [f64; NUM_CHANNELS],
+    integral: [f64; NUM_CHANNELS],
+    // scratch, allocated once
+    jacp: Vec<f64>,
+    tau: Vec<f64>,
+    point: [[f64; 3]; NUM_CHANNELS],
+    normal: [[f64; 3]; NUM_CHANNELS],
+    weight: [f64; NUM_CHANNELS],
+    /// The last commanded tendon forces (N).
+    pub tendon_force: [f64; NUM_CHANNELS],
+}
+
+impl ForceController {
+    /// Builds the controller for a model made by the scene builder.
+    pub fn new(model: &MjModel, cfg: ForceControlConfig) -> ForceController {
+        let f = model.ffi();
+        let id = |t: MjtObj, n: &str| model.name_to_id(t, n).unwrap_or_else(|| panic!("{t:?} {n} missing"));
+        let mut geom_channel = vec![None; f.ngeom as usize];
+        for (g, slot) in geom_channel.iter_mut().enumerate() {
+            if let Some(name) = model.id_to_name(MjtObj::mjOBJ_GEOM, g) {
+                let base = name.strip_prefix("rh_").map(|n| n.trim_end_matches("_pad"));
+                *slot = base.and_then(|n| CHANNELS.iter().position(|c| c.name == n)).map(|c| c as u8);
+            }
+        }
+        let site: [usize; NUM_CHANNELS] = std::array::from_fn(|i| id(MjtObj::mjOBJ_SITE, &format!("rh_{}_site", CHANNELS[i].name)));
+        let site_body = site.map(|s| unsafe { *f.site_bodyid.add(s) } as usize);
+        let touch_adr = std::array::from_fn(|i| {
+            let s = id(MjtObj::mjOBJ_SENSOR, &format!("rh_{}_touch", CHANNELS[i].name));
+            unsafe { *f.sensor_adr.add(s) as usize }
+        });
+        let actuator = std::array::from_fn(|i| id(MjtObj::mjOBJ_ACTUATOR, &format!("rh_A_{}", CHANNELS[i].name)));
+        let nv = f.nv as usize;
+        let mut arm = vec![0.0; NUM_CHANNELS * nv];
+        for (i, c) in CHANNELS.iter().enumerate() {
+            let t = id(MjtObj::mjOBJ_TENDON, &format!("rh_T_{}", c.name));
+            let (adr, num) = unsafe { (*f.tendon_adr.add(t) as usize, *f.tendon_num.add(t) as usize) };
+            for w in adr..adr + num {
+                // SAFETY: w < nwrap; a fixed tendon's wraps are joints (type 1) with a coefficient
+                let (ty, obj, coef) = unsafe { (*f.wrap_type.add(w), *f.wrap_objid.add(w) as usize, *f.wrap_prm.add(w)) };
+                assert_eq!(ty, 1, "tendon rh_T_{} must be a fixed tendon", c.name);
+                arm[i * nv + unsafe { *f.jnt_dofadr.add(obj) as usize }] = coef;
+            }
+        }
+        let dof = |joint: &str| unsafe { *f.jnt_dofadr.add(id(MjtObj::mjOBJ_JOINT, &format!("rh_{joint}"))) as usize };
+        let mut order = Vec::new();
+        for digit in ["index", "middle", "ring", "little"] {
+            for (part, joint) in [("dp", "dip"), ("mp", "pip"), ("pp", "mcp")] {
+                order.push(Solve { channel: chan(&format!("{digit}_{part}")), dof: dof(&format!("{digit}_{joint}")) });
+            }
+        }
+        order.push(Solve { channel: chan("thumb_dp"), dof: dof("thumb_ip") });
+        order.push(Solve { channel: chan("thumb_pp"), dof: dof("thumb_mcp") });
+        for pad in ["palm_thenar", "palm_hypothenar", "palm_distal_radial", "palm_distal_ulnar"] {
+            order.push(Solve { channel: chan(pad), dof: dof(&format!("{pad}_slide")) });
+        }
+        // every dof a tendon crosses: its spring is compensated in the feed-forward
+        let mut driven = Vec::new();
+        for j in 0..f.njnt as usize {
+            let name = model.id_to_name(MjtObj::mjOBJ_JOINT, j).unwrap_or("");
+            let tendon_driven = ["_mcp", "_pip", "_dip", "_ip", "_cmc_flex", "_slide"].iter().any(|s| name.ends_with(s));
+            if name.starts_with("rh_") && tendon_driven {
+                let (d, q) = unsafe { (*f.jnt_dofadr.add(j) as usize, *f.jnt_qposadr.add(j) as usize) };
+                let (k, r) = unsafe { (*f.jnt_stiffness.add(j), *f.qpos_spring.add(q)) };
+                driven.push((d, k, q, r));
+            }
+        }
+        let a0 = actuator[0];
+        let ctrl_max = unsafe { *f.actuator_ctrlrange.add(2 * a0 + 1) };
+        ForceController {
+            cfg,
+            geom_channel,
+            site_body,
+            site,
+            touch_adr,
+            actuator,
+            arm,
+            order,
+            driven,
+            ctrl_max,
+            nv,
+            filtered: [0.0; NUM_CHANNELS],
+            integral: [0.0; NUM_CHANNELS],
+            jacp: vec![0.0; 3 * nv],
+            tau: vec![0.0; nv],
+            point: [[0.0; 3]; NUM_CHANNELS],
+            normal: [[0.0; 3]; NUM_CHANNELS],
+            weight: [0.0; NUM_CHANNELS],
+            tendon_force: [0.0; NUM_CHANNELS],
+        }
+    }
+
+    /// Forgets the filter and integrator state (call at every episode start).
+    pub fn reset(&mut self) {
+        self.filtered = [0.0; NUM_CHANNELS];
+        self.integral = [0.0; NUM_CHANNELS];
+        self.tendon_force = [0.0; NUM_CHANNELS];
+    }
+
+    /// The filtered touch readings (N).
+    pub fn filtered(&self) -> &[f64; NUM_CHANNELS] {
+        &self.filtered
+    }
+
+    /// Computes the tendon controls for the targets (N) and writes them into `data.ctrl`.
+    /// Call once per physics step, before `mj_step`.
+    pub fn apply<M: mujoco_rs::wrappers::mj_model::traits::ModelType>(&mut self, data: &mut MjData<M>, targets: &[f64; NUM_CHANNELS]) {
+        let dt = data.model().opt().timestep;
+        let alpha = dt / (self.cfg.filter_tau + dt);
+        // measured forces and the feedback-corrected demand
+        let mut demand = [0.0; NUM_CHANNELS];
+        {
+            let s = data.sensordata();
+            for i in 0..NUM_CHANNELS {
+                self.filtered[i] += alpha * (s[self.touch_adr[i]] - self.filtered[i]);
+                let e = targets[i] - self.filtered[i];
+                if self.filtered[i] > self.cfg.contact_threshold && targets[i] > 0.0 {
+                    let lim = self.cfg.integral_limit;
+                    self.integral[i] = (self.integral[i] + self.cfg.ki * e * dt).clamp(-lim, lim);
+                } else {
+                    // out of contact: bleed the integral off, do not wind up
+                    self.integral[i] *= 0.99;
+                }
+                demand[i] = if targets[i] > 0.0 { (targets[i] + self.cfg.kp * e + self.integral[i]).max(0.0) } else { 0.0 };
+            }
+        }
+        self.contact_geometry(data);
+        // joint torques for the demanded forces
+        self.tau.iter_mut().for_each(|t| *t = 0.0);
+        let (m, d) = (data.model().ffi() as *const _, data.ffi() as *const _ as *mut _);
+        for k in 0..NUM_CHANNELS {
+            if demand[k] <= 0.0 {
+                continue;
+            }
+            // SAFETY: m and d are the valid model and data of `data`; jacp has 3 * nv entries;
+            // mj_jac only reads the data's kinematics.
+            unsafe { mj_jac(m, d, self.jacp.as_mut_ptr(), std::ptr::null_mut(), &self.point[k], self.site_body[k] as i32) };
+            let n = self.normal[k];
+            for v in 0..self.nv {
+                let jn = self.jacp[v] * n[0] + self.jacp[self.nv + v] * n[1] + self.jacp[2 * self.nv + v] * n[2];
+                self.tau[v] += demand[k] * jn;
+            }
+        }
+        {
+            let q = data.qpos();
+            for &(dof, k, qa, r) in &self.driven {
+                self.tau[dof] += k * (q[qa] - r);
+            }
+        }
+        // back-substitution through the tendon moment arms
+        let mut force = [0.0; NUM_CHANNELS];
+        let mut solved = [false; NUM_CHANNELS];
+        for s in &self.order {
+            let mut t = self.tau[s.dof];
+            for (c, done) in solved.iter().enumerate() {
+                if *done {
+                    t -= self.arm[c * self.nv + s.dof] * force[c];
+                }
+            }
+            let arm = self.arm[s.channel * self.nv + s.dof];
+            let wanted = if targets[s.channel] > 0.0 { t / arm } else { 0.0 };
+            force[s.channel] = wanted.clamp(0.0, self.ctrl_max);
+            solved[s.channel] = true;
+        }
+        self.tendon_force = force;
+        let ctrl = data.ctrl_mut();
+        for i in 0..NUM_CHANNELS {
+            ctrl[self.actuator[i]] = force[i];
+        }
+    }
+
+    /// Per channel: the force-weighted contact point and normal (the direction the hand pushes)
+    /// of its contacts, or its site centre and palmar direction when it touches nothing.
+    fn contact_geometry<M: mujoco_rs::wrappers::mj_model::traits::ModelType>(&mut self, data: &MjData<M>) {
+        self.weight = [0.0; NUM_CHANNELS];
+        self.point = [[0.0; 3]; NUM_CHANNELS];
+        self.normal = [[0.0; 3]; NUM_CHANNELS];
+        let (m, d) = (data.model().ffi() as *const _, data.ffi() as *const _);
+        for (i, c) in data.contact().iter().enumerate() {
+            let (g1, g2) = (c.geom[0] as usize, c.geom[1] as usize);
+            let (ch, sign) = match (self.geom_channel[g1], self.geom_channel[g2]) {
+                (Some(ch), _) => (ch as usize, 1.0),
+                (None, Some(ch)) => (ch as usize, -1.0),
+                _ => continue,
+            };
+            let mut wrench = [0.0f64; 6];
+            // SAFETY: i < ncon; wrench has 6 entries.
+            unsafe { mj_contactForce(m, d, i as i32, &mut wrench) };
+            let fnorm = wrench[0].max(0.0) + 1e-9;
+            for a in 0..3 {
+                self.point[ch][a] += fnorm * c.pos[a];
+                self.normal[ch][a] += fnorm * sign * c.frame[a];
+            }
+            self.weight[ch] += fnorm;
+        }
+        for ch in 0..NUM_CHANNELS {
+            let w = self.weight[ch];
+            let nn = (self.normal[ch][0].powi(2) + self.normal[ch][1].powi(2) + self.normal[ch][2].powi(2)).sqrt();
+            if w > 0.0 && nn > 1e-12 {
+                for a in 0..3 {
+                    self.point[ch][a] /= w;
+                    self.normal[ch][a] /= nn;
+                }
+            } else {
+                self.point[ch] = data.site_xpos()[self.site[ch]];
+                // palmar direction: -z of the body frame (a capsule site's own z is its axis)
+                let b = data.xmat()[self.site_body[ch]];
+                self.normal[ch] = [-b[2], -b[5], -b[8]];
+            }
+        }
+    }
+}
+
+fn chan(name: &str) -> usize {
+    CHANNELS.iter().position(|c| c.name == name).unwrap_or_else(|| panic!("channel {name}"))
+}

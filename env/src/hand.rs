@@ -1,0 +1,351 @@
+//! The MMM-like right hand, generated as MJCF from its proportions.
+//!
+//! Proportions follow the Master Motor Map reference model: hand length (wrist to the tip of the
+//! middle finger) = 0.108 x body height, phalanx lengths as fractions of the hand length
+//! (Buchholz et al. 1992). Everything else (widths, radii, moment arms) is a fraction of the hand
+//! length too, so the whole hand scales with [`HandSpec::body_height`].
+//!
+//! Frame of the hand base `rh_palm` (the wrist centre): x distal (towards the finger tips), y
+//! radial (towards the thumb), z dorsal; the palm faces -z. Flexion is a positive rotation about
+//! each phalanx's y axis, which turns the finger towards -z.
+//!
+//! Actuation: 18 tendon motors `rh_A_<channel>`, one per force channel (see the model card in
+//! `env/assets/hand/README.md` for the routing), plus 7 posture servos `rh_P_<joint>` outside the
+//! force channels (thumb opposition, finger spread, palm arch). The base is a free body welded to
+//! the mocap body `rh_mount`: the 6-DoF position-controlled mount. A mocap body alone would
+//! teleport the hand and could not lift anything by friction; the weld makes the solver see the
+//! hand move.
+
+use std::fmt::Write;
+
+use synergrasp_synergies::CHANNELS;
+
+/// Parameters of the generated hand.
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct HandSpec {
+    /// Body height of the MMM model in m (default 1.75); the hand length is 0.108 x this.
+    pub body_height: f64,
+    /// Largest tendon force in N (default 120): the upper end of every `rh_A_*` control range.
+    pub max_tendon_force: f64,
+    /// Coulomb friction of the skin (default 1.0). Objects carry a higher geom priority, so a
+    /// contact takes the object's friction; the skin's value applies to the table only.
+    pub skin_friction: f64,
+}
+
+impl Default for HandSpec {
+    fn default() -> Self {
+        HandSpec { body_height: 1.75, max_tendon_force: 120.0, skin_friction: 1.0 }
+    }
+}
+
+/// MMM hand length as a fraction of body height.
+pub const HAND_LENGTH_PER_BODY_HEIGHT: f64 = 0.108;
+
+/// One long finger (index to little): name, MCP position (fractions of palm length and half
+/// width), phalanx lengths (fractions of hand length, Buchholz) and radius (fraction of hand
+/// length).
+struct FingerGeom {
+    name: &'static str,
+    mcp_x: f64,
+    mcp_y: f64,
+    pp: f64,
+    mp: f64,
+    dp: f64,
+    radius: f64,
+    /// Whether it sits on the ulnar half of the palm (moves with the palm arch).
+    ulnar: bool,
+}
+
+const FINGERS: [FingerGeom; 4] = [
+    FingerGeom { name: "index", mcp_x: 1.00, mcp_y: 0.70, pp: 0.245, mp: 0.143, dp: 0.097, radius: 0.047, ulnar: false },
+    FingerGeom { name: "middle", mcp_x: 1.02, mcp_y: 0.23, pp: 0.266, mp: 0.170, dp: 0.108, radius: 0.048, ulnar: false },
+    FingerGeom { name: "ring", mcp_x: 0.98, mcp_y: -0.23, pp: 0.244, mp: 0.165, dp: 0.107, radius: 0.045, ulnar: true },
+    FingerGeom { name: "little", mcp_x: 0.90, mcp_y: -0.68, pp: 0.204, mp: 0.117, dp: 0.093, radius: 0.040, ulnar: true },
+];
+
+/// Thumb lengths (fractions of hand length): metacarpal, proximal, distal phalanx.
+const THUMB_MC: f64 = 0.251;
+const THUMB_PP: f64 = 0.196;
+const THUMB_DP: f64 = 0.158;
+const THUMB_RADIUS: f64 = 0.052;
+/// Palm length (wrist to the middle MCP) as a fraction of hand length: 1 - middle PP, MP, DP.
+const PALM_LENGTH: f64 = 1.0 - 0.266 - 0.170 - 0.108;
+const PALM_HALF_WIDTH: f64 = 0.22;
+const PALM_HALF_THICKNESS: f64 = 0.065;
+
+/// Moment arms of the flexor tendons at the knuckle (MCP/CMC), middle (PIP/MCP) and distal
+/// (DIP/IP) joint, as fractions of hand length (about 10, 8 and 6 mm for a 1.75 m body).
+const ARM_PROXIMAL: f64 = 0.053;
+const ARM_MIDDLE: f64 = 0.042;
+const ARM_DISTAL: f64 = 0.032;
+
+/// Travel of the palm pads along the palm normal (m, fraction of hand length): they rest
+/// mid-travel, so they can yield to and press on an object.
+const PAD_TRAVEL: f64 = 0.03;
+
+/// Joint passive stiffness (N m / rad) and damping (N m s / rad) that open the hand, per
+/// degree of hand length^3 scaling kept simple: values for the default hand.
+const JOINT_STIFFNESS: f64 = 0.03;
+const JOINT_DAMPING: f64 = 0.02;
+
+/// The generated model's fixed numbers that other modules need (distances in m).
+#[derive(Clone, Debug)]
+pub struct HandDims {
+    /// Hand length, wrist to middle finger tip.
+    pub hand_length: f64,
+    /// Palm length, wrist to middle MCP.
+    pub palm_length: f64,
+    /// Half the palm width.
+    pub palm_half_width: f64,
+    /// Half the palm thickness: the palmar skin is at z = -this in the palm frame.
+    pub palm_half_thickness: f64,
+}
+
+impl HandSpec {
+    /// Hand length in m.
+    pub fn hand_length(&self) -> f64 {
+        HAND_LENGTH_PER_BODY_HEIGHT * self.body_height
+    }
+
+    /// The fixed dimensions of the generated hand.
+    pub fn dims(&self) -> HandDims {
+        let l = self.hand_length();
+        HandDims {
+            hand_length: l,
+            palm_length: PALM_LENGTH * l,
+            palm_half_width: PALM_HALF_WIDTH * l,
+            palm_half_thickness: PALM_HALF_THICKNESS * l,
+        }
+    }
+
+    /// The MJCF fragments of the hand: `(default, worldbody, rest)` where `rest` holds the
+    /// tendons, equality, actuators and sensors. The scene builder puts them into one model.
+    pub fn mjcf(&self) -> HandMjcf {
+        let l = self.hand_length();
+        let d = self.dims();
+        let mut body = String::new();
+        let w = &mut body;
+        let (pl, hw, ht) = (d.palm_length, d.palm_half_width, d.palm_half_thickness);
+
+        // mocap target of the mount, and the hand base welded to it
+        writeln!(w, r#"    <body name="rh_mount" mocap="true"/>"#).unwrap();
+        writeln!(w, r#"    <body name="rh_palm" childclass="rh_hand">"#).unwrap();
+        writeln!(w, r#"      <freejoint name="rh_root"/>"#).unwrap();
+        // the palm's geometry: the radial half (index, middle, thumb) is the base itself
+        writeln!(w, r#"      <geom name="rh_palm_radial" type="box" pos="{} {} 0" size="{} {} {}"/>"#,
+            f(pl / 2.0), f(hw / 2.0), f(pl / 2.0), f(hw / 2.0), f(ht)).unwrap();
+        writeln!(w, r#"      <site name="rh_palm_center" pos="{} 0 {}" size="0.004" rgba="1 1 0 1"/>"#,
+            f(pl / 2.0), f(-ht)).unwrap();
+        palm_pad(w, "palm_thenar", 0.30 * pl, 0.5 * hw, pl, hw, ht, l);
+        palm_pad(w, "palm_distal_radial", 0.78 * pl, 0.5 * hw, pl, hw, ht, l);
+        thumb(w, l, pl, hw, ht);
+        for fg in FINGERS.iter().filter(|fg| !fg.ulnar) {
+            finger(w, fg, l, pl, hw, ht, "      ");
+        }
+        // the ulnar half of the palm, on the palm arch hinge along the palm's long axis
+        writeln!(w, r#"      <body name="rh_palm_ulnar">"#).unwrap();
+        writeln!(w, r#"        <joint name="rh_palm_arch" axis="1 0 0" range="0 20"/>"#).unwrap();
+        writeln!(w, r#"        <geom name="rh_palm_ulnar" type="box" pos="{} {} 0" size="{} {} {}"/>"#,
+            f(0.97 * pl / 2.0), f(-hw / 2.0), f(0.97 * pl / 2.0), f(hw / 2.0), f(ht)).unwrap();
+        palm_pad(w, "palm_hypothenar", 0.30 * pl, -0.5 * hw, pl, hw, ht, l);
+        palm_pad(w, "palm_distal_ulnar", 0.76 * pl, -0.5 * hw, pl, hw, ht, l);
+        for fg in FINGERS.iter().filter(|fg| fg.ulnar) {
+            finger(w, fg, l, pl, hw, ht, "        ");
+        }
+        writeln!(w, "      </body>").unwrap();
+        writeln!(w, "    </body>").unwrap();
+
+        let default = format!(
+            r#"    <default class="rh_hand">
+      <geom type="capsule" rgba="0.87 0.72 0.6 1" density="1100" contype="1" conaffinity="0" condim="3" friction="{fr} 0.005 0.0001" solref="0.01 1" solimp="0.9 0.97 0.001" margin="0.001"/>
+      <joint type="hinge" axis="0 1 0" stiffness="{k}" damping="{c}" armature="0.0002" limited="true"/>
+      <site type="capsule" group="3" rgba="0.2 0.6 1 0.3"/>
+      <default class="rh_pad">
+        <geom type="box" rgba="0.8 0.55 0.5 1"/>
+        <joint type="slide" axis="0 0 -1" stiffness="{kpad}" damping="2" armature="0.01"/>
+        <site type="box"/>
+      </default>
+    </default>
+"#,
+            fr = f(self.skin_friction),
+            k = f(JOINT_STIFFNESS),
+            c = f(JOINT_DAMPING),
+            kpad = f(50.0),
+        );
+
+        let mut rest = String::new();
+        let w = &mut rest;
+        writeln!(w, "  <tendon>").unwrap();
+        for (ch, joints) in tendon_routes(l) {
+            writeln!(w, r#"    <fixed name="rh_T_{ch}">"#).unwrap();
+            for (joint, coef) in joints {
+                writeln!(w, r#"      <joint joint="rh_{joint}" coef="{}"/>"#, f(coef)).unwrap();
+            }
+            writeln!(w, "    </fixed>").unwrap();
+        }
+        writeln!(w, "  </tendon>").unwrap();
+        writeln!(w, "  <equality>").unwrap();
+        writeln!(w, r#"    <weld name="rh_mount_weld" body1="rh_mount" body2="rh_palm" solref="0.01 1"/>"#).unwrap();
+        writeln!(w, "  </equality>").unwrap();
+        writeln!(w, "  <actuator>").unwrap();
+        for c in CHANNELS.iter() {
+            writeln!(w, r#"    <motor name="rh_A_{n}" tendon="rh_T_{n}" ctrllimited="true" ctrlrange="0 {}"/>"#,
+                f(self.max_tendon_force), n = c.name).unwrap();
+        }
+        for (joint, kp) in POSTURE_SERVOS {
+            writeln!(w, r#"    <position name="rh_P_{joint}" joint="rh_{joint}" kp="{}" dampratio="1" inheritrange="1"/>"#, f(kp)).unwrap();
+        }
+        writeln!(w, "  </actuator>").unwrap();
+        writeln!(w, "  <sensor>").unwrap();
+        for c in CHANNELS.iter() {
+            writeln!(w, r#"    <touch name="rh_{n}_touch" site="rh_{n}_site"/>"#, n = c.name).unwrap();
+        }
+        writeln!(w, "  </sensor>").unwrap();
+        HandMjcf { default, body, rest }
+    }
+}
+
+/// The posture servos outside the force channels, with their stiffness (N m / rad).
+pub const POSTURE_SERVOS: [(&str, f64); 7] = [
+    ("thumb_cmc_abd", 8.0),
+    ("thumb_cmc_rot", 4.0),
+    ("index_mcp_abd", 1.0),
+    ("middle_mcp_abd", 1.0),
+    ("ring_mcp_abd", 1.0),
+    ("little_mcp_abd", 1.0),
+    ("palm_arch", 2.0),
+];
+
+/// Which joints each channel's tendon crosses, with its moment arm in m (the coefficient of the
+/// fixed tendon) for a hand of length `l`.
+///
+/// Long fingers: the distal tendon (like the FDP) crosses MCP, PIP and DIP; the middle tendon
+/// (like the FDS) MCP and PIP; the proximal tendon (like the interossei/lumbricals) the MCP only.
+/// The 3 x 3 moment-arm matrix of a finger is thus triangular and any joint torque with the
+/// right sign pattern has exactly one tendon force vector. Thumb: the distal tendon (FPL) crosses
+/// IP, MCP and CMC flexion, the proximal one (FPB) MCP and CMC flexion. Palm: each pad sits on
+/// a slide along the palm normal; its "tendon" is that slide (coefficient 1), so the actuator
+/// force is the pad force (it stands for the arm's approach force and the palm's intrinsic
+/// muscles).
+pub fn tendon_routes(l: f64) -> Vec<(&'static str, Vec<(String, f64)>)> {
+    CHANNELS
+        .iter()
+        .map(|c| {
+            let (digit, part) = c.name.split_once('_').unwrap();
+            let joints: Vec<(String, f64)> = match (digit, part) {
+                ("palm", _) => vec![(format!("{}_slide", c.name), 1.0)],
+                ("thumb", "dp") => arms(digit, &[("cmc_flex", ARM_PROXIMAL), ("mcp", ARM_MIDDLE), ("ip", ARM_DISTAL)], l),
+                ("thumb", "pp") => arms(digit, &[("cmc_flex", ARM_PROXIMAL), ("mcp", ARM_MIDDLE)], l),
+                (_, "dp") => arms(digit, &[("mcp", ARM_PROXIMAL), ("pip", ARM_MIDDLE), ("dip", ARM_DISTAL)], l),
+                (_, "mp") => arms(digit, &[("mcp", ARM_PROXIMAL), ("pip", ARM_MIDDLE)], l),
+                (_, "pp") => arms(digit, &[("mcp", ARM_PROXIMAL)], l),
+                _ => unreachable!("channel {}", c.name),
+            };
+            (c.name, joints)
+        })
+        .collect()
+}
+
+fn arms(digit: &str, joints: &[(&str, f64)], l: f64) -> Vec<(String, f64)> {
+    joints.iter().map(|(j, a)| (format!("{digit}_{j}"), a * l)).collect()
+}
+
+/// The hand as MJCF fragments.
+#[derive(Clone, Debug)]
+pub struct HandMjcf {
+    /// `<default>` classes (inside `<default>`).
+    pub default: String,
+    /// Bodies (inside `<worldbody>`).
+    pub body: String,
+    /// `<tendon>`, `<equality>`, `<actuator>` and `<sensor>` sections.
+    pub rest: String,
+}
+
+/// A number for MJCF: short, round-trippable enough (1e-6 m).
+pub(crate) fn f(x: f64) -> String {
+    let s = format!("{:.6}", x);
+    let s = s.trim_end_matches('0').trim_end_matches('.');
+    if s == "-0" { "0".into() } else { s.to_string() }
+}
+
+#[allow(clippy::too_many_arguments)]
+fn palm_pad(w: &mut String, ch: &str, x: f64, y: f64, pl: f64, hw: f64, ht: f64, l: f64) {
+    let (sx, sy, sz) = (0.2 * pl, 0.42 * hw, 0.015 * l);
+    let travel = PAD_TRAVEL * l;
+    writeln!(w, r#"      <body name="rh_{ch}" pos="{} {} {}" childclass="rh_pad">"#, f(x), f(y), f(-ht)).unwrap();
+    writeln!(w, r#"        <joint name="rh_{ch}_slide" range="{} {}"/>"#, f(-travel / 2.0), f(travel / 2.0)).unwrap();
+    writeln!(w, r#"        <geom name="rh_{ch}" size="{} {} {}" pos="0 0 {}"/>"#, f(sx), f(sy), f(sz), f(-sz)).unwrap();
+    writeln!(w, r#"        <site name="rh_{ch}_site" size="{} {} {}" pos="0 0 {}"/>"#,
+        f(sx + 0.002), f(sy + 0.002), f(sz + 0.003), f(-sz)).unwrap();
+    writeln!(w, "      </body>").unwrap();
+}
+
+/// A phalanx: capsule from the joint to the next joint, and its touch site. `tip` makes the
+/// capsule end at the finger tip (length includes the rounded cap) and adds a pad.
+fn phalanx(w: &mut String, ind: &str, name: &str, len: f64, r: f64, channel: Option<&str>, tip: bool) {
+    let reach = if tip { len - r } else { len };
+    writeln!(w, r#"{ind}<geom name="rh_{name}" fromto="0 0 0 {} 0 0" size="{}"/>"#, f(reach), f(r)).unwrap();
+    if tip {
+        writeln!(w, r#"{ind}<geom name="rh_{name}_pad" type="ellipsoid" pos="{} 0 {}" size="{} {} {}"/>"#,
+            f(0.55 * reach), f(-0.35 * r), f(0.5 * len), f(0.8 * r), f(0.7 * r)).unwrap();
+    }
+    if let Some(ch) = channel {
+        // the site covers the phalanx but stops short of the joints, so that a contact at a
+        // knuckle is not counted by two channels
+        let (a, b) = (0.12 * len, if tip { reach } else { 0.88 * len });
+        writeln!(w, r#"{ind}<site name="rh_{ch}_site" fromto="{} 0 0 {} 0 0" size="{}"/>"#,
+            f(a), f(b), f(r + 0.003)).unwrap();
+    }
+}
+
+#[allow(clippy::too_many_arguments)]
+fn finger(w: &mut String, fg: &FingerGeom, l: f64, pl: f64, hw: f64, ht: f64, ind: &str) {
+    let n = fg.name;
+    let r = fg.radius * l;
+    let (lpp, lmp, ldp) = (fg.pp * l, fg.mp * l, fg.dp * l);
+    let i2 = format!("{ind}  ");
+    let i3 = format!("{ind}    ");
+    let i4 = format!("{ind}      ");
+    writeln!(w, r#"{ind}<body name="rh_{n}_pp" pos="{} {} {}">"#, f(fg.mcp_x * pl), f(fg.mcp_y * hw), f(-0.25 * ht)).unwrap();
+    writeln!(w, r#"{i2}<joint name="rh_{n}_mcp_abd" axis="0 0 1" range="-20 20"/>"#).unwrap();
+    writeln!(w, r#"{i2}<joint name="rh_{n}_mcp" range="-10 90"/>"#).unwrap();
+    phalanx(w, &i2, &format!("{n}_pp"), lpp, r, Some(&format!("{n}_pp")), false);
+    writeln!(w, r#"{i2}<body name="rh_{n}_mp" pos="{} 0 0">"#, f(lpp)).unwrap();
+    writeln!(w, r#"{i3}<joint name="rh_{n}_pip" range="0 100"/>"#).unwrap();
+    phalanx(w, &i3, &format!("{n}_mp"), lmp, 0.95 * r, Some(&format!("{n}_mp")), false);
+    writeln!(w, r#"{i3}<body name="rh_{n}_dp" pos="{} 0 0">"#, f(lmp)).unwrap();
+    writeln!(w, r#"{i4}<joint name="rh_{n}_dip" range="0 80"/>"#).unwrap();
+    phalanx(w, &i4, &format!("{n}_dp"), ldp, 0.9 * r, Some(&format!("{n}_dp")), true);
+    writeln!(w, r#"{i4}<site name="rh_{n}_tip" pos="{} 0 0" size="0.002" type="sphere"/>"#, f(ldp)).unwrap();
+    writeln!(w, "{i3}</body>").unwrap();
+    writeln!(w, "{i2}</body>").unwrap();
+    writeln!(w, "{ind}</body>").unwrap();
+}
+
+fn thumb(w: &mut String, l: f64, pl: f64, hw: f64, ht: f64) {
+    let r = THUMB_RADIUS * l;
+    let (lmc, lpp, ldp) = (THUMB_MC * l, THUMB_PP * l, THUMB_DP * l);
+    // The thumb base frame is the palm frame turned 35 degrees about z: its x axis runs along
+    // the metacarpal at rest, in the palm plane, distal and radial.
+    let a = 35f64.to_radians() / 2.0;
+    writeln!(w, r#"      <body name="rh_thumb_mc" pos="{} {} {}" quat="{} 0 0 {}">"#,
+        f(0.12 * pl), f(0.75 * hw), f(-0.45 * ht), f(a.cos()), f(a.sin())).unwrap();
+    // abduction about the palm's long axis (expressed in the thumb frame), towards the palm side
+    let (c, s) = (35f64.to_radians().cos(), 35f64.to_radians().sin());
+    writeln!(w, r#"        <joint name="rh_thumb_cmc_abd" axis="{} {} 0" range="0 90"/>"#, f(-c), f(s)).unwrap();
+    writeln!(w, r#"        <joint name="rh_thumb_cmc_flex" axis="0 0 -1" range="-20 50"/>"#).unwrap();
+    writeln!(w, r#"        <joint name="rh_thumb_cmc_rot" axis="-1 0 0" range="-20 80"/>"#).unwrap();
+    writeln!(w, r#"        <geom name="rh_thumb_mc" fromto="0 0 0 {} 0 0" size="{}"/>"#, f(lmc), f(1.1 * r)).unwrap();
+    writeln!(w, r#"        <body name="rh_thumb_pp" pos="{} 0 0">"#, f(lmc)).unwrap();
+    writeln!(w, r#"          <joint name="rh_thumb_mcp" range="-10 60"/>"#).unwrap();
+    phalanx(w, "          ", "thumb_pp", lpp, r, Some("thumb_pp"), false);
+    writeln!(w, r#"          <body name="rh_thumb_dp" pos="{} 0 0">"#, f(lpp)).unwrap();
+    writeln!(w, r#"            <joint name="rh_thumb_ip" range="-15 85"/>"#).unwrap();
+    phalanx(w, "            ", "thumb_dp", ldp, 0.95 * r, Some("thumb_dp"), true);
+    writeln!(w, r#"            <site name="rh_thumb_tip" pos="{} 0 0" size="0.002" type="sphere"/>"#, f(ldp)).unwrap();
+    writeln!(w, "          </body>").unwrap();
+    writeln!(w, "        </body>").unwrap();
+    writeln!(w, "      </body>").unwrap();
+    let _ = (hw, ht);
+}

@@ -1,0 +1,290 @@
+//! The compiled world: one scene (hand, object, table) in MuJoCo, with the ids the rest of the
+//! crate needs looked up once.
+
+use std::sync::Arc;
+
+use mujoco_rs::prelude::*;
+use mujoco_rs::wrappers::mj_model::MjtObjBase as MjtObj;
+use synergrasp_synergies::{CHANNELS, NUM_CHANNELS, taxonomy};
+
+use crate::error::{EnvError, Result};
+use crate::hand::{HandSpec, POSTURE_SERVOS};
+use crate::objects::{ObjectSpec, objects};
+use crate::preshape;
+use crate::scene::{Keyframe, scene_xml};
+
+/// Digits of the hand, for grouping geoms and joints.
+pub const DIGITS: [&str; 5] = ["thumb", "index", "middle", "ring", "little"];
+
+/// Ids in the compiled model.
+#[derive(Clone, Debug)]
+pub struct Ids {
+    /// sensordata address of each channel's touch sensor.
+    pub touch_adr: [usize; NUM_CHANNELS],
+    /// Actuator id of each channel's tendon motor.
+    pub tendon_actuator: [usize; NUM_CHANNELS],
+    /// Tendon id of each channel.
+    pub tendon: [usize; NUM_CHANNELS],
+    /// Posture servo actuator ids, in [`POSTURE_SERVOS`] order, with their joint's qpos address.
+    pub posture: Vec<(usize, usize)>,
+    /// Hand base body.
+    pub palm_body: usize,
+    /// Palm centre site (palmar surface).
+    pub palm_site: usize,
+    /// Object body.
+    pub object_body: usize,
+    /// Object geoms.
+    pub object_geoms: Vec<usize>,
+    /// Table geom.
+    pub table_geom: usize,
+    /// qpos address of the hand's free joint and of the object's free joint.
+    pub hand_root_qpos: usize,
+    /// qpos address of the object's free joint.
+    pub object_root_qpos: usize,
+    /// Hand geoms per digit (thumb..little), and the palm's (palm, pads, ulnar palm).
+    pub digit_geoms: [Vec<usize>; 5],
+    /// Palm geoms.
+    pub palm_geoms: Vec<usize>,
+}
+
+impl Ids {
+    fn lookup(m: &MjModel) -> Result<Ids> {
+        let id = |t: MjtObj, n: &str| {
+            m.name_to_id(t, n).ok_or_else(|| EnvError::InvalidValue {
+                field: "model".into(),
+                message: format!("the scene has no {t:?} named '{n}'"),
+            })
+        };
+        let mut touch_adr = [0; NUM_CHANNELS];
+        let mut tendon_actuator = [0; NUM_CHANNELS];
+        let mut tendon = [0; NUM_CHANNELS];
+        let f = m.ffi();
+        for (i, c) in CHANNELS.iter().enumerate() {
+            let s = id(MjtObj::mjOBJ_SENSOR, &format!("rh_{}_touch", c.name))?;
+            touch_adr[i] = unsafe { *f.sensor_adr.add(s) } as usize;
+            tendon_actuator[i] = id(MjtObj::mjOBJ_ACTUATOR, &format!("rh_A_{}", c.name))?;
+            tendon[i] = id(MjtObj::mjOBJ_TENDON, &format!("rh_T_{}", c.name))?;
+        }
+        let jnt_qposadr = |j: usize| unsafe { *f.jnt_qposadr.add(j) } as usize;
+        let mut posture = Vec::new();
+        for (joint, _) in POSTURE_SERVOS {
+            let a = id(MjtObj::mjOBJ_ACTUATOR, &format!("rh_P_{joint}"))?;
+            let j = id(MjtObj::mjOBJ_JOINT, &format!("rh_{joint}"))?;
+            posture.push((a, jnt_qposadr(j)));
+        }
+        let object_body = id(MjtObj::mjOBJ_BODY, "object")?;
+        let mut object_geoms = Vec::new();
+        let mut digit_geoms: [Vec<usize>; 5] = Default::default();
+        let mut palm_geoms = Vec::new();
+        for g in 0..f.ngeom as usize {
+            let b = unsafe { *f.geom_bodyid.add(g) } as usize;
+            if b == object_body {
+                object_geoms.push(g);
+                continue;
+            }
+            let Some(body) = m.id_to_name(MjtObj::mjOBJ_BODY, b) else { continue };
+            if let Some(rest) = body.strip_prefix("rh_") {
+                match DIGITS.iter().position(|d| rest.starts_with(d)) {
+                    Some(d) => digit_geoms[d].push(g),
+                    None => palm_geoms.push(g),
+                }
+            }
+        }
+        Ok(Ids {
+            touch_adr,
+            tendon_actuator,
+            tendon,
+            posture,
+            palm_body: id(MjtObj::mjOBJ_BODY, "rh_palm")?,
+            palm_site: id(MjtObj::mjOBJ_SITE, "rh_palm_center")?,
+            object_body,
+            object_geoms,
+            table_geom: id(MjtObj::mjOBJ_GEOM, "table")?,
+            hand_root_qpos: jnt_qposadr(id(MjtObj::mjOBJ_JOINT, "rh_root")?),
+            object_root_qpos: jnt_qposadr(id(MjtObj::mjOBJ_JOINT, "object_root")?),
+            digit_geoms,
+            palm_geoms,
+        })
+    }
+}
+
+/// One compiled scene with a pre-shape keyframe for every grasp type its object affords.
+pub struct World {
+    /// The hand's parameters.
+    pub hand: HandSpec,
+    /// The object.
+    pub object: ObjectSpec,
+    /// The MJCF the model was compiled from.
+    pub xml: String,
+    /// Pre-shapes, one per afforded grasp type, in the object's affordance order; keyframe i of
+    /// the model is `keyframes[i]`.
+    pub keyframes: Vec<Keyframe>,
+    /// Ids in the model.
+    pub ids: Ids,
+    /// Model and data.
+    pub data: MjData<Arc<MjModel>>,
+}
+
+/// Look an object up by name, with an error listing the valid names.
+pub fn find_object(name: &str) -> Result<ObjectSpec> {
+    let all = objects();
+    let valid = all.iter().map(|o| o.name).collect::<Vec<_>>().join(", ");
+    all.into_iter().find(|o| o.name == name).ok_or(EnvError::UnknownObject { name: name.into(), valid })
+}
+
+/// Look a grasp type up by name, with an error listing the valid names.
+pub fn find_grasp(name: &str) -> Result<&'static taxonomy::GraspType> {
+    taxonomy::grasp_by_name(name)
+        .ok_or_else(|| EnvError::UnknownGrasp { name: name.into(), valid: taxonomy::grasp_names().join(", ") })
+}
+
+pub(crate) fn compile(xml: &str, object: &str) -> Result<MjModel> {
+    MjModel::from_xml_string(xml).map_err(|e| EnvError::Compile { object: object.into(), message: e.to_string() })
+}
+
+impl World {
+    /// Builds the scene of `object`: compiles it, computes the pre-shapes and compiles again
+    /// with them as keyframes. The data is reset to the first pre-shape.
+    pub fn new(hand: &HandSpec, object: &str) -> Result<World> {
+        let object = find_object(object)?;
+        let bare = compile(&scene_xml(hand, &object, &[]), object.name)?;
+        let ids = Ids::lookup(&bare)?;
+        let keyframes = object
+            .affordances
+            .iter()
+            .map(|(g, target)| preshape::compute(&bare, &ids, hand, find_grasp(g)?, target))
+            .collect::<Result<Vec<_>>>()?;
+        let xml = scene_xml(hand, &object, &keyframes);
+        let model = Arc::new(compile(&xml, object.name)?);
+        let mut data = MjData::new(model);
+        data.reset_keyframe(0).expect("keyframe 0 exists: every object affords a grasp");
+        data.forward();
+        Ok(World { hand: hand.clone(), object, xml, keyframes, ids, data })
+    }
+
+    /// The model.
+    pub fn model(&self) -> &MjModel {
+        self.data.model()
+    }
+
+    /// The keyframe index of a grasp type's pre-shape, with an error naming the afforded types.
+    pub fn keyframe_of(&self, grasp: &str) -> Result<usize> {
+        find_grasp(grasp)?;
+        self.keyframes.iter().position(|k| k.name == grasp).ok_or_else(|| EnvError::NotAfforded {
+            object: self.object.name.into(),
+            grasp: grasp.into(),
+            valid: self.keyframes.iter().map(|k| k.name.as_str()).collect::<Vec<_>>().join(", "),
+        })
+    }
+
+    /// Resets the data to a grasp type's pre-shape and runs `mj_forward`.
+    pub fn reset_to(&mut self, grasp: &str) -> Result<()> {
+        let k = self.keyframe_of(grasp)?;
+        self.data.reset_keyframe(k).expect("keyframe index checked");
+        self.data.forward();
+        Ok(())
+    }
+
+    /// The 18 touch sensor readings (N).
+    pub fn touch(&self) -> [f64; NUM_CHANNELS] {
+        let s = self.data.sensordata();
+        std::array::from_fn(|i| s[self.ids.touch_adr[i]])
+    }
+
+    /// The object's position relative to the palm, in the palm frame (m).
+    pub fn object_in_palm(&self) -> [f64; 3] {
+        let p = self.data.xpos()[self.ids.palm_body];
+        let r = self.data.xmat()[self.ids.palm_body];
+        let o = self.data.xipos()[self.ids.object_body];
+        let d = [o[0] - p[0], o[1] - p[1], o[2] - p[2]];
+        // xmat is row-major world-from-body: body coordinates are R^T d
+        [
+            r[0] * d[0] + r[3] * d[1] + r[6] * d[2],
+            r[1] * d[0] + r[4] * d[1] + r[7] * d[2],
+            r[2] * d[0] + r[5] * d[1] + r[8] * d[2],
+        ]
+    }
+}
+
+/// The outcome of a closing-and-lifting trial.
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct HoldTrial {
+    /// Object name.
+    pub object: String,
+    /// Grasp type name.
+    pub grasp: String,
+    /// Whether the object stayed within 1 cm of its place in the palm from the start of the lift
+    /// to the end of the hold.
+    pub held: bool,
+    /// Largest displacement of the object relative to the palm after closing (m).
+    pub displacement: f64,
+    /// Height the object's centre rose (m).
+    pub lift: f64,
+    /// Target force per channel (N).
+    pub target: [f64; NUM_CHANNELS],
+    /// Mean measured force per channel over the hold (N).
+    pub measured: [f64; NUM_CHANNELS],
+    /// Any MuJoCo warning raised.
+    pub warnings: u32,
+}
+
+/// Timing of the closing-and-lifting trial (s): close, lift 10 cm (smoothstep), hold.
+pub const TRIAL_CLOSE_S: f64 = 0.6;
+/// Duration of the lift.
+pub const TRIAL_LIFT_S: f64 = 1.0;
+/// Duration of the hold after the lift.
+pub const TRIAL_HOLD_S: f64 = 2.0;
+/// Lift height (m).
+pub const TRIAL_LIFT_M: f64 = 0.10;
+
+impl World {
+    /// Closes the hand from a grasp type's pre-shape with a constant force pattern on its
+    /// loaded channels, lifts the mount 10 cm, holds 2 s, and reports whether the object stayed.
+    pub fn hold_trial(&mut self, grasp: &str, force_per_channel: f64) -> Result<HoldTrial> {
+        let g = find_grasp(grasp)?;
+        self.reset_to(grasp)?;
+        let mut ctl = crate::control::ForceController::new(self.data.model(), Default::default());
+        let target: [f64; NUM_CHANNELS] = std::array::from_fn(|i| if g.channels.contains(i) { force_per_channel } else { 0.0 });
+        let dt = self.model().opt().timestep;
+        let z0 = self.data.mocap_pos()[0][2];
+        let obj_z0 = self.data.xipos()[self.ids.object_body][2];
+        let n_close = (TRIAL_CLOSE_S / dt).round() as usize;
+        let n_lift = (TRIAL_LIFT_S / dt).round() as usize;
+        let n_hold = (TRIAL_HOLD_S / dt).round() as usize;
+        let mut reference = [0.0; 3];
+        let mut displacement: f64 = 0.0;
+        let mut measured = [0.0; NUM_CHANNELS];
+        for step in 0..n_close + n_lift + n_hold {
+            if step >= n_close {
+                let s = ((step - n_close) as f64 / n_lift as f64).min(1.0);
+                self.data.mocap_pos_mut()[0][2] = z0 + TRIAL_LIFT_M * s * s * (3.0 - 2.0 * s);
+            }
+            ctl.apply(&mut self.data, &target);
+            self.data.step();
+            if step + 1 == n_close {
+                reference = self.object_in_palm();
+            } else if step >= n_close {
+                let p = self.object_in_palm();
+                let d = ((p[0] - reference[0]).powi(2) + (p[1] - reference[1]).powi(2) + (p[2] - reference[2]).powi(2)).sqrt();
+                displacement = displacement.max(d);
+            }
+            if step >= n_close + n_lift {
+                for (m, t) in measured.iter_mut().zip(self.touch()) {
+                    *m += t / n_hold as f64;
+                }
+            }
+        }
+        let warnings = self.data.ffi().warning.iter().map(|w| w.number as u32).sum();
+        let lift = self.data.xipos()[self.ids.object_body][2] - obj_z0;
+        Ok(HoldTrial {
+            object: self.object.name.into(),
+            grasp: grasp.into(),
+            held: displacement < 0.01 && lift > 0.5 * TRIAL_LIFT_M,
+            displacement,
+            lift,
+            target,
+            measured,
+            warnings,
+        })
+    }
+}
