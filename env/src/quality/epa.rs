@@ -412,7 +412,7 @@ impl Epa {
 
     /// Inserts vertex `p`, seen from facet `f0`: the visible region by breadth-first search over
     /// neighbour links, one new facet per horizon ridge, links between the new facets by their
-    /// shared 4-vertex faces (sorted, packed keys).
+    /// shared 4-vertex faces (found by rotating about each face).
     fn insert(&mut self, f0: u32, p: u32, scale: f64) -> Result<(), Inconsistent> {
         let vis_tol = 1e-13 * scale;
         let chk_tol = 1e-12 * scale;
@@ -455,7 +455,6 @@ impl Epa {
         for &f in &self.visible {
             self.facets[f as usize].alive = false;
         }
-        self.keys.clear();
         for hi in 0..self.horizon.len() {
             let (f, k, g) = self.horizon[hi];
             let ff = self.facets[f as usize];
@@ -502,35 +501,61 @@ impl Epa {
                 Some(j) => gn[j] = id,
                 None => return Err(Inconsistent),
             }
-            for s in 0..D {
-                if s != k {
-                    let mut key = [0u32; 4];
-                    let mut c = 0;
-                    for (t, &u) in v.iter().enumerate() {
-                        if t != s && t != k {
-                            key[c] = u;
-                            c += 1;
-                        }
-                    }
-                    key.sort_unstable();
-                    let packed = (key[0] as u128) << 96 | (key[1] as u128) << 64 | (key[2] as u128) << 32 | key[3] as u128;
-                    self.keys.push((packed, id, s as u8));
+            // The dead facet's slot now names its replacement, for the linking below.
+            self.facets[f as usize].nb[k] = id;
+            self.horizon[hi].2 = id;
+        }
+        // Link the new facets to each other. The new facet F on the ridge f \ {v_k} and the
+        // face S + p of F (S = f \ {v_k, u}) has as neighbour the new facet on the other horizon
+        // ridge that contains S. Rotate around S through visible facets from f: leave each one
+        // across its other ridge that contains S until the facet beyond is not visible; the
+        // slot crossed last holds the new facet (set above).
+        let vis = self.stamp;
+        for hi in 0..self.horizon.len() {
+            let (f, k, id) = self.horizon[hi];
+            let k = k as usize;
+            let fv = self.facets[f as usize].v;
+            for j in 0..D {
+                if j == k {
+                    continue;
                 }
+                let (vk, u) = (fv[k], fv[j]);
+                let in_s = |w: u32| w != vk && w != u && fv.contains(&w);
+                let mut cur = f;
+                let mut x_in = u;
+                let mut exit = j;
+                let mut steps = 0;
+                let other = loop {
+                    let nxt = self.facets[cur as usize].nb[exit];
+                    if self.facets[nxt as usize].mark != vis {
+                        break nxt;
+                    }
+                    // In nxt, the vertex shared with cur outside S is cur's other non-S vertex.
+                    let cv = self.facets[cur as usize].v;
+                    let shared = cv.iter().copied().find(|&w| w != x_in && !in_s(w));
+                    let Some(shared) = shared else { return Err(Inconsistent) };
+                    let nv = self.facets[nxt as usize].v;
+                    let Some(e) = nv.iter().position(|&w| w == shared) else { return Err(Inconsistent) };
+                    cur = nxt;
+                    x_in = shared;
+                    exit = e;
+                    steps += 1;
+                    if steps > self.facets.len() {
+                        return Err(Inconsistent);
+                    }
+                };
+                self.facets[id as usize].nb[j] = other;
             }
         }
-        self.keys.sort_unstable_by_key(|x| x.0);
-        let n = self.keys.len();
-        let mut i = 0;
-        while i < n {
-            // Each 4-vertex face on the horizon bounds exactly two horizon ridges.
-            if i + 1 >= n || self.keys[i + 1].0 != self.keys[i].0 || (i + 2 < n && self.keys[i + 2].0 == self.keys[i].0) {
-                return Err(Inconsistent);
+        // Every link must be mutual, else rounding broke the visible region's topology.
+        for hi in 0..self.horizon.len() {
+            let id = self.horizon[hi].2;
+            for j in 0..D {
+                let o = self.facets[id as usize].nb[j];
+                if o == NONE || !self.facets[o as usize].nb.contains(&id) {
+                    return Err(Inconsistent);
+                }
             }
-            let (_, a, sa) = self.keys[i];
-            let (_, b, sb) = self.keys[i + 1];
-            self.facets[a as usize].nb[sa as usize] = b;
-            self.facets[b as usize].nb[sb as usize] = a;
-            i += 2;
         }
         Ok(())
     }
