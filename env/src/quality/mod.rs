@@ -49,23 +49,28 @@
 //!    by offset. Pop the nearest facet and query the support s = h_W(a).
 //!    * s <= 0: W lies in {a . x <= 0}; the origin is not strictly inside: 0.
 //!    * s <= h + 1e-11 |h| (+ rounding noise of the data's scale), or the support point is
-//!      already a vertex of P: the facet is a facet of W. Every other facet of P has an offset
-//!      >= h, so when h > 0 the origin is inside P, and since P is inside W,
+//!      already a vertex of P: the facet is a facet of W. Every other facet of P has an
+//!      offset of at least h, so when h > 0 the origin is inside P, and since P is inside W,
 //!      dist(0, boundary W) >= dist(0, boundary P) = h >= dist(0, boundary W): epsilon = h.
 //!      When h <= 0 that facet of W leaves the origin outside or on the boundary: 0.
 //!    * Otherwise insert the support point: the facets it sees (a breadth-first search from the
 //!      popped facet over neighbour links) go, one new facet joins the point to each horizon
 //!      ridge, and the new facets are linked to each other through their shared 4-vertex faces
-//!      (sorted vertex ids packed into one key, matched by sorting). A new facet's hyperplane
+//!      (found by rotating about each face through the removed facets, which needs no hash
+//!      table; every link is then checked to be mutual). A new facet's hyperplane
 //!      comes from the two facets that share its ridge, a = d_f a_g - d_g a_f with d the signed
 //!      distances of the new point, checked on its vertices, with a Gram-Schmidt fallback.
 //! 3. Every insertion adds a point of W that is not yet a vertex, so the search ends after at
 //!    most as many insertions as there are points (typically 10-20 of 144).
 //!
-//! If rounding ever makes a visible region that is not a topological ball (a 4-vertex face not
-//! shared by exactly two horizon ridges), the search starts again with an insertion that rescans
-//! every facet and cones every ridge of exactly one removed facet; it is slower but cannot go
-//! wrong topologically.
+//! If rounding ever makes a visible region that is not a topological ball (a link that is not
+//! mutual, a face rotation that does not close), the search starts again with an insertion that
+//! rescans every facet and cones every ridge of exactly one removed facet (ridges matched by
+//! sorted, packed vertex keys); it is slower but cannot go wrong topologically.
+//!
+//! Cost, 18 contacts x 8 edges on grasp-like sets (`cargo bench -p synergrasp-env --bench
+//! quality`): about 0.45 ms per call against about 20 ms for qhull's full hull in the same run
+//! (some 25 insertions and 1,600 facets created per call); the exact cones about 3 ms.
 //!
 //! `epsilon_cone` runs the same search with the closed-form support of the exact cones. W is then
 //! smooth, the search cannot end on a true facet, and it keeps two bounds instead: the smallest
@@ -87,6 +92,10 @@
 //!   (an SOCP solved with clarabel), and force closure.
 //! * [`mujoco`]: the contacts of the hand with the object in a MuJoCo state, as [`Contact`]s.
 //! * [`problem`]: the JSON problem of `synergrasp quality`, with validation naming the field.
+
+// `!(x > tol)` is meant: it is also true for NaN, which must take the safe branch; and the
+// small fixed-size 6-D loops read better with indices.
+#![allow(clippy::neg_cmp_op_on_partial_ord, clippy::needless_range_loop)]
 
 mod cone;
 mod epa;
