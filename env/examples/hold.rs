@@ -1,6 +1,6 @@
 //! Hold trials for every (object, grasp) pair (development aid).
 fn main() {
-    let only: Option<String> = std::env::args().nth(1);
+    let only: Option<String> = std::env::args().nth(1).filter(|s| s != "all");
     let force: f64 = std::env::args().nth(2).map(|s| s.parse().unwrap()).unwrap_or(3.0);
     for o in synergrasp_env::objects::objects() {
         if only.as_deref().is_some_and(|n| n != o.name) { continue; }

@@ -324,18 +324,26 @@ fn finger(w: &mut String, fg: &FingerGeom, l: f64, pl: f64, hw: f64, ht: f64, in
 }
 
 fn thumb(w: &mut String, l: f64, pl: f64, hw: f64, ht: f64) {
+    use nalgebra::{UnitQuaternion, Vector3};
     let r = THUMB_RADIUS * l;
     let (lmc, lpp, ldp) = (THUMB_MC * l, THUMB_PP * l, THUMB_DP * l);
-    // The thumb base frame is the palm frame turned 35 degrees about z: its x axis runs along
-    // the metacarpal at rest, in the palm plane, distal and radial.
-    let a = 35f64.to_radians() / 2.0;
-    writeln!(w, r#"      <body name="rh_thumb_mc" pos="{} {} {}" quat="{} 0 0 {}">"#,
-        f(0.12 * pl), f(0.75 * hw), f(-0.45 * ht), f(a.cos()), f(a.sin())).unwrap();
-    // abduction about the palm's long axis (expressed in the thumb frame), towards the palm side
-    let (c, s) = (35f64.to_radians().cos(), 35f64.to_radians().sin());
-    writeln!(w, r#"        <joint name="rh_thumb_cmc_abd" axis="{} {} 0" range="0 90"/>"#, f(-c), f(s)).unwrap();
-    writeln!(w, r#"        <joint name="rh_thumb_cmc_flex" axis="0 0 -1" range="-20 50"/>"#).unwrap();
-    writeln!(w, r#"        <joint name="rh_thumb_cmc_rot" axis="-1 0 0" range="-20 80"/>"#).unwrap();
+    // The thumb base frame: x along the metacarpal at rest (in the palm plane, 35 degrees
+    // radial of the palm's long axis), turned 70 degrees about that axis so that the pad faces
+    // the index (ulnar and a little palmar), as a relaxed human thumb's does; its flexion (about
+    // local y) then closes towards the fingers.
+    let q = UnitQuaternion::from_axis_angle(&Vector3::z_axis(), 35f64.to_radians())
+        * UnitQuaternion::from_axis_angle(&Vector3::x_axis(), 38f64.to_radians());
+    writeln!(w, r#"      <body name="rh_thumb_mc" pos="{} {} {}" quat="{} {} {} {}">"#,
+        f(0.25 * pl), f(0.80 * hw), f(-0.45 * ht), f(q.w), f(q.i), f(q.j), f(q.k)).unwrap();
+    // CMC: flexion about the palm normal (towards the ulnar side in the palm plane), abduction
+    // about the palm's long axis (towards the palm side), axial rotation (pronation, turning
+    // the pad towards the finger pads); axes given in the palm frame, written in the thumb's
+    let local = |v: Vector3<f64>| q.inverse() * v;
+    let flex = local(-Vector3::z());
+    let abd = local(-Vector3::x());
+    writeln!(w, r#"        <joint name="rh_thumb_cmc_flex" axis="{} {} {}" range="-20 50"/>"#, f(flex.x), f(flex.y), f(flex.z)).unwrap();
+    writeln!(w, r#"        <joint name="rh_thumb_cmc_abd" axis="{} {} {}" range="0 90"/>"#, f(abd.x), f(abd.y), f(abd.z)).unwrap();
+    writeln!(w, r#"        <joint name="rh_thumb_cmc_rot" axis="-1 0 0" range="-45 45"/>"#).unwrap();
     writeln!(w, r#"        <geom name="rh_thumb_mc" fromto="0 0 0 {} 0 0" size="{}"/>"#, f(lmc), f(1.1 * r)).unwrap();
     writeln!(w, r#"        <body name="rh_thumb_pp" pos="{} 0 0">"#, f(lmc)).unwrap();
     writeln!(w, r#"          <joint name="rh_thumb_mcp" range="-10 60"/>"#).unwrap();

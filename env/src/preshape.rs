@@ -45,68 +45,55 @@ struct Posture {
     fixed: Vec<(String, f64)>,
 }
 
+/// Thumb posture (open, closed) over its five joints. The closed postures were found by
+/// minimising, over the thumb's joint ranges, the distance between the thumb pad and the pad it
+/// opposes in the closed finger posture plus the misalignment of their normals (a development
+/// script; the values are kept here, not recomputed).
+fn thumb(open: [f64; 5], closed: [f64; 5]) -> DigitPosture {
+    ["cmc_abd", "cmc_flex", "cmc_rot", "mcp", "ip"].iter().zip(open.iter().zip(closed)).map(|(j, (o, c))| (*j, *o, c)).collect()
+}
+
 fn posture(g: &GraspType) -> Posture {
+    use synergrasp_synergies::taxonomy::GraspClass;
     let loaded = |d: usize| match d {
         0 => g.channels.contains(0) || g.channels.contains(1),
         d => (0..3).any(|k| g.channels.contains(2 + 3 * (d - 1) + k)),
     };
     let mut fixed: Vec<(String, f64)> = Vec::new();
     let mut set = |j: &str, v: f64| fixed.push((j.to_string(), v));
-    let thumb_opposed = |abd: f64, rot: f64| {
-        (vec![("cmc_flex", -20.0, 45.0), ("mcp", 0.0, 45.0), ("ip", 0.0, 50.0)], abd, rot)
-    };
-    let (thumb, abd, rot, fingers): (DigitPosture, f64, f64, DigitPosture) = match g.family {
-        Family::Wrap => {
-            let (t, a, r) = thumb_opposed(60.0, 40.0);
-            (t, a, r, finger((0.0, 90.0), (0.0, 100.0), (0.0, 80.0)))
-        }
-        Family::Hook => (
-            vec![("cmc_flex", -15.0, -15.0), ("mcp", 0.0, 0.0), ("ip", 0.0, 0.0)],
-            0.0,
-            0.0,
-            finger((0.0, 60.0), (0.0, 100.0), (0.0, 80.0)),
-        ),
+    // thumb pad onto the index's middle phalanx (wraps, lateral)
+    let thumb_over = thumb([40.0, -10.0, 21.0, 0.0, 0.0], [0.0, 50.0, 21.0, 53.0, 27.0]);
+    // thumb pad against the index pad in a pinch
+    let thumb_pinch = thumb([35.0, -10.0, 0.0, 0.0, -10.0], [35.0, 36.0, 0.0, 29.0, 0.0]);
+    // thumb tip against the index tip
+    let thumb_tip = thumb([67.0, -15.0, -30.0, -6.0, -15.0], [67.0, 18.0, -30.0, -6.0, -15.0]);
+    let thumb_around = thumb([60.0, -15.0, -10.0, 0.0, 0.0], [60.0, 30.0, -10.0, 20.0, 10.0]);
+    let thumb_away = thumb([0.0, -15.0, 0.0, 0.0, 0.0], [0.0, -15.0, 0.0, 0.0, 0.0]);
+    let (thumb, fingers): (DigitPosture, DigitPosture) = match g.family {
+        Family::Wrap => (thumb_over, finger((0.0, 90.0), (0.0, 100.0), (0.0, 80.0))),
+        Family::Hook => (thumb_away.clone(), finger((0.0, 60.0), (0.0, 100.0), (0.0, 80.0))),
         Family::Sphere | Family::Disk => {
             for (f, a) in [("index", 12.0), ("middle", 3.0), ("ring", -6.0), ("little", -15.0)] {
                 set(&format!("{f}_mcp_abd"), a);
             }
-            let (t, a, r) = thumb_opposed(70.0, 45.0);
-            let fingers = if g.class == synergrasp_synergies::taxonomy::GraspClass::Power {
+            let fingers = if g.class == GraspClass::Power {
                 finger((0.0, 80.0), (10.0, 100.0), (5.0, 80.0))
             } else {
                 finger((-10.0, 60.0), (0.0, 60.0), (0.0, 30.0))
             };
-            (t, a, r, fingers)
+            (thumb_around, fingers)
         }
         Family::Pad => match g.name {
-            "parallel_extension" => (
-                vec![("cmc_flex", -20.0, 35.0), ("mcp", 0.0, 20.0), ("ip", 0.0, 10.0)],
-                35.0,
-                30.0,
-                finger((-10.0, 70.0), (0.0, 0.0), (0.0, 0.0)),
-            ),
-            "tip_pinch" => {
-                let (t, a, r) = thumb_opposed(60.0, 50.0);
-                (t, a, r, finger((0.0, 50.0), (0.0, 80.0), (0.0, 60.0)))
-            }
-            _ => {
-                let (t, a, r) = thumb_opposed(60.0, 50.0);
-                (t, a, r, finger((-10.0, 55.0), (0.0, 45.0), (0.0, 20.0)))
-            }
+            "parallel_extension" => (thumb_tip, finger((-10.0, 50.0), (0.0, 10.0), (0.0, 0.0))),
+            "tip_pinch" => (thumb_tip, finger((0.0, 40.0), (20.0, 60.0), (10.0, 40.0))),
+            _ => (thumb_pinch, finger((0.0, 50.0), (10.0, 60.0), (0.0, 30.0))),
         },
-        Family::Lateral => (
-            vec![("cmc_flex", -20.0, 25.0), ("mcp", 0.0, 30.0), ("ip", 0.0, 20.0)],
-            10.0,
-            10.0,
-            finger((40.0, 40.0), (60.0, 60.0), (30.0, 30.0)),
-        ),
+        Family::Lateral => (thumb_over, finger((70.0, 70.0), (80.0, 80.0), (60.0, 60.0))),
     };
-    set("thumb_cmc_abd", abd);
-    set("thumb_cmc_rot", rot);
     set("palm_arch", if matches!(g.family, Family::Wrap | Family::Sphere | Family::Hook) { 10.0 } else { 0.0 });
     let digits = std::array::from_fn(|d| match d {
-        0 => if loaded(0) { thumb.clone() } else { vec![("cmc_flex", -15.0, -15.0), ("mcp", 0.0, 0.0), ("ip", 0.0, 0.0)] },
-        // lateral: the index is the anvil, the other fingers curl out of the way
+        0 if loaded(0) => thumb.clone(),
+        0 => thumb_away.clone(),
         _ if loaded(d) => fingers.clone(),
         _ => tucked(),
     });
@@ -177,7 +164,9 @@ pub fn compute(model: &MjModel, ids: &Ids, hand: &HandSpec, g: &GraspType, targe
                 })
                 .collect();
             let fmean = fingers.iter().sum::<Vector3<f64>>() / fingers.len() as f64;
-            let r = frame(fmean - thumb, -Vector3::z(), v3(opposition), v3(approach));
+            // the palm faces along the approach; the thumb-to-fingers direction turns onto the
+            // opposition axis as far as that allows
+            let r = frame(-Vector3::z(), fmean - thumb, v3(approach), v3(opposition));
             (r, (thumb + fmean) / 2.0, v3(center) + rest)
         }
     };
@@ -186,7 +175,6 @@ pub fn compute(model: &MjModel, ids: &Ids, hand: &HandSpec, g: &GraspType, targe
     let q4 = [quat.w, quat.i, quat.j, quat.k];
     data.qpos_mut()[root..root + 3].copy_from_slice(pos.as_slice());
     data.qpos_mut()[root + 3..root + 7].copy_from_slice(&q4);
-    // 3. close each digit until just before contact
     let obstacles: Vec<usize> = ids.object_geoms.iter().copied().chain([ids.table_geom]).collect();
     let clearance = |data: &mut MjData<&MjModel>, geoms: &[usize]| -> f64 {
         data.forward_kinematics();
@@ -198,18 +186,69 @@ pub fn compute(model: &MjModel, ids: &Ids, hand: &HandSpec, g: &GraspType, targe
         }
         m
     };
+    // 3. the open hand must be clear of the object and the table: back it off along the
+    //    approach (and up, away from the table) until it is
+    for d in 0..5 {
+        set_digit(&mut data, d, 0.0);
+    }
+    let all: Vec<usize> = ids.palm_geoms.iter().chain(ids.digit_geoms.iter().flatten()).copied().collect();
+    let back = -r * Vector3::z(); // palm normal in the world
+    let mut pos = pos;
+    for _ in 0..40 {
+        let c = clearance(&mut data, &all);
+        if c >= GAP {
+            break;
+        }
+        pos -= back * (GAP - c).max(0.001);
+        data.qpos_mut()[root..root + 3].copy_from_slice(pos.as_slice());
+    }
+    // 4. for pad grasps, the closed posture of each loaded digit puts its pad onto its contact
+    //    target by inverse kinematics; 5. every digit then closes from open towards closed
+    //    until just before contact
+    let mut p = p;
+    // an inverse-kinematics posture is kept unless it penetrates: closing it from open by
+    // bisection would move the pad off its target
+    let mut need = [GAP; 5];
+    if let GraspTarget::Pinch { center, opposition, width, .. } = *target {
+        let c = v3(center) + rest;
+        let o = v3(opposition).normalize();
+        let across = (r * -Vector3::z()).cross(&o).normalize();
+        let fingers: Vec<usize> = (1..5).filter(|&d| p.digits[d] != tucked()).collect();
+        let spacing = 0.9 * 0.19 * hand.hand_length() / 2.0;
+        let mut goals: Vec<(usize, Vector3<f64>, Vector3<f64>)> = vec![(0, c - o * (width / 2.0 + GAP), o)];
+        // lateral: the index is the anvil, only the thumb reaches
+        if g.family != Family::Lateral {
+            for (k, &d) in fingers.iter().enumerate() {
+                let off = (k as f64 - (fingers.len() as f64 - 1.0) / 2.0) * spacing;
+                goals.push((d, c + o * (width / 2.0 + GAP) + across * off, -o));
+            }
+        }
+        for (d, goal, normal) in goals {
+            let x = pad_ik(model, &mut data, &p.digits[d], d, goal, normal, &qadr);
+            for (joint, v) in p.digits[d].iter_mut().zip(x) {
+                joint.2 = v.to_degrees();
+            }
+            need[d] = -0.003;
+        }
+    }
     for d in 0..5 {
         let (mut lo, mut hi) = (0.0, 1.0);
-        set_digit(&mut data, d, 1.0);
-        if clearance(&mut data, &ids.digit_geoms[d]) >= GAP {
+        let set_digit = |data: &mut MjData<&MjModel>, alpha: f64| {
+            for (j, open, closed) in &p.digits[d] {
+                let a = qadr(&format!("{}_{j}", DIGITS[d]));
+                data.qpos_mut()[a] = (open + alpha * (closed - open)).to_radians();
+            }
+        };
+        set_digit(&mut data, 1.0);
+        if clearance(&mut data, &ids.digit_geoms[d]) >= need[d] {
             continue;
         }
         for _ in 0..14 {
             let mid = 0.5 * (lo + hi);
-            set_digit(&mut data, d, mid);
-            if clearance(&mut data, &ids.digit_geoms[d]) >= GAP { lo = mid } else { hi = mid }
+            set_digit(&mut data, mid);
+            if clearance(&mut data, &ids.digit_geoms[d]) >= need[d] { lo = mid } else { hi = mid }
         }
-        set_digit(&mut data, d, lo);
+        set_digit(&mut data, lo);
     }
     data.forward_kinematics();
     let ctrl: Vec<f64> = {
@@ -239,4 +278,102 @@ fn frame(a: Vector3<f64>, b: Vector3<f64>, wa: Vector3<f64>, wb: Vector3<f64>) -
         Matrix3::from_columns(&[a, b, a.cross(&b)])
     };
     ortho(wa, wb) * ortho(a, b).transpose()
+}
+
+/// Moves digit `d`'s distal pad (the skin point under its distal touch site) onto `goal` with
+/// its normal along `normal`, over the joints of its posture (Nelder-Mead within the joint
+/// ranges, started from the closed and the open posture).
+fn pad_ik(
+    model: &MjModel,
+    data: &mut MjData<&MjModel>,
+    posture: &DigitPosture,
+    d: usize,
+    goal: Vector3<f64>,
+    normal: Vector3<f64>,
+    qadr: &dyn Fn(&str) -> usize,
+) -> Vec<f64> {
+    let f = model.ffi();
+    let joints: Vec<(usize, f64, f64)> = posture
+        .iter()
+        .map(|(j, _, _)| {
+            let name = format!("rh_{}_{j}", DIGITS[d]);
+            let id = model.name_to_id(MjtObj::mjOBJ_JOINT, &name).unwrap_or_else(|| panic!("joint {name}"));
+            let (lo, hi) = unsafe { (*f.jnt_range.add(2 * id), *f.jnt_range.add(2 * id + 1)) };
+            (qadr(&format!("{}_{j}", DIGITS[d])), lo, hi)
+        })
+        .collect();
+    let site = model.name_to_id(MjtObj::mjOBJ_SITE, &format!("rh_{}_dp_site", DIGITS[d])).expect("distal site");
+    let body = unsafe { *f.site_bodyid.add(site) } as usize;
+    let geom = model.name_to_id(MjtObj::mjOBJ_GEOM, &format!("rh_{}_dp", DIGITS[d])).expect("distal geom");
+    let radius = unsafe { *f.geom_size.add(3 * geom) };
+    let cost = |data: &mut MjData<&MjModel>, x: &[f64]| -> f64 {
+        for (k, &(a, lo, hi)) in joints.iter().enumerate() {
+            data.qpos_mut()[a] = x[k].clamp(lo, hi);
+        }
+        data.forward_kinematics();
+        let b = data.xmat()[body];
+        let n = Vector3::new(-b[2], -b[5], -b[8]);
+        let pad = Vector3::from(data.site_xpos()[site]) + n * radius;
+        let out: f64 = x.iter().zip(&joints).map(|(v, &(_, lo, hi))| (lo - v).max(0.0) + (v - hi).max(0.0)).sum();
+        (pad - goal).norm_squared() / 1e-4 + 0.3 * (1.0 - n.dot(&normal)) + 10.0 * out
+    };
+    let starts: Vec<Vec<f64>> = [true, false]
+        .iter()
+        .map(|&closed| posture.iter().map(|(_, o, c)| if closed { c } else { o }.to_radians()).collect())
+        .collect();
+    let mut best = (f64::INFINITY, starts[0].clone());
+    for x0 in starts {
+        let (fx, x) = nelder_mead(|x| cost(data, x), x0, 0.3, 600);
+        if fx < best.0 {
+            best = (fx, x);
+        }
+    }
+    best.1.iter().zip(&joints).map(|(v, &(_, lo, hi))| v.clamp(lo, hi)).collect()
+}
+
+/// Minimises `f` from `x0` by the Nelder-Mead simplex method (initial step `step`, at most
+/// `iters` iterations). Small and deterministic: pre-shapes need a few joints at a time.
+fn nelder_mead(mut f: impl FnMut(&[f64]) -> f64, x0: Vec<f64>, step: f64, iters: usize) -> (f64, Vec<f64>) {
+    let n = x0.len();
+    let mut simplex: Vec<(f64, Vec<f64>)> = (0..=n)
+        .map(|i| {
+            let mut x = x0.clone();
+            if i > 0 {
+                x[i - 1] += step;
+            }
+            (f(&x), x)
+        })
+        .collect();
+    for _ in 0..iters {
+        simplex.sort_by(|a, b| a.0.total_cmp(&b.0));
+        if simplex[n].0 - simplex[0].0 < 1e-10 {
+            break;
+        }
+        let centroid: Vec<f64> = (0..n).map(|k| simplex[..n].iter().map(|s| s.1[k]).sum::<f64>() / n as f64).collect();
+        let along = |t: f64, worst: &[f64]| -> Vec<f64> { (0..n).map(|k| centroid[k] + t * (worst[k] - centroid[k])).collect() };
+        let worst = simplex[n].1.clone();
+        let xr = along(-1.0, &worst);
+        let fr = f(&xr);
+        if fr < simplex[0].0 {
+            let xe = along(-2.0, &worst);
+            let fe = f(&xe);
+            simplex[n] = if fe < fr { (fe, xe) } else { (fr, xr) };
+        } else if fr < simplex[n - 1].0 {
+            simplex[n] = (fr, xr);
+        } else {
+            let xc = along(0.5, &worst);
+            let fc = f(&xc);
+            if fc < simplex[n].0 {
+                simplex[n] = (fc, xc);
+            } else {
+                let best = simplex[0].1.clone();
+                for s in simplex.iter_mut().skip(1) {
+                    s.1 = (0..n).map(|k| best[k] + 0.5 * (s.1[k] - best[k])).collect();
+                    s.0 = f(&s.1);
+                }
+            }
+        }
+    }
+    simplex.sort_by(|a, b| a.0.total_cmp(&b.0));
+    simplex.swap_remove(0)
 }

@@ -47,8 +47,9 @@ pub fn scene_xml(hand: &HandSpec, object: &ObjectSpec, keyframes: &[Keyframe]) -
     writeln!(w, r#"    <camera name="front" pos="0.45 -0.45 0.35" xyaxes="0.707 0.707 0 -0.3 0.3 0.9"/>"#).unwrap();
     // the table: top at z = 0, edge at x = TABLE_EDGE_X
     let (x0, x1) = (-0.3, TABLE_EDGE_X);
-    writeln!(w, r#"    <geom name="table" type="box" pos="{} 0 -0.02" size="{} 0.3 0.02" contype="1" conaffinity="1" friction="0.5 0.005 0.0001" rgba="0.6 0.5 0.4 1"/>"#,
+    writeln!(w, r#"    <geom name="table" type="box" pos="{} 0 -0.05" size="{} 0.3 0.05" contype="1" conaffinity="1" friction="0.5 0.005 0.0001" rgba="0.6 0.5 0.4 1"/>"#,
         f((x0 + x1) / 2.0), f((x1 - x0) / 2.0)).unwrap();
+    writeln!(w, r#"    <geom name="floor" type="plane" pos="0 0 -0.75" size="2 2 0.1" rgba="0.3 0.3 0.3 1"/>"#).unwrap();
     w.push_str(&h.body.replace(r#"<body name="rh_"#, r#"<body gravcomp="1" name="rh_"#)
         .replace(r#"<body gravcomp="1" name="rh_mount""#, r#"<body name="rh_mount""#));
     w.push_str(&object.mjcf());
