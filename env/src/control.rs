@@ -8,7 +8,7 @@
 //! joint (gravity is compensated in the model, `gravcomp`). Each digit's tendons are then solved
 //! from tau by back-substitution from the distal joint, which only the distal tendon crosses, to
 //! the knuckle, using the tendon Jacobian (the fixed tendons' moment arms); forces are clipped
-//! to the actuator range (tendons pull, they do not push).
+//! to the actuator range (each actuator is a flexor-extensor pair, so it acts both ways).
 //!
 //! **Feedback.** A PI loop on each channel's touch sensor, low-pass filtered, corrects the
 //! commanded force: f_cmd = f* + Kp (f* - f) + Ki int (f* - f) dt. It integrates only while the
@@ -34,11 +34,15 @@ pub struct ForceControlConfig {
     pub contact_threshold: f64,
     /// Bound of the integral term, N (default 10).
     pub integral_limit: f64,
+    /// Use the actuators both ways (default false): unloaded channels of a digit then push or
+    /// hold back to balance the loaded ones. Off, a channel with no target is slack and the
+    /// others only pull.
+    pub extensors: bool,
 }
 
 impl Default for ForceControlConfig {
     fn default() -> Self {
-        ForceControlConfig { kp: 0.3, ki: 15.0, filter_tau: 0.004, contact_threshold: 0.05, integral_limit: 10.0 }
+        ForceControlConfig { kp: 0.3, ki: 15.0, filter_tau: 0.004, contact_threshold: 0.05, integral_limit: 10.0, extensors: false }
     }
 }
 
@@ -232,8 +236,15 @@ impl ForceController {
                 }
             }
             let arm = self.arm[s.channel * self.nv + s.dof];
-            let wanted = if targets[s.channel] > 0.0 { t / arm } else { 0.0 };
-            force[s.channel] = wanted.clamp(0.0, self.ctrl_max);
+            force[s.channel] = if self.cfg.extensors {
+                // every tendon of a digit takes part, loaded or not: the unloaded ones hold the
+                // proximal joints against the torques of the pressing ones
+                (t / arm).clamp(-self.ctrl_max, self.ctrl_max)
+            } else if targets[s.channel] > 0.0 {
+                (t / arm).clamp(0.0, self.ctrl_max)
+            } else {
+                0.0
+            };
             solved[s.channel] = true;
         }
         self.tendon_force = force;

@@ -26,7 +26,10 @@ use synergrasp_synergies::CHANNELS;
 pub struct HandSpec {
     /// Body height of the MMM model in m (default 1.75); the hand length is 0.108 x this.
     pub body_height: f64,
-    /// Largest tendon force in N (default 120): the upper end of every `rh_A_*` control range.
+    /// Largest tendon force in N (default 120): every `rh_A_*` control range is
+    /// [-this, this]. A channel's actuator is the net of a flexor and its extensor on one
+    /// path, so it can hold a phalanx back as well as press it (without extensors a finger
+    /// pressing with its tip alone curls until another phalanx touches).
     pub max_tendon_force: f64,
     /// Coulomb friction of the skin (default 1.0). Objects carry a higher geom priority, so a
     /// contact takes the object's friction; the skin's value applies to the table only.
@@ -190,8 +193,8 @@ impl HandSpec {
         writeln!(w, "  </equality>").unwrap();
         writeln!(w, "  <actuator>").unwrap();
         for c in CHANNELS.iter() {
-            writeln!(w, r#"    <motor name="rh_A_{n}" tendon="rh_T_{n}" ctrllimited="true" ctrlrange="0 {}"/>"#,
-                f(self.max_tendon_force), n = c.name).unwrap();
+            writeln!(w, r#"    <motor name="rh_A_{n}" tendon="rh_T_{n}" ctrllimited="true" ctrlrange="{} {}"/>"#,
+                f(-self.max_tendon_force), f(self.max_tendon_force), n = c.name).unwrap();
         }
         for (joint, kp) in POSTURE_SERVOS {
             writeln!(w, r#"    <position name="rh_P_{joint}" joint="rh_{joint}" kp="{}" dampratio="1" inheritrange="1"/>"#, f(kp)).unwrap();

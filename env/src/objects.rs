@@ -392,7 +392,7 @@ pub fn objects() -> Vec<ObjectSpec> {
                 ("parallel_extension", top_pinch(0.045, 0.035)),
                 ("prismatic_4_finger", top_pinch(0.045, 0.035)),
                 ("prismatic_3_finger", top_pinch(0.045, 0.035)),
-                ("palmar_pinch", top_pinch(0.05, 0.035)),
+                ("palmar_pinch", top_pinch(0.035, 0.035)),
             ],
         },
         ObjectSpec {
@@ -428,11 +428,11 @@ pub fn objects() -> Vec<ObjectSpec> {
             parts: vec![Part::Box { center: [0.0, 0.0, 0.025], half: [0.025, 0.025, 0.025], yaw: 0.0 }],
             rest_xy: [0.0, 0.0],
             affordances: vec![
-                ("tripod", top_pinch(0.03, 0.05)),
-                ("prismatic_3_finger", top_pinch(0.03, 0.05)),
-                ("prismatic_2_finger", top_pinch(0.03, 0.05)),
-                ("palmar_pinch", top_pinch(0.035, 0.05)),
-                ("tip_pinch", top_pinch(0.04, 0.05)),
+                ("tripod", top_pinch(0.025, 0.05)),
+                ("prismatic_3_finger", top_pinch(0.025, 0.05)),
+                ("prismatic_2_finger", top_pinch(0.025, 0.05)),
+                ("palmar_pinch", top_pinch(0.025, 0.05)),
+                ("tip_pinch", top_pinch(0.03, 0.05)),
             ],
         },
     ];

@@ -35,8 +35,11 @@ fn finger(mcp: (f64, f64), pip: (f64, f64), dip: (f64, f64)) -> DigitPosture {
     vec![("mcp", mcp.0, mcp.1), ("pip", pip.0, pip.1), ("dip", dip.0, dip.1)]
 }
 
+/// A finger that the grasp type does not load: held nearly straight, slightly raised, out of
+/// the object's and the table's way (curling it into the palm would sweep through the object
+/// that sits under the palm in a pad grasp).
 fn tucked() -> DigitPosture {
-    finger((20.0, 80.0), (30.0, 95.0), (20.0, 70.0))
+    finger((-10.0, -10.0), (10.0, 10.0), (5.0, 5.0))
 }
 
 /// The posture of each digit (thumb..little) and the fixed joints (spread, opposition, arch).
@@ -224,7 +227,11 @@ pub fn compute(model: &MjModel, ids: &Ids, hand: &HandSpec, g: &GraspType, targe
             }
         }
         for (d, goal, normal) in goals {
-            let x = pad_ik(model, &mut data, &p.digits[d], d, goal, normal, &qadr);
+            // In a two-digit pinch nothing but the pads may touch, or the object ends up
+            // between the wrong phalanges; with more digits the IK keeps to the pads alone
+            // (measured: the clearance term loses the 3- and 4-finger holds).
+            let keep_clear: &[usize] = if fingers.len() == 1 { &obstacles } else { &[] };
+            let x = pad_ik(model, &mut data, &p.digits[d], d, goal, normal, &qadr, (&ids.digit_geoms[d], keep_clear));
             for (joint, v) in p.digits[d].iter_mut().zip(x) {
                 joint.2 = v.to_degrees();
             }
@@ -283,6 +290,7 @@ fn frame(a: Vector3<f64>, b: Vector3<f64>, wa: Vector3<f64>, wb: Vector3<f64>) -
 /// Moves digit `d`'s distal pad (the skin point under its distal touch site) onto `goal` with
 /// its normal along `normal`, over the joints of its posture (Nelder-Mead within the joint
 /// ranges, started from the closed and the open posture).
+#[allow(clippy::too_many_arguments)]
 fn pad_ik(
     model: &MjModel,
     data: &mut MjData<&MjModel>,
@@ -291,6 +299,7 @@ fn pad_ik(
     goal: Vector3<f64>,
     normal: Vector3<f64>,
     qadr: &dyn Fn(&str) -> usize,
+    (geoms, obstacles): (&[usize], &[usize]),
 ) -> Vec<f64> {
     let f = model.ffi();
     let joints: Vec<(usize, f64, f64)> = posture
@@ -315,7 +324,14 @@ fn pad_ik(
         let n = Vector3::new(-b[2], -b[5], -b[8]);
         let pad = Vector3::from(data.site_xpos()[site]) + n * radius;
         let out: f64 = x.iter().zip(&joints).map(|(v, &(_, lo, hi))| (lo - v).max(0.0) + (v - hi).max(0.0)).sum();
-        (pad - goal).norm_squared() / 1e-4 + 0.3 * (1.0 - n.dot(&normal)) + 10.0 * out
+        // no proximal part of the digit may touch the object or the table in the pre-shape
+        let mut overlap = 0.0;
+        for &a in geoms {
+            for &b in obstacles {
+                overlap += (-data.geom_distance(a, b, 0.01, None)).max(0.0);
+            }
+        }
+        (pad - goal).norm_squared() / 1e-4 + 0.3 * (1.0 - n.dot(&normal)) + 10.0 * out + 1e3 * overlap
     };
     let starts: Vec<Vec<f64>> = [true, false]
         .iter()

@@ -39,7 +39,7 @@ pub fn scene_xml(hand: &HandSpec, object: &ObjectSpec, keyframes: &[Keyframe]) -
     writeln!(w, "  <default>").unwrap();
     w.push_str(&h.default);
     writeln!(w, r#"    <default class="object">"#).unwrap();
-    writeln!(w, r#"      <geom contype="1" conaffinity="1" condim="3" priority="1" friction="{} 0.005 0.0001" rgba="0.3 0.5 0.8 1" solref="0.01 1" solimp="0.9 0.97 0.001"/>"#, f(object.friction)).unwrap();
+    writeln!(w, r#"      <geom contype="1" conaffinity="1" condim="4" priority="1" friction="{} 0.01 0.0001" rgba="0.3 0.5 0.8 1" solref="0.01 1" solimp="0.9 0.97 0.001"/>"#, f(object.friction)).unwrap();
     writeln!(w, "    </default>").unwrap();
     writeln!(w, "  </default>").unwrap();
     writeln!(w, "  <worldbody>").unwrap();

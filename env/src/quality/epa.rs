@@ -1,10 +1,14 @@
 //! The expanding-polytope search for the distance from the origin to the boundary of a convex
 //! set in 6-D, given only its support function (see the module docs of `quality` for the maths).
 //!
-//! The inner polytope P is a simplicial complex: every facet has 6 vertices, a unit outward
-//! normal `a`, an offset `h = a . v` and the 6 neighbours across the ridges opposite each vertex.
-//! All buffers live in [`Epa`] and are cleared, not freed, between calls, so after the first few
-//! calls (warm-up) a call allocates nothing.
+//! The inner polytope P is a simplicial complex: every facet has 6 vertex ids in increasing
+//! order, the 6 neighbours across the ridges opposite each vertex, and a plane (unit outward
+//! normal `a`, offset `h = a . v`). Facets are stored as a structure of arrays (the plane rows are
+//! one 64-byte cache line each: the visibility test reads nothing else) and are never moved or
+//! reused within a call: a dead facet keeps its plane, which the new facets' planes are built
+//! from, and its heap entry is dropped when popped (lazy deletion). All buffers live in [`Epa`]
+//! and are cleared, not freed, between calls, so after the first few calls (warm-up) a call
+//! allocates nothing.
 
 use std::cmp::Ordering;
 use std::collections::BinaryHeap;
@@ -13,6 +17,13 @@ use super::wrench::W6;
 
 const D: usize = 6;
 const NONE: u32 = u32::MAX;
+/// `mark` of a facet that has been removed (never a visibility stamp).
+const DEAD: u32 = u32::MAX;
+/// The largest error bound (in units of the data's scale, see [`Epa::err`]) that a facet plane
+/// obtained from its parents' planes may carry; above it the plane is recomputed from the
+/// vertices. It is the tolerance of the vertex check that the search used before the bound was
+/// tracked.
+const ERR_MAX: f64 = 1e-12;
 
 #[inline]
 fn dot(a: &W6, b: &W6) -> f64 {
@@ -79,16 +90,17 @@ pub struct EpaStats {
     pub robust: bool,
 }
 
-#[derive(Clone, Copy)]
-struct Facet {
-    v: [u32; D],
-    nb: [u32; D],
+/// A facet's hyperplane, one cache line: what the visibility test reads and writes.
+#[derive(Clone, Copy, Default)]
+#[repr(C, align(64))]
+struct Plane {
+    /// Unit outward normal.
     a: W6,
+    /// Offset a . v of the facet's vertices.
     h: f64,
-    /// Signed distance of the point being inserted (scratch, valid while `mark` is current).
+    /// Signed distance a . p - h of the point being inserted (scratch, valid while the facet's
+    /// mark is the current stamp).
     d: f64,
-    mark: u32,
-    alive: bool,
 }
 
 #[derive(Clone, Copy)]
@@ -116,6 +128,19 @@ impl Ord for Entry {
     }
 }
 
+/// One slot of the open-addressing table that pairs the new facets of an insertion across
+/// their shared faces: 16 bytes, so that the table of a typical insertion stays in L1. A slot is
+/// empty unless `stamp` is the current insertion's.
+#[derive(Clone, Copy, Default)]
+struct Slot {
+    /// The face's 4 vertex ids besides the new point, in increasing order, 16 bits each.
+    key: u64,
+    stamp: u32,
+    /// The facet that met the face first, times 8, plus the index of its neighbour slot across
+    /// it; `NONE` once the second facet has met it.
+    facet_slot: u32,
+}
+
 /// Why a search could not go on with the fast insertion.
 #[derive(Debug)]
 struct Inconsistent;
@@ -124,12 +149,25 @@ struct Inconsistent;
 #[derive(Default)]
 pub(crate) struct Epa {
     verts: Vec<W6>,
-    facets: Vec<Facet>,
+    // The facets, a structure of arrays indexed by facet id.
+    planes: Vec<Plane>,
+    /// Vertex ids, increasing; `nb[f][k]` is the neighbour across the ridge without `fv[f][k]`.
+    fv: Vec<[u32; D]>,
+    nb: Vec<[u32; D]>,
+    /// `DEAD`, or the stamp of the last insertion that tested the facet (`stamp`: visible,
+    /// `stamp + 1`: not visible).
+    mark: Vec<u32>,
+    /// A bound on max |a . v - h| over the facet's vertices, divided by the data's scale: how
+    /// far rounding may have moved the plane (see [`Epa::insert`]).
+    err: Vec<f64>,
     heap: BinaryHeap<Entry>,
     seed_vertex: Vec<bool>,
     resid: Vec<W6>,
     visible: Vec<u32>,
+    /// (visible facet, index of the ridge, facet beyond it), then (.., .., new facet).
     horizon: Vec<(u32, u8, u32)>,
+    table: Vec<Slot>,
+    table_stamp: u32,
     keys: Vec<(u128, u32, u8)>,
     stamp: u32,
     interior: W6,
@@ -161,9 +199,14 @@ impl Epa {
 
     fn clear(&mut self) {
         self.verts.clear();
-        self.facets.clear();
+        self.planes.clear();
+        self.fv.clear();
+        self.nb.clear();
+        self.mark.clear();
+        self.err.clear();
         self.heap.clear();
         self.seed_vertex.clear();
+        self.stamp = 0;
         self.stats = EpaStats { robust: self.robust, ..EpaStats::default() };
     }
 
@@ -195,7 +238,7 @@ impl Epa {
         }
         self.interior = c;
         // Facet k of the simplex leaves out vertex k; its neighbour across the ridge opposite
-        // vertex u is the facet that leaves out u, i.e. facet u.
+        // vertex u is the facet that leaves out u, i.e. facet u. Vertex ids come out increasing.
         for k in 0..=D {
             let mut v = [0u32; D];
             let mut nb = [0u32; D];
@@ -207,10 +250,10 @@ impl Epa {
                     s += 1;
                 }
             }
-            let Some((a, h)) = self.normal_from_vertices(&v) else {
+            let Some((a, h, e)) = self.plane_from_vertices(&v, scale) else {
                 return Ok(0.0);
             };
-            self.push_facet(v, nb, a, h);
+            self.push_facet(v, nb, a, h, e);
         }
 
         let mut point = [0.0; D];
@@ -219,10 +262,11 @@ impl Epa {
             let Some(e) = self.heap.pop() else {
                 return Ok(0.0);
             };
-            let f = self.facets[e.id as usize];
-            if !f.alive {
+            let id = e.id as usize;
+            if self.mark[id] == DEAD {
                 continue;
             }
+            let f = self.planes[id];
             let (s, idx) = support.support(&f.a, &mut point);
             self.stats.support_queries += 1;
             if !(s > 0.0) {
@@ -235,7 +279,11 @@ impl Epa {
                 Stop::Exact { rel } => {
                     let is_vertex = idx.is_some_and(|i| self.seed_vertex[i]);
                     if is_vertex || s - f.h <= rel * f.h.abs() + noise {
-                        return Ok(if f.h > noise { f.h } else { 0.0 });
+                        // The offset of a plane built from its parents' planes may carry up to
+                        // ERR_MAX x scale of accumulated rounding; the answer is the plane
+                        // through the facet's vertices, computed afresh.
+                        let h = self.final_offset(id, scale);
+                        return Ok(if h > noise { h } else { 0.0 });
                     }
                 }
                 Stop::Gap { rel, max_vertices } => {
@@ -256,8 +304,10 @@ impl Epa {
             }
             let p = self.verts.len() as u32;
             self.verts.push(point);
-            self.facets[e.id as usize].d = s - f.h;
-            if self.robust {
+            self.planes[id].d = s - f.h;
+            // The fast insertion's face keys hold 16-bit vertex ids; past that (only a point
+            // set of more than 65,000 points could get there) every insertion is the robust one.
+            if self.robust || p > u16::MAX as u32 {
                 self.insert_robust(p, scale);
             } else {
                 self.insert(e.id, p, scale)?;
@@ -265,9 +315,13 @@ impl Epa {
         }
     }
 
-    fn push_facet(&mut self, v: [u32; D], nb: [u32; D], a: W6, h: f64) -> u32 {
-        let id = self.facets.len() as u32;
-        self.facets.push(Facet { v, nb, a, h, d: 0.0, mark: 0, alive: true });
+    fn push_facet(&mut self, v: [u32; D], nb: [u32; D], a: W6, h: f64, err: f64) -> u32 {
+        let id = self.planes.len() as u32;
+        self.planes.push(Plane { a, h, d: 0.0 });
+        self.fv.push(v);
+        self.nb.push(nb);
+        self.mark.push(0);
+        self.err.push(err);
         self.heap.push(Entry { h, id });
         self.stats.facets_created += 1;
         id
@@ -345,8 +399,9 @@ impl Epa {
 
     /// Unit normal of the hyperplane through 6 vertices (modified Gram-Schmidt, twice, on the
     /// edge vectors, then the coordinate axis least in their span, projected out), oriented
-    /// away from the interior point. None for a degenerate (rank < 5) vertex set.
-    fn normal_from_vertices(&self, v: &[u32; D]) -> Option<(W6, f64)> {
+    /// away from the interior point, its offset and its measured error (max |a . v - h| over
+    /// the vertices, over `scale`). None for a degenerate (rank < 5) vertex set.
+    fn plane_from_vertices(&self, v: &[u32; D], scale: f64) -> Option<(W6, f64, f64)> {
         let o = self.verts[v[0] as usize];
         let mut q = [[0.0; D]; D - 1];
         for i in 1..D {
@@ -396,168 +451,202 @@ impl Epa {
         for k in 0..D {
             a[k] /= l;
         }
+        let mut dots = [0.0; D];
         let mut h = 0.0;
-        for &i in v {
-            h += dot(&a, &self.verts[i as usize]);
+        for (t, &i) in v.iter().enumerate() {
+            dots[t] = dot(&a, &self.verts[i as usize]);
+            h += dots[t];
         }
         h /= D as f64;
+        let err = dots.iter().map(|x| (x - h).abs()).fold(0.0, f64::max) / scale + 4.0 * f64::EPSILON;
         if dot(&a, &self.interior) > h {
             for k in 0..D {
                 a[k] = -a[k];
             }
             h = -h;
         }
-        Some((a, h))
+        Some((a, h, err))
+    }
+
+    /// The offset of facet `id`'s plane recomputed from its vertices (oriented like the stored
+    /// normal), or the stored offset if they are degenerate.
+    fn final_offset(&self, id: usize, scale: f64) -> f64 {
+        let pl = &self.planes[id];
+        match self.plane_from_vertices(&self.fv[id], scale) {
+            Some((a, h, _)) => {
+                if dot(&a, &pl.a) >= 0.0 {
+                    h
+                } else {
+                    -h
+                }
+            }
+            None => pl.h,
+        }
     }
 
     /// Inserts vertex `p`, seen from facet `f0`: the visible region by breadth-first search over
-    /// neighbour links, one new facet per horizon ridge, links between the new facets by their
-    /// shared 4-vertex faces (found by rotating about each face).
+    /// neighbour links from `f0`, one new facet per horizon ridge, links between the new facets
+    /// through their shared faces (a hash table of the faces' vertex ids).
+    ///
+    /// Measured on the benchmark (18 x 8, ~21 insertions and ~1,550 facets per call): this is
+    /// the hot path; the plane of a new facet costs ~10 ns, its links ~25 ns.
     fn insert(&mut self, f0: u32, p: u32, scale: f64) -> Result<(), Inconsistent> {
         let vis_tol = 1e-13 * scale;
-        let chk_tol = 1e-12 * scale;
-        self.stamp = self.stamp.wrapping_add(2);
-        if self.stamp == 0 {
-            // After a wrap, old marks could collide with new stamps.
-            for f in self.facets.iter_mut() {
-                f.mark = 0;
-            }
-            self.stamp = 2;
-        }
+        self.next_stamp();
         let (vis, inv) = (self.stamp, self.stamp + 1);
         let pt = self.verts[p as usize];
         self.visible.clear();
         self.horizon.clear();
-        self.facets[f0 as usize].mark = vis;
+        self.mark[f0 as usize] = vis;
         self.visible.push(f0);
         let mut i = 0;
         while i < self.visible.len() {
             let f = self.visible[i];
             i += 1;
-            for k in 0..D {
-                let g = self.facets[f as usize].nb[k];
-                let gf = &mut self.facets[g as usize];
-                if gf.mark == vis {
+            let nb = self.nb[f as usize];
+            for (k, &g) in nb.iter().enumerate() {
+                let m = self.mark[g as usize];
+                if m == vis {
                     continue;
                 }
-                if gf.mark != inv {
-                    gf.d = dot(&gf.a, &pt) - gf.h;
-                    if gf.d > vis_tol {
-                        gf.mark = vis;
+                if m != inv {
+                    let pl = &mut self.planes[g as usize];
+                    pl.d = dot(&pl.a, &pt) - pl.h;
+                    if pl.d > vis_tol {
+                        self.mark[g as usize] = vis;
                         self.visible.push(g);
                         continue;
                     }
-                    gf.mark = inv;
+                    self.mark[g as usize] = inv;
                 }
                 self.horizon.push((f, k as u8, g));
             }
         }
         for &f in &self.visible {
-            self.facets[f as usize].alive = false;
+            self.mark[f as usize] = DEAD;
         }
+        let first_new = self.planes.len() as u32;
         for hi in 0..self.horizon.len() {
             let (f, k, g) = self.horizon[hi];
-            let ff = self.facets[f as usize];
-            let gf = self.facets[g as usize];
-            let k = k as usize;
-            let mut v = ff.v;
-            v[k] = p;
+            let (fu, gu, k) = (f as usize, g as usize, k as usize);
+            // The new facet's vertices: the ridge (f's without the k-th, still increasing) and
+            // then p, the largest id so far. Its neighbour across the ridge (opposite p) is g.
+            let fv = self.fv[fu];
+            let mut v = [p; D];
+            v[..k].copy_from_slice(&fv[..k]);
+            v[k..D - 1].copy_from_slice(&fv[k + 1..]);
+            let (pf, pg) = (&self.planes[fu], &self.planes[gu]);
             // The new facet's hyperplane is in the pencil of the two planes through its ridge:
-            // a = d_f a_g - d_g a_f vanishes at p and is a positive combination of two outward
-            // normals (d_f > 0 >= d_g). Checked on the vertices; recomputed when rounding bites.
+            // a = d_f a_g - d_g a_f, h = d_f h_g - d_g h_f (d the signed distances of p, d_f > 0
+            // and d_g <= the visibility tolerance) vanishes at p and on the ridge, with no
+            // vertex check. Its error at a ridge vertex is (d_f err_g + |d_g| err_f) / |a|, at p
+            // the rounding of d_f, d_g, plus the rounding of the combination: the bound `e`,
+            // tracked per facet. A plane whose bound passes ERR_MAX (a sharp ridge, |a| small,
+            // or a long chain of such), is recomputed from its vertices.
+            let (df, dg) = (pf.d, pg.d);
             let mut a = [0.0; D];
             for c in 0..D {
-                a[c] = ff.d * gf.a[c] - gf.d * ff.a[c];
+                a[c] = df * pg.a[c] - dg * pf.a[c];
             }
+            let mut h = df * pg.h - dg * pf.h;
             let l = norm(&a);
-            let mut ok = l > 1e-9 * (ff.d - gf.d);
-            let mut h = 0.0;
-            if ok {
+            let w = df + dg.abs();
+            let inv_l = 1.0 / l;
+            let mut e = (df * self.err[gu] + dg.abs() * self.err[fu] + 16.0 * f64::EPSILON * w) * inv_l + 4.0 * f64::EPSILON;
+            if l > 1e-9 * w && e <= ERR_MAX {
                 for c in 0..D {
-                    a[c] /= l;
+                    a[c] *= inv_l;
                 }
-                h = dot(&a, &pt);
-                for &u in &v {
-                    if (dot(&a, &self.verts[u as usize]) - h).abs() > chk_tol {
-                        ok = false;
-                        break;
-                    }
-                }
-            }
-            if !ok {
-                match self.normal_from_vertices(&v) {
-                    Some((a2, h2)) => {
-                        a = a2;
-                        h = h2;
-                    }
+                h *= inv_l;
+            } else {
+                match self.plane_from_vertices(&v, scale) {
+                    Some((a2, h2, e2)) => (a, h, e) = (a2, h2, e2),
                     None => return Err(Inconsistent),
                 }
             }
             let mut nb = [NONE; D];
-            nb[k] = g;
-            let id = self.push_facet(v, nb, a, h);
-            let gn = &mut self.facets[g as usize].nb;
+            nb[D - 1] = g;
+            let id = self.push_facet(v, nb, a, h, e);
+            let gn = &mut self.nb[gu];
             match gn.iter().position(|&x| x == f) {
                 Some(j) => gn[j] = id,
                 None => return Err(Inconsistent),
             }
-            // The dead facet's slot now names its replacement, for the linking below.
-            self.facets[f as usize].nb[k] = id;
-            self.horizon[hi].2 = id;
         }
-        // Link the new facets to each other. The new facet F on the ridge f \ {v_k} and the
-        // face S + p of F (S = f \ {v_k, u}) has as neighbour the new facet on the other horizon
-        // ridge that contains S. Rotate around S through visible facets from f: leave each one
-        // across its other ridge that contains S until the facet beyond is not visible; the
-        // slot crossed last holds the new facet (set above).
-        let vis = self.stamp;
-        for hi in 0..self.horizon.len() {
-            let (f, k, id) = self.horizon[hi];
-            let k = k as usize;
-            let fv = self.facets[f as usize].v;
-            for j in 0..D {
-                if j == k {
-                    continue;
+        self.link_new_facets(first_new)
+    }
+
+    /// Links the new facets `first..` to each other. New facet R + p has, across the face
+    /// (R without its i-th vertex) + p, the other new facet whose ridge contains that face; the
+    /// face is keyed by its 4 vertex ids other than p (increasing, since the facet's are; 16 bits
+    /// each, which is why the fast insertion needs ids below 2^16). Each key must be met exactly
+    /// twice, else the visible region was not a ball.
+    fn link_new_facets(&mut self, first: u32) -> Result<(), Inconsistent> {
+        let n_new = self.planes.len() - first as usize;
+        let need = (n_new * 5).next_power_of_two() * 2;
+        if self.table.len() < need {
+            self.table.clear();
+            self.table.resize(need, Slot::default());
+            self.table_stamp = 0;
+        }
+        self.table_stamp = self.table_stamp.wrapping_add(1);
+        if self.table_stamp == 0 {
+            self.table.fill(Slot::default());
+            self.table_stamp = 1;
+        }
+        let stamp = self.table_stamp;
+        let mask = self.table.len() - 1;
+        let shift = 64 - mask.count_ones();
+        let mut matched = 0;
+        for id in first..self.planes.len() as u32 {
+            let v = self.fv[id as usize];
+            for i in 0..D - 1 {
+                let mut key = 0u64;
+                for (t, &u) in v[..D - 1].iter().enumerate() {
+                    if t != i {
+                        key = key << 16 | u as u64;
+                    }
                 }
-                let (vk, u) = (fv[k], fv[j]);
-                let in_s = |w: u32| w != vk && w != u && fv.contains(&w);
-                let mut cur = f;
-                let mut x_in = u;
-                let mut exit = j;
-                let mut steps = 0;
-                let other = loop {
-                    let nxt = self.facets[cur as usize].nb[exit];
-                    if self.facets[nxt as usize].mark != vis {
-                        break nxt;
+                // Fibonacci hashing of the packed ids.
+                let mut s = (key.wrapping_mul(0x9E37_79B9_7F4A_7C15) >> shift) as usize;
+                loop {
+                    let slot = &mut self.table[s];
+                    if slot.stamp != stamp {
+                        *slot = Slot { key, stamp, facet_slot: id << 3 | i as u32 };
+                        break;
                     }
-                    // In nxt, the vertex shared with cur outside S is cur's other non-S vertex.
-                    let cv = self.facets[cur as usize].v;
-                    let shared = cv.iter().copied().find(|&w| w != x_in && !in_s(w));
-                    let Some(shared) = shared else { return Err(Inconsistent) };
-                    let nv = self.facets[nxt as usize].v;
-                    let Some(e) = nv.iter().position(|&w| w == shared) else { return Err(Inconsistent) };
-                    cur = nxt;
-                    x_in = shared;
-                    exit = e;
-                    steps += 1;
-                    if steps > self.facets.len() {
-                        return Err(Inconsistent);
+                    if slot.key == key {
+                        let other = slot.facet_slot;
+                        if other == NONE {
+                            return Err(Inconsistent); // a third facet on the face
+                        }
+                        slot.facet_slot = NONE;
+                        self.nb[id as usize][i] = other >> 3;
+                        self.nb[(other >> 3) as usize][(other & 7) as usize] = id;
+                        matched += 1;
+                        break;
                     }
-                };
-                self.facets[id as usize].nb[j] = other;
+                    s = (s + 1) & mask;
+                }
             }
         }
-        // Every link must be mutual, else rounding broke the visible region's topology.
-        for hi in 0..self.horizon.len() {
-            let id = self.horizon[hi].2;
-            for j in 0..D {
-                let o = self.facets[id as usize].nb[j];
-                if o == NONE || !self.facets[o as usize].nb.contains(&id) {
-                    return Err(Inconsistent);
-                }
-            }
+        if 2 * matched != 5 * n_new {
+            return Err(Inconsistent); // a face met once only
         }
         Ok(())
+    }
+
+    /// Moves to fresh visibility stamps (two per insertion), resetting the marks on a wrap.
+    fn next_stamp(&mut self) {
+        if self.stamp >= DEAD - 3 {
+            for m in self.mark.iter_mut() {
+                if *m != DEAD {
+                    *m = 0;
+                }
+            }
+            self.stamp = 0;
+        }
+        self.stamp += 2;
     }
 
     /// The insertion used after an inconsistency: every facet that sees `p` goes, and every
@@ -567,33 +656,27 @@ impl Epa {
         let vis_tol = 1e-13 * scale;
         let pt = self.verts[p as usize];
         self.visible.clear();
-        for (i, f) in self.facets.iter().enumerate() {
-            if f.alive && dot(&f.a, &pt) - f.h > vis_tol {
+        for (i, f) in self.planes.iter().enumerate() {
+            if self.mark[i] != DEAD && dot(&f.a, &pt) - f.h > vis_tol {
                 self.visible.push(i as u32);
             }
         }
         self.keys.clear();
         for &f in &self.visible {
-            let ff = &self.facets[f as usize];
+            let fv = &self.fv[f as usize];
             for k in 0..D {
-                let mut key = [0u32; D - 1];
-                let mut c = 0;
-                for (t, &u) in ff.v.iter().enumerate() {
-                    if t != k {
-                        key[c] = u;
-                        c += 1;
-                    }
-                }
-                key.sort_unstable();
+                // The ridge's ids, increasing (the facet's are), 25 bits each.
                 let mut packed = 0u128;
-                for u in key {
-                    packed = packed << 25 | u as u128;
+                for (t, &u) in fv.iter().enumerate() {
+                    if t != k {
+                        packed = packed << 25 | u as u128;
+                    }
                 }
                 self.keys.push((packed, f, k as u8));
             }
         }
         for &f in &self.visible {
-            self.facets[f as usize].alive = false;
+            self.mark[f as usize] = DEAD;
         }
         self.keys.sort_unstable_by_key(|x| x.0);
         let n = self.keys.len();
@@ -605,15 +688,16 @@ impl Epa {
             }
             if j - i == 1 {
                 let (_, f, k) = self.keys[i];
-                let mut v = self.facets[f as usize].v;
-                v[k as usize] = p;
-                if let Some((a, h)) = self.normal_from_vertices(&v) {
-                    self.push_facet(v, [NONE; D], a, h);
+                let (fv, k) = (self.fv[f as usize], k as usize);
+                let mut v = [p; D];
+                v[..k].copy_from_slice(&fv[..k]);
+                v[k..D - 1].copy_from_slice(&fv[k + 1..]);
+                if let Some((a, h, e)) = self.plane_from_vertices(&v, scale) {
+                    self.push_facet(v, [NONE; D], a, h, e);
                 }
             }
             i = j;
         }
-        
     }
 
     /// Vertices of the last search's inner polytope.
