@@ -41,6 +41,16 @@ fn bench(cr: &mut Criterion) {
         closure += (ours > 0.0) as usize;
     }
     eprintln!("{closure} of {} problems in force closure", probs.len());
+    // The work per call, for the cost model in the module docs.
+    let (mut ins, mut fac) = (0, 0);
+    for (c, p) in &probs {
+        solver.epsilon(c, p).unwrap();
+        let st = solver.last_stats();
+        ins += st.vertices - 7;
+        fac += st.facets_created;
+    }
+    let n = probs.len() as f64;
+    eprintln!("per call: {:.1} insertions, {:.0} facets created", ins as f64 / n, fac as f64 / n);
     let mut i = 0;
     cr.bench_function("epsilon_18x8_epa", |b| {
         b.iter(|| {
