@@ -128,6 +128,63 @@ impl Part {
         }
     }
 
+    /// The point of the part's surface nearest to `p` (in the object frame), with the outward
+    /// normal there.
+    pub fn nearest_surface_point(&self, p: [f64; 3]) -> ([f64; 3], [f64; 3]) {
+        match *self {
+            Part::Sphere { center, radius } => {
+                let n = normalize(sub(p, center));
+                (add(center, scale(n, radius)), n)
+            }
+            Part::Capsule { from, to, radius } => {
+                let axis = sub(to, from);
+                let t = (dot(sub(p, from), axis) / dot(axis, axis)).clamp(0.0, 1.0);
+                let c = lerp(from, to, t);
+                let n = normalize(sub(p, c));
+                (add(c, scale(n, radius)), n)
+            }
+            Part::Cylinder { center, radius, half_height } => {
+                let d = sub(p, center);
+                let rho = (d[0] * d[0] + d[1] * d[1]).sqrt().max(1e-12);
+                // nearest of the side and the two caps
+                let side_gap = (rho - radius).abs();
+                let cap_gap = (d[2].abs() - half_height).abs();
+                if side_gap <= cap_gap || d[2].abs() < half_height && rho > radius {
+                    let n = [d[0] / rho, d[1] / rho, 0.0];
+                    let z = d[2].clamp(-half_height, half_height);
+                    (add(center, [n[0] * radius, n[1] * radius, z]), n)
+                } else {
+                    let s = d[2].signum();
+                    let k = (radius / rho).min(1.0);
+                    (add(center, [d[0] * k, d[1] * k, s * half_height]), [0.0, 0.0, s])
+                }
+            }
+            Part::Box { center, half, yaw } => {
+                let (c, s) = (yaw.cos(), yaw.sin());
+                let d = sub(p, center);
+                let l = [c * d[0] + s * d[1], -s * d[0] + c * d[1], d[2]];
+                // the face whose plane is nearest (outside: the clamped point's face)
+                let mut q = [0.0; 3];
+                let mut best = (f64::INFINITY, 0, 1.0);
+                for a in 0..3 {
+                    q[a] = l[a].clamp(-half[a], half[a]);
+                    for sign in [-1.0, 1.0] {
+                        let gap = (l[a] - sign * half[a]).abs();
+                        if gap < best.0 {
+                            best = (gap, a, sign);
+                        }
+                    }
+                }
+                let (_, a, sign) = best;
+                q[a] = sign * half[a];
+                let mut n = [0.0; 3];
+                n[a] = sign;
+                let rot = |v: [f64; 3]| [c * v[0] - s * v[1], s * v[0] + c * v[1], v[2]];
+                (add(center, rot(q)), rot(n))
+            }
+        }
+    }
+
     fn mjcf(&self, name: &str, mass: f64, w: &mut String) {
         let v = |p: [f64; 3]| format!("{} {} {}", f(p[0]), f(p[1]), f(p[2]));
         let common = format!(r#"name="{name}" mass="{}" class="object""#, f(mass));
@@ -221,6 +278,15 @@ impl ObjectSpec {
                 hi - lo
             })
             .fold(0.0, f64::max)
+    }
+
+    /// The point of the object's surface nearest to `p` (object frame) and its outward normal.
+    pub fn nearest_surface_point(&self, p: [f64; 3]) -> ([f64; 3], [f64; 3]) {
+        self.parts
+            .iter()
+            .map(|part| part.nearest_surface_point(p))
+            .min_by(|a, b| dist(a.0, p).total_cmp(&dist(b.0, p)))
+            .expect("an object has parts")
     }
 
     /// The target of a grasp type on this object, if it affords it.

@@ -21,7 +21,7 @@ use synergrasp_synergies::taxonomy::{Family, GraspType};
 
 use crate::error::Result;
 use crate::hand::{HandSpec, POSTURE_SERVOS};
-use crate::objects::GraspTarget;
+use crate::objects::{GraspTarget, ObjectSpec};
 use crate::scene::Keyframe;
 use crate::world::{DIGITS, Ids};
 
@@ -104,7 +104,7 @@ fn posture(g: &GraspType) -> Posture {
 }
 
 /// Computes the pre-shape of grasp type `g` on the object of the (keyframe-less) `model`.
-pub fn compute(model: &MjModel, ids: &Ids, hand: &HandSpec, g: &GraspType, target: &GraspTarget) -> Result<Keyframe> {
+pub fn compute(model: &MjModel, ids: &Ids, hand: &HandSpec, object: &ObjectSpec, g: &GraspType, target: &GraspTarget) -> Result<Keyframe> {
     let mut data = MjData::new(model);
     let qadr = |name: &str| -> usize {
         let j = model.name_to_id(MjtObj::mjOBJ_JOINT, &format!("rh_{name}")).unwrap_or_else(|| panic!("joint rh_{name}"));
@@ -218,19 +218,28 @@ pub fn compute(model: &MjModel, ids: &Ids, hand: &HandSpec, g: &GraspType, targe
         let across = (r * -Vector3::z()).cross(&o).normalize();
         let fingers: Vec<usize> = (1..5).filter(|&d| p.digits[d] != tucked()).collect();
         let spacing = 0.9 * 0.19 * hand.hand_length() / 2.0;
-        let mut goals: Vec<(usize, Vector3<f64>, Vector3<f64>)> = vec![(0, c - o * (width / 2.0 + GAP), o)];
+        // each pad's goal: the object's surface point nearest to its nominal place, GAP out
+        // along the surface normal, the pad facing into the surface
+        let on_surface = |nominal: Vector3<f64>| {
+            let (q, n) = object.nearest_surface_point((nominal - rest).into());
+            let n = v3(n);
+            (v3(q) + rest + n * GAP, -n)
+        };
+        let (tg, tn) = on_surface(c - o * (width / 2.0));
+        let mut goals: Vec<(usize, Vector3<f64>, Vector3<f64>)> = vec![(0, tg, tn)];
         // lateral: the index is the anvil, only the thumb reaches
         if g.family != Family::Lateral {
             for (k, &d) in fingers.iter().enumerate() {
                 let off = (k as f64 - (fingers.len() as f64 - 1.0) / 2.0) * spacing;
-                goals.push((d, c + o * (width / 2.0 + GAP) + across * off, -o));
+                let (fg, fnrm) = on_surface(c + o * (width / 2.0) + across * off);
+                goals.push((d, fg, fnrm));
             }
         }
         for (d, goal, normal) in goals {
             // In a two-digit pinch nothing but the pads may touch, or the object ends up
             // between the wrong phalanges; with more digits the IK keeps to the pads alone
             // (measured: the clearance term loses the 3- and 4-finger holds).
-            let keep_clear: &[usize] = if fingers.len() == 1 { &obstacles } else { &[] };
+            let keep_clear: &[usize] = if fingers.len() <= 2 { &obstacles } else { &[] };
             let x = pad_ik(model, &mut data, &p.digits[d], d, goal, normal, &qadr, (&ids.digit_geoms[d], keep_clear));
             for (joint, v) in p.digits[d].iter_mut().zip(x) {
                 joint.2 = v.to_degrees();

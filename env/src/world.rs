@@ -152,7 +152,7 @@ impl World {
         let keyframes = object
             .affordances
             .iter()
-            .map(|(g, target)| preshape::compute(&bare, &ids, hand, find_grasp(g)?, target))
+            .map(|(g, target)| preshape::compute(&bare, &ids, hand, &object, find_grasp(g)?, target))
             .collect::<Result<Vec<_>>>()?;
         let xml = scene_xml(hand, &object, &keyframes);
         let model = Arc::new(compile(&xml, object.name)?);

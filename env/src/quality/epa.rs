@@ -573,6 +573,10 @@ impl Epa {
                 None => return Err(Inconsistent),
             }
         }
+        if std::env::var_os("EPA_TRACE").is_some() {
+            let alive = self.mark.iter().filter(|&&m| m != DEAD).count();
+            eprintln!("ins p={p} h0={:.4e} vis={} new={} alive={}", self.planes[f0 as usize].h, self.visible.len(), self.horizon.len(), alive);
+        }
         self.link_new_facets(first_new)
     }
 
