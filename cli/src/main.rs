@@ -1,2 +1,59 @@
-//! The `synergrasp` command line.
-fn main() {}
+//! The `synergrasp` command line: one subcommand per job.
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand, ValueEnum};
+
+mod cmd_check;
+mod cmd_list;
+mod cmd_quality;
+mod cmd_scene;
+
+/// synergrasp: a grasping RL environment with a human-like hand acting in force synergy spaces.
+#[derive(Parser, Debug)]
+#[command(name = "synergrasp", version, about, long_about = None)]
+struct Cli {
+    #[command(subcommand)]
+    cmd: Cmd,
+}
+
+/// What `synergrasp list` lists.
+#[derive(Clone, Copy, Debug, ValueEnum)]
+pub enum ListWhat {
+    /// The 14 objects, in index order (`object_id` of the data set).
+    Objects,
+    /// The 16 grasp types of the GRASP taxonomy, with Feix ids and compatible objects.
+    Grasps,
+    /// The 18 force channels, in the order used everywhere.
+    Channels,
+}
+
+#[derive(Subcommand, Debug)]
+enum Cmd {
+    /// List objects, grasp types or force channels (in their index order).
+    List {
+        /// What to list.
+        what: ListWhat,
+        /// Print JSON (an array of objects with at least `name`) instead of a table.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Write the compiled scene of an object and grasp type as one self-contained MJCF file,
+    /// with the grasp's pre-shape as keyframe 0.
+    Scene(cmd_scene::SceneArgs),
+    /// Grasp quality (epsilon, epsilon_unit, epsilon_cone, force closure) of contact sets read
+    /// from JSON.
+    Quality(cmd_quality::QualityArgs),
+    /// Check the world: compile every scene, then close the hand from each pre-shape with a
+    /// constant force pattern, lift 10 cm and hold 2 s; print the success and tracking table.
+    Check(cmd_check::CheckArgs),
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    match cli.cmd {
+        Cmd::List { what, json } => cmd_list::run(what, json),
+        Cmd::Scene(args) => cmd_scene::run(&args),
+        Cmd::Quality(args) => cmd_quality::run(&args),
+        Cmd::Check(args) => cmd_check::run(&args),
+    }
+}

@@ -222,12 +222,17 @@ pub struct HoldTrial {
     pub lift: f64,
     /// Target force per channel (N).
     pub target: [f64; NUM_CHANNELS],
-    /// Mean measured force per channel over the hold (N).
+    /// Mean measured force per channel over the last second of the hold (N).
     pub measured: [f64; NUM_CHANNELS],
+    /// Whether each channel touched (reading above 0.05 N) at every step of the last second:
+    /// the channels whose steady-state tracking is judged.
+    pub steady_contact: [bool; NUM_CHANNELS],
     /// Any MuJoCo warning raised.
     pub warnings: u32,
 }
 
+/// Default target force of the closing-and-lifting trial on every loaded channel (N).
+pub const TRIAL_FORCE_N: f64 = 5.0;
 /// Timing of the closing-and-lifting trial (s): close, lift 10 cm (smoothstep), hold.
 pub const TRIAL_CLOSE_S: f64 = 0.6;
 /// Duration of the lift.
@@ -237,7 +242,88 @@ pub const TRIAL_HOLD_S: f64 = 2.0;
 /// Lift height (m).
 pub const TRIAL_LIFT_M: f64 = 0.10;
 
+/// The outcome of a force-tracking measurement on a fixed object.
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct TrackingTrial {
+    /// Object name.
+    pub object: String,
+    /// Grasp type name.
+    pub grasp: String,
+    /// Target force per channel (N).
+    pub target: [f64; NUM_CHANNELS],
+    /// Mean measured force over the last 0.3 s of 1 s (N).
+    pub measured: [f64; NUM_CHANNELS],
+    /// Whether each channel touched at every step of that window.
+    pub steady_contact: [bool; NUM_CHANNELS],
+}
+
+impl TrackingTrial {
+    /// Relative steady-state error (measured - target) / target of each loaded channel in
+    /// steady contact.
+    pub fn tracking_errors(&self) -> Vec<(usize, f64)> {
+        (0..NUM_CHANNELS)
+            .filter(|&i| self.target[i] > 0.0 && self.steady_contact[i])
+            .map(|i| (i, (self.measured[i] - self.target[i]) / self.target[i]))
+            .collect()
+    }
+}
+
+impl HoldTrial {
+    /// Relative steady-state tracking error (measured - target) / target of each channel
+    /// with a target and steady contact.
+    pub fn tracking_errors(&self) -> Vec<(usize, f64)> {
+        (0..NUM_CHANNELS)
+            .filter(|&i| self.target[i] > 0.0 && self.steady_contact[i])
+            .map(|i| (i, (self.measured[i] - self.target[i]) / self.target[i]))
+            .collect()
+    }
+
+    /// The channel with the largest relative steady-state tracking error, and that error.
+    pub fn tracking_error(&self) -> Option<(usize, f64)> {
+        (0..NUM_CHANNELS)
+            .filter(|&i| self.target[i] > 0.0 && self.steady_contact[i])
+            .map(|i| (i, (self.measured[i] - self.target[i]) / self.target[i]))
+            .max_by(|a, b| a.1.abs().total_cmp(&b.1.abs()))
+    }
+}
+
 impl World {
+    /// The scene's MJCF with the pre-shape of `grasp` as keyframe 0 (then the others).
+    pub fn scene_xml_for(&self, grasp: &str) -> Result<String> {
+        let k = self.keyframe_of(grasp)?;
+        let mut keys = self.keyframes.clone();
+        keys.swap(0, k);
+        Ok(crate::scene::scene_xml(&self.hand, &self.object, &keys))
+    }
+
+    /// Force tracking on a fixed object: from a grasp type's pre-shape, with the object welded
+    /// in place and the mount still, a step of `force` N on every loaded channel; the steady
+    /// state is the mean over the last 0.3 s of 1 s.
+    pub fn tracking_trial(&mut self, grasp: &str, force: f64) -> Result<TrackingTrial> {
+        let g = find_grasp(grasp)?;
+        self.reset_to(grasp)?;
+        let fix = self.model().name_to_id(MjtObj::mjOBJ_EQUALITY, "object_fix").expect("scene has object_fix");
+        self.data.eq_active_mut()[fix] = true;
+        let mut ctl = crate::control::ForceController::new(self.data.model(), Default::default());
+        let target: [f64; NUM_CHANNELS] = std::array::from_fn(|i| if g.channels.contains(i) { force } else { 0.0 });
+        let dt = self.model().opt().timestep;
+        let (n, window) = ((1.0 / dt).round() as usize, (0.3 / dt).round() as usize);
+        let mut measured = [0.0; NUM_CHANNELS];
+        let mut steady_contact = [true; NUM_CHANNELS];
+        for step in 0..n {
+            ctl.apply(&mut self.data, &target);
+            self.data.step();
+            if step >= n - window {
+                for (i, t) in self.touch().into_iter().enumerate() {
+                    measured[i] += t / window as f64;
+                    steady_contact[i] &= t > 0.05;
+                }
+            }
+        }
+        self.data.eq_active_mut()[fix] = false;
+        Ok(TrackingTrial { object: self.object.name.into(), grasp: grasp.into(), target, measured, steady_contact })
+    }
+
     /// Closes the hand from a grasp type's pre-shape with a constant force pattern on its
     /// loaded channels, lifts the mount 10 cm, holds 2 s, and reports whether the object stayed.
     pub fn hold_trial(&mut self, grasp: &str, force_per_channel: f64) -> Result<HoldTrial> {
@@ -254,6 +340,8 @@ impl World {
         let mut reference = [0.0; 3];
         let mut displacement: f64 = 0.0;
         let mut measured = [0.0; NUM_CHANNELS];
+        let mut steady_contact = [true; NUM_CHANNELS];
+        let n_last = (1.0 / dt).round() as usize;
         for step in 0..n_close + n_lift + n_hold {
             if step >= n_close {
                 let s = ((step - n_close) as f64 / n_lift as f64).min(1.0);
@@ -268,9 +356,10 @@ impl World {
                 let d = ((p[0] - reference[0]).powi(2) + (p[1] - reference[1]).powi(2) + (p[2] - reference[2]).powi(2)).sqrt();
                 displacement = displacement.max(d);
             }
-            if step >= n_close + n_lift {
-                for (m, t) in measured.iter_mut().zip(self.touch()) {
-                    *m += t / n_hold as f64;
+            if step >= n_close + n_lift + n_hold - n_last {
+                for (i, t) in self.touch().into_iter().enumerate() {
+                    measured[i] += t / n_last as f64;
+                    steady_contact[i] &= t > 0.05;
                 }
             }
         }
@@ -284,6 +373,7 @@ impl World {
             lift,
             target,
             measured,
+            steady_contact,
             warnings,
         })
     }

@@ -170,6 +170,11 @@ pub(crate) struct Epa {
     table_stamp: u32,
     keys: Vec<(u128, u32, u8)>,
     stamp: u32,
+    /// Facets with a larger offset are kept out of the heap: the best upper bound U (the
+    /// smallest support value seen) plus a margin far above rounding. They would never be
+    /// popped: the nearest facet of P has an offset of at most dist(0, boundary P) <=
+    /// dist(0, boundary K) <= U when the origin is inside P, and at most 0 otherwise.
+    cutoff: f64,
     interior: W6,
     robust: bool,
     pub(crate) stats: EpaStats,
@@ -207,6 +212,7 @@ impl Epa {
         self.heap.clear();
         self.seed_vertex.clear();
         self.stamp = 0;
+        self.cutoff = f64::INFINITY;
         self.stats = EpaStats { robust: self.robust, ..EpaStats::default() };
     }
 
@@ -275,6 +281,7 @@ impl Epa {
                 return Ok(0.0);
             }
             upper = upper.min(s);
+            self.cutoff = upper + 1e-9 * scale;
             match stop {
                 Stop::Exact { rel } => {
                     let is_vertex = idx.is_some_and(|i| self.seed_vertex[i]);
@@ -315,6 +322,7 @@ impl Epa {
         }
     }
 
+    #[inline(never)]
     fn push_facet(&mut self, v: [u32; D], nb: [u32; D], a: W6, h: f64, err: f64) -> u32 {
         let id = self.planes.len() as u32;
         self.planes.push(Plane { a, h, d: 0.0 });
@@ -322,7 +330,11 @@ impl Epa {
         self.nb.push(nb);
         self.mark.push(0);
         self.err.push(err);
-        self.heap.push(Entry { h, id });
+        // A facet beyond the best upper bound can never be the nearest one (see `cutoff`):
+        // it stays in the complex, out of the heap.
+        if h <= self.cutoff {
+            self.heap.push(Entry { h, id });
+        }
         self.stats.facets_created += 1;
         id
     }
@@ -491,40 +503,7 @@ impl Epa {
     /// Measured on the benchmark (18 x 8, ~21 insertions and ~1,550 facets per call): this is
     /// the hot path; the plane of a new facet costs ~10 ns, its links ~25 ns.
     fn insert(&mut self, f0: u32, p: u32, scale: f64) -> Result<(), Inconsistent> {
-        let vis_tol = 1e-13 * scale;
-        self.next_stamp();
-        let (vis, inv) = (self.stamp, self.stamp + 1);
-        let pt = self.verts[p as usize];
-        self.visible.clear();
-        self.horizon.clear();
-        self.mark[f0 as usize] = vis;
-        self.visible.push(f0);
-        let mut i = 0;
-        while i < self.visible.len() {
-            let f = self.visible[i];
-            i += 1;
-            let nb = self.nb[f as usize];
-            for (k, &g) in nb.iter().enumerate() {
-                let m = self.mark[g as usize];
-                if m == vis {
-                    continue;
-                }
-                if m != inv {
-                    let pl = &mut self.planes[g as usize];
-                    pl.d = dot(&pl.a, &pt) - pl.h;
-                    if pl.d > vis_tol {
-                        self.mark[g as usize] = vis;
-                        self.visible.push(g);
-                        continue;
-                    }
-                    self.mark[g as usize] = inv;
-                }
-                self.horizon.push((f, k as u8, g));
-            }
-        }
-        for &f in &self.visible {
-            self.mark[f as usize] = DEAD;
-        }
+        self.find_visible(f0, p, scale);
         let first_new = self.planes.len() as u32;
         for hi in 0..self.horizon.len() {
             let (f, k, g) = self.horizon[hi];
@@ -580,11 +559,53 @@ impl Epa {
         self.link_new_facets(first_new)
     }
 
+    /// The facets that see `p` (into `visible`, from `f0`, which does, by breadth-first search
+    /// over neighbour links: the visible region of a convex polytope is connected) and the
+    /// horizon ridges (into `horizon`); the visible facets are marked dead.
+    #[inline(never)]
+    fn find_visible(&mut self, f0: u32, p: u32, scale: f64) {
+        let vis_tol = 1e-13 * scale;
+        self.next_stamp();
+        let (vis, inv) = (self.stamp, self.stamp + 1);
+        let pt = self.verts[p as usize];
+        self.visible.clear();
+        self.horizon.clear();
+        self.mark[f0 as usize] = vis;
+        self.visible.push(f0);
+        let mut i = 0;
+        while i < self.visible.len() {
+            let f = self.visible[i];
+            i += 1;
+            let nb = self.nb[f as usize];
+            for (k, &g) in nb.iter().enumerate() {
+                let m = self.mark[g as usize];
+                if m == vis {
+                    continue;
+                }
+                if m != inv {
+                    let pl = &mut self.planes[g as usize];
+                    pl.d = dot(&pl.a, &pt) - pl.h;
+                    if pl.d > vis_tol {
+                        self.mark[g as usize] = vis;
+                        self.visible.push(g);
+                        continue;
+                    }
+                    self.mark[g as usize] = inv;
+                }
+                self.horizon.push((f, k as u8, g));
+            }
+        }
+        for &f in &self.visible {
+            self.mark[f as usize] = DEAD;
+        }
+    }
+
     /// Links the new facets `first..` to each other. New facet R + p has, across the face
     /// (R without its i-th vertex) + p, the other new facet whose ridge contains that face; the
     /// face is keyed by its 4 vertex ids other than p (increasing, since the facet's are; 16 bits
     /// each, which is why the fast insertion needs ids below 2^16). Each key must be met exactly
     /// twice, else the visible region was not a ball.
+    #[inline(never)]
     fn link_new_facets(&mut self, first: u32) -> Result<(), Inconsistent> {
         let n_new = self.planes.len() - first as usize;
         let need = (n_new * 5).next_power_of_two() * 2;

@@ -1,0 +1,56 @@
+//! `synergrasp check`: the world check (every scene, every pre-shape, closing and lifting).
+use std::process::ExitCode;
+
+use synergrasp_env::World;
+use synergrasp_env::hand::HandSpec;
+use synergrasp_env::objects::objects;
+use synergrasp_synergies::CHANNELS;
+
+/// Arguments of `synergrasp check`.
+#[derive(clap::Args, Debug)]
+pub struct CheckArgs {
+    /// Target normal force on every loaded channel, N.
+    #[arg(long, default_value_t = synergrasp_env::world::TRIAL_FORCE_N)]
+    pub force: f64,
+    /// Only this object (default: all).
+    #[arg(long)]
+    pub object: Option<String>,
+    /// Write the table as JSON to this file.
+    #[arg(long)]
+    pub json: Option<std::path::PathBuf>,
+}
+
+/// Runs the subcommand.
+pub fn run(args: &CheckArgs) -> ExitCode {
+    let mut trials = Vec::new();
+    for o in objects().iter().filter(|o| args.object.as_deref().is_none_or(|n| n == o.name)) {
+        let mut world = match World::new(&HandSpec::default(), o.name) {
+            Ok(w) => w,
+            Err(e) => {
+                eprintln!("synergrasp check: {e}");
+                return ExitCode::FAILURE;
+            }
+        };
+        for (g, _) in &o.affordances {
+            let t = world.hold_trial(g, args.force).expect("afforded grasp");
+            let worst = t
+                .tracking_error()
+                .map(|(c, e)| format!("{} {:+.0}%", CHANNELS[c].name, 100.0 * e))
+                .unwrap_or_else(|| "-".into());
+            println!(
+                "{:<12} {:<20} {:<5} displacement {:>6.1} mm  lift {:>6.1} mm  worst tracking {}",
+                t.object, t.grasp, if t.held { "held" } else { "FAIL" }, 1e3 * t.displacement, 1e3 * t.lift, worst
+            );
+            trials.push(t);
+        }
+    }
+    let held = trials.iter().filter(|t| t.held).count();
+    println!("{held} of {} grasps held the object for 2 s after a 10 cm lift", trials.len());
+    if let Some(path) = &args.json {
+        if let Err(e) = std::fs::write(path, serde_json::to_string_pretty(&trials).expect("plain values")) {
+            eprintln!("synergrasp check: cannot write {}: {e}", path.display());
+            return ExitCode::FAILURE;
+        }
+    }
+    ExitCode::SUCCESS
+}

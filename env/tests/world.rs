@@ -1,0 +1,118 @@
+//! The world: names and order, every scene under noise, holding, force tracking, errors.
+use mujoco_rs::prelude::*;
+use mujoco_rs::wrappers::mj_model::MjtObjBase as MjtObj;
+use rand::{RngExt, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use synergrasp_env::objects::objects;
+use synergrasp_env::{EnvError, World};
+use synergrasp_synergies::{CHANNELS, GRASP_TYPES};
+
+fn world(object: &str) -> World {
+    World::new(&Default::default(), object).unwrap()
+}
+
+#[test]
+fn sensor_and_actuator_names_and_order_follow_the_design() {
+    let w = world("can");
+    let m = w.model();
+    let f = m.ffi();
+    assert_eq!(f.nsensor as usize, CHANNELS.len());
+    for (i, c) in CHANNELS.iter().enumerate() {
+        assert_eq!(m.id_to_name(MjtObj::mjOBJ_SENSOR, i), Some(format!("rh_{}_touch", c.name).as_str()));
+        assert_eq!(m.id_to_name(MjtObj::mjOBJ_ACTUATOR, i), Some(format!("rh_A_{}", c.name).as_str()));
+        // each sensor reads the site of its channel
+        let site = unsafe { *f.sensor_objid.add(i) } as usize;
+        assert_eq!(m.id_to_name(MjtObj::mjOBJ_SITE, site), Some(format!("rh_{}_site", c.name).as_str()));
+    }
+    // 22 hand joints with human ranges, 4 palm pad slides, two free joints (hand base, object)
+    let hinges = (0..f.njnt as usize).filter(|&j| unsafe { *f.jnt_type.add(j) } == 3).count();
+    assert_eq!(hinges, 22);
+}
+
+#[test]
+fn every_scene_compiles_and_steps_2s_under_actuator_noise_without_warnings() {
+    let mut rng = ChaCha8Rng::seed_from_u64(7);
+    for o in objects() {
+        let mut w = world(o.name);
+        for (g, _) in &o.affordances {
+            w.reset_to(g).unwrap();
+            let nu = w.model().ffi().nu as usize;
+            let range: Vec<(f64, f64)> = (0..nu)
+                .map(|a| unsafe { (*w.model().ffi().actuator_ctrlrange.add(2 * a), *w.model().ffi().actuator_ctrlrange.add(2 * a + 1)) })
+                .collect();
+            let base: Vec<f64> = w.data.ctrl().to_vec();
+            for _ in 0..1000 {
+                for a in 0..nu {
+                    // tendons: noise up to 10 % of the range; posture servos: +-0.1 rad
+                    let (lo, hi) = range[a];
+                    let v = if a < CHANNELS.len() { rng.random_range(0.0..0.1 * hi) } else { base[a] + rng.random_range(-0.1..0.1) };
+                    w.data.ctrl_mut()[a] = v.clamp(lo, hi);
+                }
+                w.data.step();
+            }
+            let warnings: Vec<i32> = w.data.ffi().warning.iter().map(|x| x.number).collect();
+            assert!(warnings.iter().all(|&n| n == 0), "{} {g}: MuJoCo warnings {warnings:?}", o.name);
+            assert!(w.data.qpos().iter().all(|q| q.is_finite()), "{} {g}: non-finite state", o.name);
+        }
+    }
+}
+
+/// The analysed grasp types that hold on at least one object with the default trial (see the
+/// success table of `synergrasp check`): closing with a constant pattern, lifting 10 cm and
+/// holding 2 s keeps the object within 1 cm of its place in the palm.
+#[test]
+fn analysed_grasps_hold_the_object_through_the_lift() {
+    for (object, grasp) in [("marker", "small_diameter"), ("wood_block", "prismatic_3_finger"), ("wood_block", "palmar_pinch"), ("box", "parallel_extension")] {
+        let t = world(object).hold_trial(grasp, synergrasp_env::world::TRIAL_FORCE_N).unwrap();
+        assert!(t.held, "{object} {grasp}: displacement {:.4} m, lift {:.4} m", t.displacement, t.lift);
+        assert!(t.displacement < 0.01 && t.lift > 0.09);
+        assert_eq!(t.warnings, 0);
+    }
+}
+
+/// Known failures (tripod, power disk, lateral): kept to show the gap, run with `--ignored`.
+#[test]
+#[ignore = "tripod, power_disk and lateral do not hold yet; see the success table in issue #2"]
+fn remaining_analysed_grasps_hold() {
+    for (object, grasp) in [("tennis_ball", "tripod"), ("jar_lid", "power_disk"), ("card", "lateral")] {
+        let t = world(object).hold_trial(grasp, synergrasp_env::world::TRIAL_FORCE_N).unwrap();
+        assert!(t.held, "{object} {grasp}: displacement {:.4} m", t.displacement);
+    }
+}
+
+/// On a fixed object, the distal pads of a power wrap track a 5 N step within 10 %.
+#[test]
+fn fingertips_track_force_steps_on_a_fixed_object() {
+    for (object, grasp) in [("mug", "medium_wrap"), ("screwdriver", "small_diameter")] {
+        let t = world(object).tracking_trial(grasp, 5.0).unwrap();
+        let tips: Vec<(usize, f64)> = t.tracking_errors().into_iter().filter(|(c, _)| CHANNELS[*c].name.ends_with("_dp")).collect();
+        assert!(tips.len() >= 4, "{object} {grasp}: only {} fingertips in steady contact", tips.len());
+        for (c, e) in tips {
+            assert!(e.abs() < 0.10, "{object} {grasp}: {} tracks with error {:+.1} %", CHANNELS[c].name, 100.0 * e);
+        }
+    }
+}
+
+#[test]
+fn unknown_names_are_errors_that_list_the_valid_ones() {
+    let e = World::new(&Default::default(), "teapot").err().unwrap();
+    assert!(matches!(e, EnvError::UnknownObject { .. }));
+    assert!(e.to_string().contains("marker") && e.to_string().contains("wood_block"), "{e}");
+    let w = world("card");
+    let e = w.keyframe_of("tripod").unwrap_err();
+    assert!(e.to_string().contains("lateral"), "{e}");
+    let e = w.keyframe_of("bear_hug").unwrap_err();
+    assert!(matches!(e, EnvError::UnknownGrasp { .. }) && e.to_string().contains("palmar_pinch"), "{e}");
+}
+
+#[test]
+fn every_grasp_type_has_an_object_and_exported_scenes_load_with_the_preshape_first() {
+    let all = objects();
+    for g in GRASP_TYPES.iter() {
+        assert!(all.iter().any(|o| o.target(g.name).is_some()), "no object affords {}", g.name);
+    }
+    let w = world("box");
+    let xml = w.scene_xml_for("palmar_pinch").unwrap();
+    let m = MjModel::from_xml_string(&xml).unwrap();
+    assert_eq!(m.id_to_name(MjtObj::mjOBJ_KEY, 0), Some("palmar_pinch"));
+}
