@@ -1,0 +1,37 @@
+//! The world subcommands end to end: list, scene, errors.
+use std::process::Command;
+
+fn synergrasp(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_synergrasp")).args(args).output().unwrap()
+}
+
+#[test]
+fn list_grasps_json_has_the_16_types_with_feix_ids_and_objects() {
+    let out = synergrasp(&["list", "grasps", "--json"]);
+    assert!(out.status.success());
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let a = v.as_array().unwrap();
+    assert_eq!(a.len(), 16);
+    assert_eq!(a[0]["name"], "small_diameter");
+    assert_eq!(a[0]["feix_id"], 2);
+    assert!(a.iter().all(|g| !g["objects"].as_array().unwrap().is_empty()));
+    let objects: serde_json::Value = serde_json::from_slice(&synergrasp(&["list", "objects", "--json"]).stdout).unwrap();
+    assert_eq!(objects.as_array().unwrap().len(), 14);
+    let channels: serde_json::Value = serde_json::from_slice(&synergrasp(&["list", "channels", "--json"]).stdout).unwrap();
+    assert_eq!(channels[17]["name"], "palm_distal_ulnar");
+}
+
+#[test]
+fn scene_writes_a_self_contained_mjcf_and_bad_names_exit_2_with_the_valid_ones() {
+    let dir = std::env::temp_dir().join(format!("synergrasp-scene-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let out = dir.join("scene.xml");
+    let o = synergrasp(&["scene", "--object", "marker", "--grasp", "palmar_pinch", "--out", out.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let xml = std::fs::read_to_string(&out).unwrap();
+    assert!(xml.contains("<key name=\"palmar_pinch\"") && !xml.contains("<include"));
+    let bad = synergrasp(&["scene", "--object", "teapot", "--grasp", "tripod", "--out", out.to_str().unwrap()]);
+    assert_eq!(bad.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&bad.stderr).contains("wood_block"));
+    std::fs::remove_dir_all(&dir).ok();
+}
