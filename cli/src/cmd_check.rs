@@ -46,11 +46,11 @@ pub fn run(args: &CheckArgs) -> ExitCode {
     }
     let held = trials.iter().filter(|t| t.held).count();
     println!("{held} of {} grasps held the object for 2 s after a 10 cm lift", trials.len());
-    if let Some(path) = &args.json {
-        if let Err(e) = std::fs::write(path, serde_json::to_string_pretty(&trials).expect("plain values")) {
-            eprintln!("synergrasp check: cannot write {}: {e}", path.display());
-            return ExitCode::FAILURE;
-        }
+    if let Some(path) = &args.json
+        && let Err(e) = std::fs::write(path, serde_json::to_string_pretty(&trials).expect("plain values"))
+    {
+        eprintln!("synergrasp check: cannot write {}: {e}", path.display());
+        return ExitCode::FAILURE;
     }
     ExitCode::SUCCESS
 }

@@ -206,6 +206,7 @@ impl ForceController {
         // joint torques for the demanded forces
         self.tau.iter_mut().for_each(|t| *t = 0.0);
         let (m, d) = (data.model().ffi() as *const _, data.ffi() as *const _ as *mut _);
+        #[allow(clippy::needless_range_loop)] // k indexes demand, point, normal and site_body
         for k in 0..NUM_CHANNELS {
             if demand[k] <= 0.0 {
                 continue;

@@ -14,8 +14,9 @@ use std::fmt::Write;
 
 use crate::hand::f;
 
-/// A primitive part of an object, in the object frame.
+/// A primitive part of an object, in the object frame (m, rad).
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[allow(missing_docs)] // the fields are named after the MJCF attributes they become
 pub enum Part {
     /// Box with centre, half sizes and rotation about z (rad).
     Box { center: [f64; 3], half: [f64; 3], yaw: f64 },
@@ -207,6 +208,7 @@ impl Part {
 /// How a grasp type takes an object: the part to grasp and the direction of opposition.
 /// All vectors are in the object frame.
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[allow(missing_docs)] // each variant's doc names its fields
 pub enum GraspTarget {
     /// Wrap the fingers around a cylinder-like part with this axis (unit, the thumb side
     /// first), centre and radius; the palm comes from `approach` (unit, from the hand to the

@@ -269,10 +269,9 @@ pub fn compute(model: &MjModel, ids: &Ids, hand: &HandSpec, object: &ObjectSpec,
     data.forward_kinematics();
     let ctrl: Vec<f64> = {
         let mut c = vec![0.0; model.ffi().nu as usize];
-        for (i, (a, qa)) in ids.posture.iter().enumerate() {
-            debug_assert_eq!(POSTURE_SERVOS.len(), ids.posture.len());
+        debug_assert_eq!(POSTURE_SERVOS.len(), ids.posture.len());
+        for (a, qa) in &ids.posture {
             c[*a] = data.qpos()[*qa];
-            let _ = i;
         }
         c
     };

@@ -35,6 +35,18 @@ fn norm(a: &W6) -> f64 {
     dot(a, a).sqrt()
 }
 
+/// The vertex ids of the facet that joins `p` (larger than every id) to the ridge of a facet
+/// with ids `fv` without the `k`-th: increasing again. (Select, not `copy_from_slice`, which
+/// calls memcpy for a variable length: 3% of a call.)
+#[inline]
+fn cone_ridge(fv: &[u32; D], k: usize, p: u32) -> [u32; D] {
+    let mut v = [p; D];
+    for t in 0..D - 1 {
+        v[t] = if t < k { fv[t] } else { fv[t + 1] };
+    }
+    v
+}
+
 /// A support function: `support(u, point)` returns max_{x in K} u . x and writes a maximiser
 /// into `point`; for a finite point set it also returns the maximiser's index in the seed list
 /// given to [`Epa::run`], so that the search knows when the maximiser is already a vertex.
@@ -511,9 +523,7 @@ impl Epa {
             // The new facet's vertices: the ridge (f's without the k-th, still increasing) and
             // then p, the largest id so far. Its neighbour across the ridge (opposite p) is g.
             let fv = self.fv[fu];
-            let mut v = [p; D];
-            v[..k].copy_from_slice(&fv[..k]);
-            v[k..D - 1].copy_from_slice(&fv[k + 1..]);
+            let v = cone_ridge(&fv, k, p);
             let (pf, pg) = (&self.planes[fu], &self.planes[gu]);
             // The new facet's hyperplane is in the pencil of the two planes through its ridge:
             // a = d_f a_g - d_g a_f, h = d_f h_g - d_g h_f (d the signed distances of p, d_f > 0
@@ -608,10 +618,13 @@ impl Epa {
     #[inline(never)]
     fn link_new_facets(&mut self, first: u32) -> Result<(), Inconsistent> {
         let n_new = self.planes.len() - first as usize;
-        let need = (n_new * 5).next_power_of_two() * 2;
-        if self.table.len() < need {
+        // At most 5 n / 2 faces are ever in the table (a face leaves it when met the second
+        // time): a load of at most 1/2 in the smallest power of two that allows it. Only that
+        // prefix of the table is used, so that it stays in L1 (8 KB for a typical insertion).
+        let size = (n_new * 5).next_power_of_two() * 2;
+        if self.table.len() < size {
             self.table.clear();
-            self.table.resize(need, Slot::default());
+            self.table.resize(size, Slot::default());
             self.table_stamp = 0;
         }
         self.table_stamp = self.table_stamp.wrapping_add(1);
@@ -620,7 +633,7 @@ impl Epa {
             self.table_stamp = 1;
         }
         let stamp = self.table_stamp;
-        let mask = self.table.len() - 1;
+        let mask = size - 1;
         let shift = 64 - mask.count_ones();
         let mut matched = 0;
         for id in first..self.planes.len() as u32 {
@@ -714,9 +727,7 @@ impl Epa {
             if j - i == 1 {
                 let (_, f, k) = self.keys[i];
                 let (fv, k) = (self.fv[f as usize], k as usize);
-                let mut v = [p; D];
-                v[..k].copy_from_slice(&fv[..k]);
-                v[k..D - 1].copy_from_slice(&fv[k + 1..]);
+                let v = cone_ridge(&fv, k, p);
                 if let Some((a, h, e)) = self.plane_from_vertices(&v, scale) {
                     self.push_facet(v, [NONE; D], a, h, e);
                 }
