@@ -3,6 +3,7 @@
 pub mod channels;
 pub mod dataset;
 pub mod error;
+pub mod pca;
 pub mod taxonomy;
 
 pub use channels::{CHANNELS, Channel, ChannelSet, NUM_CHANNELS, Region};
