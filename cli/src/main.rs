@@ -3,6 +3,7 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand, ValueEnum};
 
+mod cmd_calibrate;
 mod cmd_check;
 mod cmd_list;
 mod cmd_quality;
@@ -46,6 +47,9 @@ enum Cmd {
     /// Check the world: compile every scene, then close the hand from each pre-shape with a
     /// constant force pattern, lift 10 cm and hold 2 s; print the success and tracking table.
     Check(cmd_check::CheckArgs),
+    /// Choose each pre-shape's palm offset by simulation (the hold trial from a grid of
+    /// candidates) and write the table the library embeds.
+    Calibrate(cmd_calibrate::CalibrateArgs),
 }
 
 fn main() -> ExitCode {
@@ -55,5 +59,6 @@ fn main() -> ExitCode {
         Cmd::Scene(args) => cmd_scene::run(&args),
         Cmd::Quality(args) => cmd_quality::run(&args),
         Cmd::Check(args) => cmd_check::run(&args),
+        Cmd::Calibrate(args) => cmd_calibrate::run(&args),
     }
 }

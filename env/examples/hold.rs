@@ -5,6 +5,7 @@ fn main() {
     for o in synergrasp_env::objects::objects() {
         if only.as_deref().is_some_and(|n| n != o.name) { continue; }
         let mut w = synergrasp_env::World::new(&Default::default(), o.name).unwrap();
+        w.control.extensors = std::env::var("EXT").is_ok();
         for (g, _) in o.affordances.clone() {
             let t = w.hold_trial(g, force).unwrap();
             let err: Vec<String> = (0..18).filter(|&i| t.target[i] > 0.0).map(|i| format!("{:.1}", t.measured[i])).collect();

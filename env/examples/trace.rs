@@ -6,8 +6,8 @@ fn main() {
     let mut w = synergrasp_env::World::new(&Default::default(), &o).unwrap();
     w.reset_to(&g).unwrap();
     let gt = synergrasp_synergies::taxonomy::grasp_by_name(&g).unwrap();
-    let target: [f64; 18] = std::array::from_fn(|i| if gt.channels.contains(i) { 3.0 } else { 0.0 });
-    let mut ctl = ForceController::new(w.data.model(), Default::default());
+    let target: [f64; 18] = std::array::from_fn(|i| if gt.channels.contains(i) { 5.0 } else { 0.0 });
+    let mut ctl = ForceController::new(w.data.model(), synergrasp_env::control::ForceControlConfig { extensors: std::env::var("EXT").is_ok(), ..Default::default() });
     let n: usize = std::env::args().nth(3).map(|s| s.parse().unwrap()).unwrap_or(400);
     for step in 0..n {
         ctl.apply(&mut w.data, &target);

@@ -192,14 +192,23 @@ impl ForceController {
             for i in 0..NUM_CHANNELS {
                 self.filtered[i] += alpha * (s[self.touch_adr[i]] - self.filtered[i]);
                 let e = targets[i] - self.filtered[i];
-                if self.filtered[i] > self.cfg.contact_threshold && targets[i] > 0.0 {
+                let touching = self.filtered[i] > self.cfg.contact_threshold;
+                // with extensors, a channel without a target that touches is driven back to
+                // zero force too; without, it is slack
+                let tracked = targets[i] > 0.0 || (self.cfg.extensors && touching);
+                if touching && tracked {
                     let lim = self.cfg.integral_limit;
                     self.integral[i] = (self.integral[i] + self.cfg.ki * e * dt).clamp(-lim, lim);
                 } else {
                     // out of contact: bleed the integral off, do not wind up
                     self.integral[i] *= 0.99;
                 }
-                demand[i] = if targets[i] > 0.0 { (targets[i] + self.cfg.kp * e + self.integral[i]).max(0.0) } else { 0.0 };
+                let d = targets[i] + self.cfg.kp * e + self.integral[i];
+                demand[i] = match (tracked, self.cfg.extensors) {
+                    (false, _) => 0.0,
+                    (true, true) => d,
+                    (true, false) => d.max(0.0),
+                };
             }
         }
         self.contact_geometry(data);
@@ -208,7 +217,7 @@ impl ForceController {
         let (m, d) = (data.model().ffi() as *const _, data.ffi() as *const _ as *mut _);
         #[allow(clippy::needless_range_loop)] // k indexes demand, point, normal and site_body
         for k in 0..NUM_CHANNELS {
-            if demand[k] <= 0.0 {
+            if demand[k] == 0.0 {
                 continue;
             }
             // SAFETY: m and d are the valid model and data of `data`; jacp has 3 * nv entries;

@@ -104,7 +104,20 @@ fn posture(g: &GraspType) -> Posture {
 }
 
 /// Computes the pre-shape of grasp type `g` on the object of the (keyframe-less) `model`.
-pub fn compute(model: &MjModel, ids: &Ids, hand: &HandSpec, object: &ObjectSpec, g: &GraspType, target: &GraspTarget) -> Result<Keyframe> {
+///
+/// `offset` shifts the palm from its rule-based place, in the hand frame (m): the calibration
+/// (`synergrasp calibrate`, stored in `env/assets/preshapes.json`) picks it per object and grasp
+/// type by simulation.
+#[allow(clippy::too_many_arguments)]
+pub fn compute(
+    model: &MjModel,
+    ids: &Ids,
+    hand: &HandSpec,
+    object: &ObjectSpec,
+    g: &GraspType,
+    target: &GraspTarget,
+    offset: [f64; 3],
+) -> Result<Keyframe> {
     let mut data = MjData::new(model);
     let qadr = |name: &str| -> usize {
         let j = model.name_to_id(MjtObj::mjOBJ_JOINT, &format!("rh_{name}")).unwrap_or_else(|| panic!("joint rh_{name}"));
@@ -174,7 +187,7 @@ pub fn compute(model: &MjModel, ids: &Ids, hand: &HandSpec, object: &ObjectSpec,
         }
     };
     let quat = UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(r));
-    let pos = world - r * local;
+    let pos = world - r * (local - Vector3::from(offset));
     let q4 = [quat.w, quat.i, quat.j, quat.k];
     data.qpos_mut()[root..root + 3].copy_from_slice(pos.as_slice());
     data.qpos_mut()[root + 3..root + 7].copy_from_slice(&q4);
@@ -336,7 +349,7 @@ fn pad_ik(
         let mut overlap = 0.0;
         for &a in geoms {
             for &b in obstacles {
-                overlap += (-data.geom_distance(a, b, 0.01, None)).max(0.0);
+                overlap += (GAP - data.geom_distance(a, b, 0.01, None)).max(0.0);
             }
         }
         (pad - goal).norm_squared() / 1e-4 + 0.3 * (1.0 - n.dot(&normal)) + 10.0 * out + 1e3 * overlap
@@ -400,4 +413,28 @@ fn nelder_mead(mut f: impl FnMut(&[f64]) -> f64, x0: Vec<f64>, step: f64, iters:
     }
     simplex.sort_by(|a, b| a.0.total_cmp(&b.0));
     simplex.swap_remove(0)
+}
+
+/// The calibrated palm offsets, embedded from `env/assets/preshapes.json`: a JSON object
+/// `{"<object>/<grasp>": [x, y, z], ...}` in the hand frame (m). Pairs not in it use no offset.
+pub fn calibrated_offset(object: &str, grasp: &str) -> [f64; 3] {
+    static TABLE: std::sync::OnceLock<std::collections::HashMap<String, [f64; 3]>> = std::sync::OnceLock::new();
+    let table = TABLE.get_or_init(|| {
+        serde_json::from_str(include_str!("../assets/preshapes.json")).expect("env/assets/preshapes.json is valid JSON")
+    });
+    table.get(&format!("{object}/{grasp}")).copied().unwrap_or([0.0; 3])
+}
+
+/// The candidate offsets the calibration tries (hand frame, m): the palm 1.5 cm further along
+/// or back along the fingers, 1 cm towards either side, and 1 cm further from the object.
+pub fn calibration_grid() -> Vec<[f64; 3]> {
+    let mut v = Vec::new();
+    for z in [0.0, 0.01] {
+        for x in [0.0, -0.015, 0.015] {
+            for y in [0.0, -0.01, 0.01] {
+                v.push([x, y, z]);
+            }
+        }
+    }
+    v
 }

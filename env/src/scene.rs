@@ -58,7 +58,8 @@ pub fn scene_xml(hand: &HandSpec, object: &ObjectSpec, keyframes: &[Keyframe]) -
     if !keyframes.is_empty() {
         writeln!(w, "  <keyframe>").unwrap();
         for k in keyframes {
-            let join = |v: &[f64]| v.iter().map(|&a| f(a)).collect::<Vec<_>>().join(" ");
+            // shortest round-trip form: the compiled keyframe is bitwise the computed one
+            let join = |v: &[f64]| v.iter().map(|a| a.to_string()).collect::<Vec<_>>().join(" ");
             writeln!(w, r#"    <key name="{}" qpos="{}" mpos="{}" mquat="{}" ctrl="{}"/>"#,
                 k.name, join(&k.qpos), join(&k.mocap_pos), join(&k.mocap_quat), join(&k.ctrl)).unwrap();
         }

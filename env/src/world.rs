@@ -123,6 +123,10 @@ pub struct World {
     pub ids: Ids,
     /// Model and data.
     pub data: MjData<Arc<MjModel>>,
+    /// Settings of the force controller the trials use.
+    pub control: crate::control::ForceControlConfig,
+    /// The scene without keyframes, for computing other pre-shapes.
+    bare: MjModel,
 }
 
 /// Look an object up by name, with an error listing the valid names.
@@ -152,14 +156,17 @@ impl World {
         let keyframes = object
             .affordances
             .iter()
-            .map(|(g, target)| preshape::compute(&bare, &ids, hand, &object, find_grasp(g)?, target))
+            .map(|(g, target)| {
+                let offset = preshape::calibrated_offset(object.name, g);
+                preshape::compute(&bare, &ids, hand, &object, find_grasp(g)?, target, offset)
+            })
             .collect::<Result<Vec<_>>>()?;
         let xml = scene_xml(hand, &object, &keyframes);
         let model = Arc::new(compile(&xml, object.name)?);
         let mut data = MjData::new(model);
         data.reset_keyframe(0).expect("keyframe 0 exists: every object affords a grasp");
         data.forward();
-        Ok(World { hand: hand.clone(), object, xml, keyframes, ids, data })
+        Ok(World { hand: hand.clone(), object, xml, keyframes, ids, data, control: Default::default(), bare })
     }
 
     /// The model.
@@ -183,6 +190,28 @@ impl World {
         self.data.reset_keyframe(k).expect("keyframe index checked");
         self.data.forward();
         Ok(())
+    }
+
+    /// The pre-shape of `grasp` with the palm shifted by `offset` (hand frame, m) from its
+    /// rule-based place (the calibration's candidates).
+    pub fn preshape_with_offset(&self, grasp: &str, offset: [f64; 3]) -> Result<Keyframe> {
+        let g = find_grasp(grasp)?;
+        let target = self.object.target(grasp).ok_or_else(|| EnvError::NotAfforded {
+            object: self.object.name.into(),
+            grasp: grasp.into(),
+            valid: self.keyframes.iter().map(|k| k.name.as_str()).collect::<Vec<_>>().join(", "),
+        })?;
+        preshape::compute(&self.bare, &self.ids, &self.hand, &self.object, g, target, offset)
+    }
+
+    /// Sets the state to a keyframe (velocities zero) and runs `mj_forward`.
+    pub fn set_state(&mut self, key: &Keyframe) {
+        self.data.reset();
+        self.data.qpos_mut().copy_from_slice(&key.qpos);
+        self.data.mocap_pos_mut()[0] = key.mocap_pos;
+        self.data.mocap_quat_mut()[0] = key.mocap_quat;
+        self.data.ctrl_mut().copy_from_slice(&key.ctrl);
+        self.data.forward();
     }
 
     /// The 18 touch sensor readings (N).
@@ -235,6 +264,9 @@ pub struct HoldTrial {
 pub const TRIAL_FORCE_N: f64 = 5.0;
 /// Timing of the closing-and-lifting trial (s): close, lift 10 cm (smoothstep), hold.
 pub const TRIAL_CLOSE_S: f64 = 0.6;
+/// The force pattern rises linearly to its constant value over this time (s): a step would
+/// let the first phalanx to touch push the object away before the others arrive.
+pub const TRIAL_RAMP_S: f64 = 0.3;
 /// Duration of the lift.
 pub const TRIAL_LIFT_S: f64 = 1.0;
 /// Duration of the hold after the lift.
@@ -304,7 +336,7 @@ impl World {
         self.reset_to(grasp)?;
         let fix = self.model().name_to_id(MjtObj::mjOBJ_EQUALITY, "object_fix").expect("scene has object_fix");
         self.data.eq_active_mut()[fix] = true;
-        let mut ctl = crate::control::ForceController::new(self.data.model(), Default::default());
+        let mut ctl = crate::control::ForceController::new(self.data.model(), self.control.clone());
         let target: [f64; NUM_CHANNELS] = std::array::from_fn(|i| if g.channels.contains(i) { force } else { 0.0 });
         let dt = self.model().opt().timestep;
         let (n, window) = ((1.0 / dt).round() as usize, (0.3 / dt).round() as usize);
@@ -325,11 +357,16 @@ impl World {
     }
 
     /// Closes the hand from a grasp type's pre-shape with a constant force pattern on its
-    /// loaded channels, lifts the mount 10 cm, holds 2 s, and reports whether the object stayed.
+    /// loaded channels (reached by a 0.3 s ramp), lifts the mount 10 cm, holds 2 s, and reports whether the object stayed.
     pub fn hold_trial(&mut self, grasp: &str, force_per_channel: f64) -> Result<HoldTrial> {
-        let g = find_grasp(grasp)?;
         self.reset_to(grasp)?;
-        let mut ctl = crate::control::ForceController::new(self.data.model(), Default::default());
+        self.hold_trial_from_here(grasp, force_per_channel)
+    }
+
+    /// The hold trial from the current state (see [`World::hold_trial`]).
+    pub fn hold_trial_from_here(&mut self, grasp: &str, force_per_channel: f64) -> Result<HoldTrial> {
+        let g = find_grasp(grasp)?;
+        let mut ctl = crate::control::ForceController::new(self.data.model(), self.control.clone());
         let target: [f64; NUM_CHANNELS] = std::array::from_fn(|i| if g.channels.contains(i) { force_per_channel } else { 0.0 });
         let dt = self.model().opt().timestep;
         let z0 = self.data.mocap_pos()[0][2];
@@ -347,7 +384,9 @@ impl World {
                 let s = ((step - n_close) as f64 / n_lift as f64).min(1.0);
                 self.data.mocap_pos_mut()[0][2] = z0 + TRIAL_LIFT_M * s * s * (3.0 - 2.0 * s);
             }
-            ctl.apply(&mut self.data, &target);
+            let ramp = (step as f64 * dt / TRIAL_RAMP_S).min(1.0);
+            let now: [f64; NUM_CHANNELS] = std::array::from_fn(|i| ramp * target[i]);
+            ctl.apply(&mut self.data, &now);
             self.data.step();
             if step + 1 == n_close {
                 reference = self.object_in_palm();

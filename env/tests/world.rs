@@ -62,7 +62,13 @@ fn every_scene_compiles_and_steps_2s_under_actuator_noise_without_warnings() {
 /// holding 2 s keeps the object within 1 cm of its place in the palm.
 #[test]
 fn analysed_grasps_hold_the_object_through_the_lift() {
-    for (object, grasp) in [("marker", "small_diameter"), ("wood_block", "prismatic_3_finger"), ("wood_block", "palmar_pinch"), ("box", "parallel_extension")] {
+    for (object, grasp) in [
+        ("marker", "small_diameter"),
+        ("tennis_ball", "tripod"),
+        ("box", "parallel_extension"),
+        ("wood_block", "palmar_pinch"),
+        ("wood_block", "prismatic_3_finger"),
+    ] {
         let t = world(object).hold_trial(grasp, synergrasp_env::world::TRIAL_FORCE_N).unwrap();
         assert!(t.held, "{object} {grasp}: displacement {:.4} m, lift {:.4} m", t.displacement, t.lift);
         assert!(t.displacement < 0.01 && t.lift > 0.09);
@@ -70,11 +76,11 @@ fn analysed_grasps_hold_the_object_through_the_lift() {
     }
 }
 
-/// Known failures (tripod, power disk, lateral): kept to show the gap, run with `--ignored`.
+/// Known failures (power disk, lateral): kept to show the gap, run with `--ignored`.
 #[test]
-#[ignore = "tripod, power_disk and lateral do not hold yet; see the success table in issue #2"]
+#[ignore = "power_disk and lateral do not hold yet; see the success table in issue #2"]
 fn remaining_analysed_grasps_hold() {
-    for (object, grasp) in [("tennis_ball", "tripod"), ("jar_lid", "power_disk"), ("card", "lateral")] {
+    for (object, grasp) in [("jar_lid", "power_disk"), ("card", "lateral")] {
         let t = world(object).hold_trial(grasp, synergrasp_env::world::TRIAL_FORCE_N).unwrap();
         assert!(t.held, "{object} {grasp}: displacement {:.4} m", t.displacement);
     }
