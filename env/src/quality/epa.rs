@@ -110,8 +110,8 @@ struct Plane {
     a: W6,
     /// Offset a . v of the facet's vertices.
     h: f64,
-    /// Signed distance a . p - h of the point being inserted (scratch, valid while the facet's
-    /// mark is the current stamp).
+    /// Signed distance a . p - h of the point being inserted (scratch, set by the visibility
+    /// search on the visible facets and those beyond the horizon).
     d: f64,
 }
 
@@ -166,8 +166,8 @@ pub(crate) struct Epa {
     /// Vertex ids, increasing; `nb[f][k]` is the neighbour across the ridge without `fv[f][k]`.
     fv: Vec<[u32; D]>,
     nb: Vec<[u32; D]>,
-    /// `DEAD`, or the stamp of the last insertion that tested the facet (`stamp`: visible,
-    /// `stamp + 1`: not visible).
+    /// `DEAD`, the stamp of the last insertion whose visibility search found the facet
+    /// visible, or 0.
     mark: Vec<u32>,
     /// A bound on max |a . v - h| over the facet's vertices, divided by the data's scale: how
     /// far rounding may have moved the plane (see [`Epa::insert`]).
@@ -176,8 +176,11 @@ pub(crate) struct Epa {
     seed_vertex: Vec<bool>,
     resid: Vec<W6>,
     visible: Vec<u32>,
-    /// (visible facet, index of the ridge, facet beyond it), then (.., .., new facet).
+    /// (visible facet, index of the ridge, facet beyond it).
     horizon: Vec<(u32, u8, u32)>,
+    /// The lengths in use of `visible` and `horizon` (buffers long enough for the worst case).
+    n_visible: usize,
+    n_horizon: usize,
     table: Vec<Slot>,
     table_stamp: u32,
     keys: Vec<(u128, u32, u8)>,
@@ -517,7 +520,7 @@ impl Epa {
     fn insert(&mut self, f0: u32, p: u32, scale: f64) -> Result<(), Inconsistent> {
         self.find_visible(f0, p, scale);
         let first_new = self.planes.len() as u32;
-        for hi in 0..self.horizon.len() {
+        for hi in 0..self.n_horizon {
             let (f, k, g) = self.horizon[hi];
             let (fu, gu, k) = (f as usize, g as usize, k as usize);
             // The new facet's vertices: the ridge (f's without the k-th, still increasing) and
@@ -556,54 +559,71 @@ impl Epa {
             let mut nb = [NONE; D];
             nb[D - 1] = g;
             let id = self.push_facet(v, nb, a, h, e);
+            // g's slot that named f now names the new facet. (A select, not `position`, whose
+            // exit is a misprediction half the time.)
             let gn = &mut self.nb[gu];
-            match gn.iter().position(|&x| x == f) {
-                Some(j) => gn[j] = id,
-                None => return Err(Inconsistent),
+            let mut j = D;
+            for t in 0..D {
+                j = if gn[t] == f { t } else { j };
             }
+            if j == D {
+                return Err(Inconsistent);
+            }
+            gn[j] = id;
         }
         self.link_new_facets(first_new)
     }
 
-    /// The facets that see `p` (into `visible`, from `f0`, which does, by breadth-first search
-    /// over neighbour links: the visible region of a convex polytope is connected) and the
-    /// horizon ridges (into `horizon`); the visible facets are marked dead.
+    /// The facets that see `p` (into `visible[..n_visible]`, from `f0`, which does, by
+    /// breadth-first search over neighbour links: the visible region of a convex polytope is
+    /// connected) and the horizon ridges (into `horizon[..n_horizon]`); the visible facets are
+    /// marked dead.
+    ///
+    /// Without data-dependent branches: whether a neighbour sees p, and whether it was seen
+    /// before, go either way at random (callgrind: 1.3 mispredictions per facet created, some
+    /// 15% of a call). Every neighbour's distance is computed (again: it comes out the same),
+    /// and the pushes write unconditionally and advance by the condition, into buffers kept
+    /// long enough for the worst case.
     #[inline(never)]
     fn find_visible(&mut self, f0: u32, p: u32, scale: f64) {
         let vis_tol = 1e-13 * scale;
         self.next_stamp();
-        let (vis, inv) = (self.stamp, self.stamp + 1);
+        let vis = self.stamp;
+        let cap = self.planes.len();
+        if self.visible.len() < cap {
+            self.visible.resize(cap, 0);
+        }
+        if self.horizon.len() < D * cap {
+            self.horizon.resize(D * cap, (0, 0, 0));
+        }
         let pt = self.verts[p as usize];
-        self.visible.clear();
-        self.horizon.clear();
+        // f0 counts as seen: its support gap passed a finer test than vis_tol.
         self.mark[f0 as usize] = vis;
-        self.visible.push(f0);
+        self.visible[0] = f0;
+        let (mut nv, mut nh) = (1, 0);
         let mut i = 0;
-        while i < self.visible.len() {
+        while i < nv {
             let f = self.visible[i];
             i += 1;
             let nb = self.nb[f as usize];
             for (k, &g) in nb.iter().enumerate() {
-                let m = self.mark[g as usize];
-                if m == vis {
-                    continue;
-                }
-                if m != inv {
-                    let pl = &mut self.planes[g as usize];
-                    pl.d = dot(&pl.a, &pt) - pl.h;
-                    if pl.d > vis_tol {
-                        self.mark[g as usize] = vis;
-                        self.visible.push(g);
-                        continue;
-                    }
-                    self.mark[g as usize] = inv;
-                }
-                self.horizon.push((f, k as u8, g));
+                let pl = &mut self.planes[g as usize];
+                let d = dot(&pl.a, &pt) - pl.h;
+                let seen = self.mark[g as usize] == vis;
+                pl.d = d;
+                let sees = d > vis_tol;
+                self.visible[nv] = g;
+                nv += (sees & !seen) as usize;
+                self.mark[g as usize] = if sees | seen { vis } else { 0 };
+                self.horizon[nh] = (f, k as u8, g);
+                nh += !(sees | seen) as usize;
             }
         }
-        for &f in &self.visible {
+        for &f in &self.visible[..nv] {
             self.mark[f as usize] = DEAD;
         }
+        self.n_visible = nv;
+        self.n_horizon = nh;
     }
 
     /// Links the new facets `first..` to each other. New facet R + p has, across the face
@@ -671,9 +691,9 @@ impl Epa {
         Ok(())
     }
 
-    /// Moves to fresh visibility stamps (two per insertion), resetting the marks on a wrap.
+    /// Moves to a fresh visibility stamp, resetting the marks on a wrap.
     fn next_stamp(&mut self) {
-        if self.stamp >= DEAD - 3 {
+        if self.stamp >= DEAD - 1 {
             for m in self.mark.iter_mut() {
                 if *m != DEAD {
                     *m = 0;
@@ -681,7 +701,7 @@ impl Epa {
             }
             self.stamp = 0;
         }
-        self.stamp += 2;
+        self.stamp += 1;
     }
 
     /// The insertion used after an inconsistency: every facet that sees `p` goes, and every
