@@ -3,6 +3,7 @@
 pub mod channels;
 pub mod dataset;
 pub mod error;
+pub mod gmm;
 pub mod pca;
 pub mod taxonomy;
 
