@@ -98,6 +98,8 @@ fn posture(g: &GraspType) -> Posture {
         0 if loaded(0) => thumb.clone(),
         0 => thumb_away.clone(),
         _ if loaded(d) => fingers.clone(),
+        // key grip: the other fingers curl into a fist under the index
+        _ if g.family == Family::Lateral => finger((80.0, 80.0), (95.0, 95.0), (70.0, 70.0)),
         _ => tucked(),
     });
     Posture { digits, fixed }
@@ -162,13 +164,29 @@ pub fn compute(
             let local = Vector3::new(0.80 * dims.palm_length, 0.0, -palm_surface);
             (r, local, v3(center) + rest - n * (radius + GAP))
         }
-        GraspTarget::Around { center, radius: _, half_height, approach } => {
+        GraspTarget::Around { center, radius, half_height, approach } => {
             let n = v3(approach).normalize();
             let r = frame(-Vector3::z(), Vector3::x(), n, Vector3::x());
             let precision = g.class == synergrasp_synergies::taxonomy::GraspClass::Precision;
             let clearance = if precision { 0.45 * 0.27 * dims.hand_length } else { GAP };
-            let local = Vector3::new(0.55 * dims.palm_length, 0.0, -palm_surface);
+            // a disk: the knuckles just past the far rim, so that the fingers close on the rim
+            // and not on the face; a sphere: under the middle of the palm
+            let x = if g.family == Family::Disk && !precision {
+                dims.palm_length - radius - 0.005
+            } else {
+                0.55 * dims.palm_length
+            };
+            let local = Vector3::new(x, 0.0, -palm_surface);
             (r, local, v3(center) + rest - n * (half_height + clearance))
+        }
+        GraspTarget::Pinch { center, opposition, width, approach } if g.family == Family::Lateral => {
+            // key grip: the index curled, its radial side up under the object, the palm facing
+            // sideways; the thumb pad will press from above
+            let up = -v3(opposition).normalize();
+            let r = frame(Vector3::y(), Vector3::x(), up, v3(approach));
+            let index_mp = site(&data, "rh_index_mp_site");
+            let radius = 0.95 * 0.047 * dims.hand_length;
+            (r, index_mp + Vector3::y() * radius, v3(center) + rest - up * (width / 2.0 + GAP))
         }
         GraspTarget::Pinch { center, opposition, width: _, approach } => {
             let thumb = site(&data, "rh_thumb_dp_site");
