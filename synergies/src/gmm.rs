@@ -4,15 +4,17 @@
 //! the k synergy coordinates s).
 //!
 //! **Fit.** k-means++ seeding (seeded ChaCha8), Lloyd's k-means, then EM with full covariances. The
-//! covariances are regularised by a penalty on the inverse: EM maximises the penalised
-//! log-likelihood
+//! covariances are regularised by an inverse-Wishart-like prior
+//! p(Sigma) ∝ |Sigma|^(-nu/2) exp(-(eps/2) tr Sigma^-1): EM maximises the penalised log-likelihood
 //!
-//!   L(theta) = sum_n log p(x_n) - (eps / 2) sum_j tr(Sigma_j^-1),
+//!   L(theta) = sum_n log p(x_n) - sum_j [ (nu/2) log det Sigma_j + (eps/2) tr(Sigma_j^-1) ],
 //!
-//! whose M-step is Sigma_j = S_j + (eps / N_j) I (S_j the responsibility-weighted scatter, N_j the
-//! component's effective count). This is an epsilon on the diagonal, larger for a component with few
-//! points, that keeps every Sigma_j positive definite, and, being a proper EM (MAP) step, it makes L
-//! non-decreasing from iteration to iteration, up to rounding.
+//! whose M-step is Sigma_j = (N_j S_j + eps I) / (N_j + nu) (S_j the responsibility-weighted
+//! scatter, N_j the component's effective count). That is an epsilon on the diagonal, about
+//! eps / N_j for a well-supported component (with S_j shrunk by N_j / (N_j + nu)), and eps / nu for
+//! one without support, so every Sigma_j stays positive definite and bounded; and as a proper EM
+//! (MAP) step it makes L non-decreasing from iteration to iteration, up to rounding. (A fixed
+//! S_j + eps I, as scikit-learn does, is not the maximiser of any fixed objective.)
 //!
 //! **GMR.** Splitting each component into the input t and the output s,
 //!
@@ -45,9 +47,12 @@ pub struct GmmConfig {
     /// EM stops when the penalised log-likelihood grows by at most `tol * |L|` in one iteration.
     /// Default 1e-10.
     pub tol: f64,
-    /// The regularisation eps: Sigma_j = S_j + (eps / N_j) I. Default 1e-3 (with ~300 points per
-    /// component, 3e-6 on the diagonal; the data are normalised forces, variances 1e-4..1e-1).
+    /// The regularisation eps of Sigma_j = (N_j S_j + eps I) / (N_j + nu). Default 1e-4: with ~300
+    /// points per component about 3e-7 on the diagonal (the data are normalised forces and
+    /// normalised time, variances 1e-5..1e-1); a component without support gets eps / nu = 1e-4.
     pub reg_covar: f64,
+    /// The prior's degrees of freedom nu (> 0). Default 1.
+    pub reg_dof: f64,
     /// Most Lloyd iterations of the k-means initialisation. Default 100.
     pub kmeans_iter: usize,
     /// Seed of the k-means++ seeding. Default 0.
@@ -56,7 +61,7 @@ pub struct GmmConfig {
 
 impl Default for GmmConfig {
     fn default() -> Self {
-        GmmConfig { num_components: 5, max_iter: 500, tol: 1e-10, reg_covar: 1e-3, kmeans_iter: 100, seed: 0 }
+        GmmConfig { num_components: 5, max_iter: 500, tol: 1e-10, reg_covar: 1e-4, reg_dof: 1.0, kmeans_iter: 100, seed: 0 }
     }
 }
 
@@ -92,6 +97,8 @@ struct Factor {
     log_norm: f64,
     /// tr(Sigma^-1).
     trace_inv: f64,
+    /// log det Sigma.
+    log_det: f64,
 }
 
 impl Gmm {
@@ -167,7 +174,7 @@ impl Gmm {
                 let trace_inv = inv.trace();
                 let lrow: Vec<f64> = (0..d).flat_map(|r| (0..d).map(move |c| (r, c))).map(|(r, c)| l[(r, c)]).collect();
                 let log_norm = self.weights[j].ln() - 0.5 * d as f64 * (2.0 * std::f64::consts::PI).ln() - 0.5 * log_det;
-                Ok(Factor { l: lrow, log_norm, trace_inv })
+                Ok(Factor { l: lrow, log_norm, trace_inv, log_det })
             })
             .collect()
     }
@@ -207,7 +214,10 @@ impl Gmm {
         if !(cfg.reg_covar > 0.0 && cfg.reg_covar.is_finite()) {
             return Err(SynergiesError::invalid("reg_covar", format!("{}; must be > 0", cfg.reg_covar)));
         }
-        let eps = cfg.reg_covar;
+        if !(cfg.reg_dof > 0.0 && cfg.reg_dof.is_finite()) {
+            return Err(SynergiesError::invalid("reg_dof", format!("{}; must be > 0", cfg.reg_dof)));
+        }
+        let (eps, nu) = (cfg.reg_covar, cfg.reg_dof);
         let mut rng = ChaCha8Rng::seed_from_u64(cfg.seed);
         let labels = kmeans(data, dim, k, cfg.kmeans_iter, &mut rng);
 
@@ -217,8 +227,7 @@ impl Gmm {
             resp[i * k + l] = 1.0;
         }
         let mut gmm = Gmm { dim, weights: vec![1.0 / k as f64; k], means: vec![0.0; k * dim], covariances: vec![0.0; k * dim * dim] };
-        let global = scatter(data, dim, None, &mean_of(data, dim, None));
-        m_step(&mut gmm, data, &resp, eps, &global);
+        m_step(&mut gmm, data, &resp, eps, nu);
 
         let mut objective = Vec::new();
         let mut converged = false;
@@ -243,7 +252,7 @@ impl Gmm {
                     resp[i * k + j] = (lj[j] - lse).exp();
                 }
             }
-            let obj = ll - 0.5 * eps * f.iter().map(|f| f.trace_inv).sum::<f64>();
+            let obj = ll - f.iter().map(|f| 0.5 * nu * f.log_det + 0.5 * eps * f.trace_inv).sum::<f64>();
             iterations = it + 1;
             let done = objective.last().is_some_and(|&prev: &f64| obj - prev <= cfg.tol * obj.abs());
             objective.push(obj);
@@ -251,7 +260,7 @@ impl Gmm {
                 converged = true;
                 break;
             }
-            m_step(&mut gmm, data, &resp, eps, &global);
+            m_step(&mut gmm, data, &resp, eps, nu);
         }
         let log_likelihood = gmm.log_likelihood(data);
         Ok((gmm, FitReport { iterations, converged, objective, log_likelihood }))
@@ -326,9 +335,9 @@ fn scatter(data: &[f64], dim: usize, w: Option<&[f64]>, m: &[f64]) -> Vec<f64> {
     s
 }
 
-/// M-step: weights, means, Sigma_j = S_j + (eps / N_j) I. A component without support keeps its
-/// mean and takes the data's global scatter.
-fn m_step(g: &mut Gmm, data: &[f64], resp: &[f64], eps: f64, global: &[f64]) {
+/// M-step: weights, means, Sigma_j = (N_j S_j + eps I) / (N_j + nu). A component without any
+/// support (N_j = 0) keeps its mean (it has weight 0, so the objective does not depend on it).
+fn m_step(g: &mut Gmm, data: &[f64], resp: &[f64], eps: f64, nu: f64) {
     let (dim, k) = (g.dim, g.weights.len());
     let n = data.len() / dim;
     let mut w = vec![0.0; n];
@@ -339,21 +348,19 @@ fn m_step(g: &mut Gmm, data: &[f64], resp: &[f64], eps: f64, global: &[f64]) {
         let nj: f64 = w.iter().sum();
         g.weights[j] = nj / n as f64;
         let d2 = dim * dim;
-        if nj > 1e-10 * n as f64 && nj > 1e-300 {
+        let mut s = vec![0.0; d2];
+        if nj > 0.0 {
             let m = mean_of(data, dim, Some(&w));
-            let mut s = scatter(data, dim, Some(&w), &m);
-            for a in 0..dim {
-                s[a * dim + a] += eps / nj;
-            }
+            // scatter() divides by N_j; the M-step wants N_j S_j / (N_j + nu)
+            s = scatter(data, dim, Some(&w), &m);
+            let shrink = nj / (nj + nu);
+            s.iter_mut().for_each(|v| *v *= shrink);
             g.means[j * dim..(j + 1) * dim].copy_from_slice(&m);
-            g.covariances[j * d2..(j + 1) * d2].copy_from_slice(&s);
-        } else {
-            let mut s = global.to_vec();
-            for a in 0..dim {
-                s[a * dim + a] += eps;
-            }
-            g.covariances[j * d2..(j + 1) * d2].copy_from_slice(&s);
         }
+        for a in 0..dim {
+            s[a * dim + a] += eps / (nj + nu);
+        }
+        g.covariances[j * d2..(j + 1) * d2].copy_from_slice(&s);
     }
     let total: f64 = g.weights.iter().sum();
     g.weights.iter_mut().for_each(|w| *w /= total);

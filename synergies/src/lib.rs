@@ -4,7 +4,9 @@ pub mod channels;
 pub mod dataset;
 pub mod error;
 pub mod gmm;
+pub mod model_io;
 pub mod pca;
+pub mod static_model;
 pub mod taxonomy;
 
 pub use channels::{CHANNELS, Channel, ChannelSet, NUM_CHANNELS, Region};

@@ -26,3 +26,41 @@ pub fn run_python(code: &str, args: &[&str]) -> String {
     assert!(out.status.success(), "python failed:\n{}\n--- code ---\n{code}", String::from_utf8_lossy(&out.stderr));
     String::from_utf8(out.stdout).unwrap()
 }
+
+use rand::{RngExt, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use synergrasp_synergies::taxonomy::grasp_by_name;
+use synergrasp_synergies::{Dataset, NUM_CHANNELS, NUM_STEPS, Pattern};
+
+/// A synthetic data set with human-like structure: per grasp type, its loaded channels rise
+/// smoothly (staggered onsets, random plateau and speed) to a plateau; the others stay near zero.
+pub fn synthetic_dataset(types: &[&str], per_type: usize, seed: u64) -> Dataset {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let mut ds = Dataset::new(32.4);
+    for name in types {
+        let g = grasp_by_name(name).unwrap();
+        for _ in 0..per_type {
+            let level = 0.3 + 0.3 * rng.random::<f64>();
+            let speed = 4.0 + 4.0 * rng.random::<f64>();
+            let onset: Vec<f64> = (0..NUM_CHANNELS).map(|c| 0.05 * (c % 5) as f64 + 0.05 * rng.random::<f64>()).collect();
+            let share: Vec<f64> = (0..NUM_CHANNELS).map(|_| 0.6 + 0.4 * rng.random::<f64>()).collect();
+            let mut p: Pattern = [[0.0; NUM_CHANNELS]; NUM_STEPS];
+            for (i, f) in p.iter_mut().enumerate() {
+                let t = i as f64 / 45.0;
+                for c in 0..NUM_CHANNELS {
+                    let v = if g.channels.contains(c) {
+                        let x = ((t - onset[c]) * speed).max(0.0);
+                        level * share[c] * (1.0 - (-x).exp())
+                    } else {
+                        0.0
+                    };
+                    f[c] = (v + 0.003 * rng.random::<f64>()).clamp(0.0, 1.0) as f32;
+                }
+            }
+            ds.forces.push(p);
+            ds.grasp_type.push(g.feix_id);
+            ds.object_id.push(ds.len() % 14);
+        }
+    }
+    ds
+}
