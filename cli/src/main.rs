@@ -3,6 +3,7 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand, ValueEnum};
 
+mod cmd_assets;
 mod cmd_calibrate;
 mod cmd_check;
 mod cmd_list;
@@ -50,6 +51,8 @@ enum Cmd {
     /// Choose each pre-shape's palm offset by simulation (the hold trial from a grid of
     /// candidates) and write the table the library embeds.
     Calibrate(cmd_calibrate::CalibrateArgs),
+    /// Write the hand, object and scene MJCF files (hand/, objects/, scenes/) into a folder.
+    Assets(cmd_assets::AssetsArgs),
 }
 
 fn main() -> ExitCode {
@@ -60,5 +63,6 @@ fn main() -> ExitCode {
         Cmd::Quality(args) => cmd_quality::run(&args),
         Cmd::Check(args) => cmd_check::run(&args),
         Cmd::Calibrate(args) => cmd_calibrate::run(&args),
+        Cmd::Assets(args) => cmd_assets::run(&args),
     }
 }

@@ -190,8 +190,6 @@ impl HandSpec {
         writeln!(w, "  </tendon>").unwrap();
         writeln!(w, "  <equality>").unwrap();
         writeln!(w, r#"    <weld name="rh_mount_weld" body1="rh_mount" body2="rh_palm" solref="0.01 1"/>"#).unwrap();
-        // holds the object in place for force-tracking measurements; off in normal use
-        writeln!(w, r#"    <weld name="object_fix" body1="object" active="false"/>"#).unwrap();
         writeln!(w, "  </equality>").unwrap();
         writeln!(w, "  <actuator>").unwrap();
         for c in CHANNELS.iter() {

@@ -186,9 +186,10 @@ impl Part {
         }
     }
 
-    fn mjcf(&self, name: &str, mass: f64, w: &mut String) {
+    fn mjcf(&self, name: &str, mass: f64, friction: f64, w: &mut String) {
+        let friction = format!(r#"friction="{} 0.01 0.0001""#, f(friction));
         let v = |p: [f64; 3]| format!("{} {} {}", f(p[0]), f(p[1]), f(p[2]));
-        let common = format!(r#"name="{name}" mass="{}" class="object""#, f(mass));
+        let common = format!(r#"name="{name}" mass="{}" {friction} {OBJECT_GEOM}"#, f(mass));
         match *self {
             Part::Box { center, half, yaw } => writeln!(w,
                 r#"      <geom {common} type="box" pos="{}" size="{}" euler="0 0 {}"/>"#,
@@ -204,6 +205,11 @@ impl Part {
         .unwrap();
     }
 }
+
+/// Contact and look of every object geom. Priority 1: a contact with the skin takes the
+/// object's friction; condim 4: torsional friction (0.01 m) stands for the finger pad's contact
+/// area, without which a two-finger pinch lets the object spin about the pinch axis.
+const OBJECT_GEOM: &str = r#"contype="1" conaffinity="1" condim="4" priority="1" rgba="0.3 0.5 0.8 1" solref="0.01 1" solimp="0.9 0.97 0.001""#;
 
 /// How a grasp type takes an object: the part to grasp and the direction of opposition.
 /// All vectors are in the object frame.
@@ -303,7 +309,7 @@ impl ObjectSpec {
         writeln!(w, r#"    <body name="object" pos="{} {} 0">"#, f(self.rest_xy[0]), f(self.rest_xy[1])).unwrap();
         writeln!(w, r#"      <freejoint name="object_root"/>"#).unwrap();
         for (i, p) in self.parts.iter().enumerate() {
-            p.mjcf(&format!("object_{i}"), self.mass * p.volume() / total, &mut w);
+            p.mjcf(&format!("object_{i}"), self.mass * p.volume() / total, self.friction, &mut w);
         }
         let c = self.center_of_mass();
         writeln!(w, r#"      <site name="object_com" pos="{} {} {}" size="0.003" rgba="1 0 0 1"/>"#, f(c[0]), f(c[1]), f(c[2])).unwrap();

@@ -27,34 +27,78 @@ pub struct Keyframe {
     pub ctrl: Vec<f64>,
 }
 
-/// The MJCF of a scene with the given keyframes.
-pub fn scene_xml(hand: &HandSpec, object: &ObjectSpec, keyframes: &[Keyframe]) -> String {
+/// The hand's MJCF sections (defaults, bodies, tendons, mount weld, actuators, sensors), to
+/// sit at the top level of a `<mujoco>` element.
+fn hand_sections(hand: &HandSpec) -> String {
     let h = hand.mjcf();
-    let mut x = String::new();
-    let w = &mut x;
-    writeln!(w, r#"<mujoco model="synergrasp_{}">"#, object.name).unwrap();
-    writeln!(w, r#"  <compiler angle="degree" autolimits="true"/>"#).unwrap();
-    writeln!(w, r#"  <option timestep="0.002" cone="elliptic" impratio="10" integrator="implicitfast"/>"#).unwrap();
-    writeln!(w, r#"  <visual><global offwidth="640" offheight="480"/></visual>"#).unwrap();
+    let mut w = String::new();
     writeln!(w, "  <default>").unwrap();
     w.push_str(&h.default);
-    writeln!(w, r#"    <default class="object">"#).unwrap();
-    writeln!(w, r#"      <geom contype="1" conaffinity="1" condim="4" priority="1" friction="{} 0.01 0.0001" rgba="0.3 0.5 0.8 1" solref="0.01 1" solimp="0.9 0.97 0.001"/>"#, f(object.friction)).unwrap();
-    writeln!(w, "    </default>").unwrap();
     writeln!(w, "  </default>").unwrap();
+    writeln!(w, "  <worldbody>").unwrap();
+    w.push_str(&h.body.replace(r#"<body name="rh_"#, r#"<body gravcomp="1" name="rh_"#)
+        .replace(r#"<body gravcomp="1" name="rh_mount""#, r#"<body name="rh_mount""#));
+    writeln!(w, "  </worldbody>").unwrap();
+    w.push_str(&h.rest);
+    w
+}
+
+/// The object's MJCF section (its body), to sit at the top level of a `<mujoco>` element.
+fn object_sections(object: &ObjectSpec) -> String {
+    format!("  <worldbody>\n{}  </worldbody>\n", object.mjcf())
+}
+
+/// A complete MJCF file around top-level sections.
+fn file(model: &str, sections: &str) -> String {
+    format!("<mujoco model=\"{model}\">\n{sections}</mujoco>\n")
+}
+
+/// `env/assets/hand/rh_hand.xml`: the hand alone, a complete model.
+pub fn hand_file(hand: &HandSpec) -> String {
+    file("rh_hand", &hand_sections(hand))
+}
+
+/// `env/assets/objects/<name>.xml`: the object alone, a complete model.
+pub fn object_file(object: &ObjectSpec) -> String {
+    file(&format!("object_{}", object.name), &object_sections(object))
+}
+
+/// `env/assets/scenes/scene_<name>.xml`: the scene, including the hand and object files.
+pub fn scene_file(object: &ObjectSpec, keyframes: &[Keyframe]) -> String {
+    let parts = format!(
+        "  <include file=\"../hand/rh_hand.xml\"/>\n  <include file=\"../objects/{}.xml\"/>\n",
+        object.name
+    );
+    file(&format!("scene_{}", object.name), &scene_sections(&parts, keyframes))
+}
+
+/// The MJCF of a scene with the given keyframes, self-contained: the same model as
+/// [`scene_file`] with the hand and the object written in place of their includes.
+pub fn scene_xml(hand: &HandSpec, object: &ObjectSpec, keyframes: &[Keyframe]) -> String {
+    let parts = hand_sections(hand) + &object_sections(object);
+    file(&format!("scene_{}", object.name), &scene_sections(&parts, keyframes))
+}
+
+/// The scene around the hand and object `parts`: physics options, table, floor, the object's
+/// fixing weld (off; for force-tracking measurements) and the keyframes.
+fn scene_sections(parts: &str, keyframes: &[Keyframe]) -> String {
+    let mut x = String::new();
+    let w = &mut x;
+    writeln!(w, r#"  <option timestep="0.002" cone="elliptic" impratio="10" integrator="implicitfast"/>"#).unwrap();
+    writeln!(w, r#"  <visual><global offwidth="640" offheight="480"/></visual>"#).unwrap();
+    w.push_str(parts);
     writeln!(w, "  <worldbody>").unwrap();
     writeln!(w, r#"    <light name="top" pos="0 0 1.5" dir="0 0 -1" directional="true"/>"#).unwrap();
     writeln!(w, r#"    <camera name="front" pos="0.45 -0.45 0.35" xyaxes="0.707 0.707 0 -0.3 0.3 0.9"/>"#).unwrap();
-    // the table: top at z = 0, edge at x = TABLE_EDGE_X
+    // the table: top at z = 0, edge at x = TABLE_EDGE_X; a floor below catches what falls
     let (x0, x1) = (-0.3, TABLE_EDGE_X);
     writeln!(w, r#"    <geom name="table" type="box" pos="{} 0 -0.05" size="{} 0.3 0.05" contype="1" conaffinity="1" friction="0.5 0.005 0.0001" rgba="0.6 0.5 0.4 1"/>"#,
         f((x0 + x1) / 2.0), f((x1 - x0) / 2.0)).unwrap();
     writeln!(w, r#"    <geom name="floor" type="plane" pos="0 0 -0.75" size="2 2 0.1" rgba="0.3 0.3 0.3 1"/>"#).unwrap();
-    w.push_str(&h.body.replace(r#"<body name="rh_"#, r#"<body gravcomp="1" name="rh_"#)
-        .replace(r#"<body gravcomp="1" name="rh_mount""#, r#"<body name="rh_mount""#));
-    w.push_str(&object.mjcf());
     writeln!(w, "  </worldbody>").unwrap();
-    w.push_str(&h.rest);
+    writeln!(w, "  <equality>").unwrap();
+    writeln!(w, r#"    <weld name="object_fix" body1="object" active="false"/>"#).unwrap();
+    writeln!(w, "  </equality>").unwrap();
     if !keyframes.is_empty() {
         writeln!(w, "  <keyframe>").unwrap();
         for k in keyframes {
@@ -65,6 +109,19 @@ pub fn scene_xml(hand: &HandSpec, object: &ObjectSpec, keyframes: &[Keyframe]) -
         }
         writeln!(w, "  </keyframe>").unwrap();
     }
-    writeln!(w, "</mujoco>").unwrap();
     x
+}
+
+/// The asset files of every object's scene, as (path relative to the assets folder, content):
+/// `hand/rh_hand.xml`, `objects/<name>.xml` and `scenes/scene_<name>.xml` (menagerie's layout:
+/// a scene file includes the hand). `synergrasp assets --out env/assets` writes them; a test
+/// checks that the committed ones are current.
+pub fn asset_files(hand: &HandSpec) -> crate::Result<Vec<(String, String)>> {
+    let mut files = vec![("hand/rh_hand.xml".to_string(), hand_file(hand))];
+    for o in crate::objects::objects() {
+        let world = crate::World::new(hand, o.name)?;
+        files.push((format!("objects/{}.xml", o.name), object_file(&o)));
+        files.push((format!("scenes/scene_{}.xml", o.name), scene_file(&o, &world.keyframes)));
+    }
+    Ok(files)
 }

@@ -68,6 +68,7 @@ fn analysed_grasps_hold_the_object_through_the_lift() {
         ("box", "parallel_extension"),
         ("wood_block", "palmar_pinch"),
         ("wood_block", "prismatic_3_finger"),
+        ("card", "lateral"),
     ] {
         let t = world(object).hold_trial(grasp, synergrasp_env::world::TRIAL_FORCE_N).unwrap();
         assert!(t.held, "{object} {grasp}: displacement {:.4} m, lift {:.4} m", t.displacement, t.lift);
@@ -76,11 +77,11 @@ fn analysed_grasps_hold_the_object_through_the_lift() {
     }
 }
 
-/// Known failures (power disk, lateral): kept to show the gap, run with `--ignored`.
+/// Known failure (power disk): kept to show the gap, run with `--ignored`.
 #[test]
-#[ignore = "power_disk and lateral do not hold yet; see the success table in issue #2"]
+#[ignore = "power_disk does not hold yet; see the success table in issue #2"]
 fn remaining_analysed_grasps_hold() {
-    for (object, grasp) in [("jar_lid", "power_disk"), ("card", "lateral")] {
+    for (object, grasp) in [("jar_lid", "power_disk")] {
         let t = world(object).hold_trial(grasp, synergrasp_env::world::TRIAL_FORCE_N).unwrap();
         assert!(t.held, "{object} {grasp}: displacement {:.4} m", t.displacement);
     }

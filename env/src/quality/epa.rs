@@ -337,7 +337,7 @@ impl Epa {
         }
     }
 
-    #[inline(never)]
+    #[inline]
     fn push_facet(&mut self, v: [u32; D], nb: [u32; D], a: W6, h: f64, err: f64) -> u32 {
         let id = self.planes.len() as u32;
         self.planes.push(Plane { a, h, d: 0.0 });
@@ -515,8 +515,12 @@ impl Epa {
     /// neighbour links from `f0`, one new facet per horizon ridge, links between the new facets
     /// through their shared faces (a hash table of the faces' vertex ids).
     ///
-    /// Measured on the benchmark (18 x 8, ~21 insertions and ~1,550 facets per call): this is
-    /// the hot path; the plane of a new facet costs ~10 ns, its links ~25 ns.
+    /// This is the hot path. Measured on the benchmark (18 x 8, ~21 insertions and ~1,550
+    /// facets created per call, ~125 us per call, ~80 ns per facet; perf): the face links take
+    /// some 30% of a call, the visibility search 12%, the new planes here 14%, `push_facet` 9%.
+    /// Tried and measured slower: linking by rotation about the faces through the removed
+    /// facets (pointer chasing: 250 us), direct links between the new facets of one removed
+    /// facet (branches: +15%), branch-free face pairing (+10-20%).
     fn insert(&mut self, f0: u32, p: u32, scale: f64) -> Result<(), Inconsistent> {
         self.find_visible(f0, p, scale);
         let first_new = self.planes.len() as u32;

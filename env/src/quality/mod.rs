@@ -56,21 +56,27 @@
 //!    * Otherwise insert the support point: the facets it sees (a breadth-first search from the
 //!      popped facet over neighbour links) go, one new facet joins the point to each horizon
 //!      ridge, and the new facets are linked to each other through their shared 4-vertex faces
-//!      (found by rotating about each face through the removed facets, which needs no hash
-//!      table; every link is then checked to be mutual). A new facet's hyperplane
-//!      comes from the two facets that share its ridge, a = d_f a_g - d_g a_f with d the signed
-//!      distances of the new point, checked on its vertices, with a Gram-Schmidt fallback.
+//!      (a hash table of the faces' sorted vertex ids, reused between insertions; each face must
+//!      be met exactly twice). A new facet's hyperplane comes from the two facets that share its
+//!      ridge, a = d_f a_g - d_g a_f, h = d_f h_g - d_g h_f with d the signed distances of the
+//!      new point, with no vertex check: each facet carries a bound on how far rounding may have
+//!      moved its plane (propagated through this formula), and a plane whose bound passes
+//!      1e-12 x the data's scale is recomputed from its vertices (Gram-Schmidt). The answer is
+//!      the offset of the final facet's plane recomputed from its vertices.
+//!    * Facets with an offset above the best upper bound (the smallest support value seen)
+//!      stay out of the heap: they can never be the nearest.
 //! 3. Every insertion adds a point of W that is not yet a vertex, so the search ends after at
-//!    most as many insertions as there are points (typically 10-20 of 144).
+//!    most as many insertions as there are points (typically 15-30 of 144).
 //!
-//! If rounding ever makes a visible region that is not a topological ball (a link that is not
-//! mutual, a face rotation that does not close), the search starts again with an insertion that
-//! rescans every facet and cones every ridge of exactly one removed facet (ridges matched by
-//! sorted, packed vertex keys); it is slower but cannot go wrong topologically.
+//! If rounding ever makes a visible region that is not a topological ball (a face met once or
+//! three times, a neighbour slot that is not found), the search starts again with an insertion
+//! that rescans every facet and cones every ridge of exactly one removed facet (ridges matched
+//! by sorted, packed vertex keys); it is slower but cannot go wrong topologically.
 //!
 //! Cost, 18 contacts x 8 edges on grasp-like sets (`cargo bench -p synergrasp-env --bench
-//! quality`): about 0.45 ms per call against about 20 ms for qhull's full hull in the same run
-//! (some 25 insertions and 1,600 facets created per call); the exact cones about 3 ms.
+//! quality`): about 0.13 ms per call against about 20 ms for qhull's full hull in the same run
+//! (some 21 insertions and 1,550 facets created per call, ~80 ns per facet); the exact cones
+//! about 0.8 ms.
 //!
 //! `epsilon_cone` runs the same search with the closed-form support of the exact cones. W is then
 //! smooth, the search cannot end on a true facet, and it keeps two bounds instead: the smallest

@@ -1,0 +1,34 @@
+//! `synergrasp assets --out DIR`: write the hand, object and scene MJCF files.
+use std::process::ExitCode;
+
+use synergrasp_env::hand::HandSpec;
+use synergrasp_env::scene::asset_files;
+
+/// Arguments of `synergrasp assets`.
+#[derive(clap::Args, Debug)]
+pub struct AssetsArgs {
+    /// Folder to write `hand/`, `objects/` and `scenes/` into (the repository keeps them in
+    /// `env/assets`).
+    #[arg(long)]
+    pub out: std::path::PathBuf,
+}
+
+/// Runs the subcommand.
+pub fn run(args: &AssetsArgs) -> ExitCode {
+    let files = match asset_files(&HandSpec::default()) {
+        Ok(f) => f,
+        Err(e) => {
+            eprintln!("synergrasp assets: {e}");
+            return ExitCode::FAILURE;
+        }
+    };
+    for (rel, content) in files {
+        let path = args.out.join(&rel);
+        let written = path.parent().map_or(Ok(()), std::fs::create_dir_all).and_then(|()| std::fs::write(&path, content));
+        if let Err(e) = written {
+            eprintln!("synergrasp assets: cannot write {}: {e}", path.display());
+            return ExitCode::FAILURE;
+        }
+    }
+    ExitCode::SUCCESS
+}

@@ -1,0 +1,18 @@
+<mujoco model="scene_card">
+  <option timestep="0.002" cone="elliptic" impratio="10" integrator="implicitfast"/>
+  <visual><global offwidth="640" offheight="480"/></visual>
+  <include file="../hand/rh_hand.xml"/>
+  <include file="../objects/card.xml"/>
+  <worldbody>
+    <light name="top" pos="0 0 1.5" dir="0 0 -1" directional="true"/>
+    <camera name="front" pos="0.45 -0.45 0.35" xyaxes="0.707 0.707 0 -0.3 0.3 0.9"/>
+    <geom name="table" type="box" pos="-0.11 0 -0.05" size="0.19 0.3 0.05" contype="1" conaffinity="1" friction="0.5 0.005 0.0001" rgba="0.6 0.5 0.4 1"/>
+    <geom name="floor" type="plane" pos="0 0 -0.75" size="2 2 0.1" rgba="0.3 0.3 0.3 1"/>
+  </worldbody>
+  <equality>
+    <weld name="object_fix" body1="object" active="false"/>
+  </equality>
+  <keyframe>
+    <key name="lateral" qpos="0.19531820844265407 0.05334021680549148 -0.04954485 0 0 0.7071067811865475 0.7071067811865476 0 0 -0.15335336224936752 1.0818581288647613 0.7180052738405361 -0.1464525487118337 0.7618948801812709 0 1.2217304763960306 1.3962634015954636 1.0471975511965976 0 1.3962634015954636 1.6580627893946132 1.2217304763960306 0 0 0 0 1.3962634015954636 1.6580627893946132 1.2217304763960306 0 1.3962634015954636 1.6580627893946132 1.2217304763960306 0.08 0 0 1 0 0 0" mpos="0.19531820844265407 0.05334021680549148 -0.04954485" mquat="0 0 0.7071067811865475 0.7071067811865476" ctrl="0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 1.0818581288647613 0.7180052738405361 0 0 0 0 0"/>
+  </keyframe>
+</mujoco>
