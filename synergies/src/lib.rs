@@ -4,6 +4,7 @@ pub mod channels;
 pub mod dataset;
 pub mod error;
 pub mod gmm;
+pub mod import;
 pub mod model_io;
 pub mod pca;
 pub mod static_model;
