@@ -157,7 +157,7 @@ fn files_import_normalised_with_header_by_name_and_durations() {
     let ds20 = import_files(&files, &ImportConfig::default(), Some(32.4)).unwrap();
     let ta = cut(&read_csv(&a).unwrap(), &ImportConfig::default()).unwrap().t_stable_s;
     assert!((ds20.forces[0][45][0] as f64 - ramp(ta) * sh[0] / 32.4).abs() < 1e-6);
-    let e = import_files(&files, &ImportConfig::default(), Some(1.0)).unwrap_err().to_string();
+    let e = import_files(&files, &ImportConfig::default(), Some(0.5)).unwrap_err().to_string();
     assert!(e.contains(a.to_str().unwrap()) && e.contains("exceeds"), "{e}");
 }
 
