@@ -16,6 +16,9 @@ pub struct CalibrateArgs {
     /// Target force of the hold trial on every loaded channel, N.
     #[arg(long, default_value_t = synergrasp_env::world::TRIAL_FORCE_N)]
     pub force: f64,
+    /// Use the tendon actuators both ways (flexor-extensor pairs), see ForceControlConfig.
+    #[arg(long)]
+    pub extensors: bool,
 }
 
 /// Runs the subcommand: for every (object, grasp type), the hold trial from each candidate
@@ -27,6 +30,7 @@ pub fn run(args: &CalibrateArgs) -> ExitCode {
     let (mut held, mut total) = (0, 0);
     for o in objects() {
         let mut world = World::new(&HandSpec::default(), o.name).expect("every object builds");
+        world.control.extensors = args.extensors;
         for (g, _) in &o.affordances {
             let mut best: Option<([f64; 3], f64)> = None;
             for &offset in &grid {

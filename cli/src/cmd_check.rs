@@ -12,6 +12,9 @@ pub struct CheckArgs {
     /// Target normal force on every loaded channel, N.
     #[arg(long, default_value_t = synergrasp_env::world::TRIAL_FORCE_N)]
     pub force: f64,
+    /// Use the tendon actuators both ways (flexor-extensor pairs), see ForceControlConfig.
+    #[arg(long)]
+    pub extensors: bool,
     /// Only this object (default: all).
     #[arg(long)]
     pub object: Option<String>,
@@ -31,6 +34,7 @@ pub fn run(args: &CheckArgs) -> ExitCode {
                 return ExitCode::FAILURE;
             }
         };
+        world.control.extensors = args.extensors;
         for (g, _) in &o.affordances {
             let t = world.hold_trial(g, args.force).expect("afforded grasp");
             let worst = t
