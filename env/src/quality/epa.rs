@@ -178,8 +178,8 @@ pub(crate) struct Epa {
     visible: Vec<u32>,
     /// (visible facet, index of the ridge, facet beyond it).
     horizon: Vec<(u32, u8, u32)>,
-    /// The lengths in use of `visible` and `horizon` (buffers long enough for the worst case).
-    n_visible: usize,
+    /// The length in use of `horizon` (`visible` and `horizon` are buffers kept long enough for
+    /// the worst case of an insertion).
     n_horizon: usize,
     table: Vec<Slot>,
     table_stamp: u32,
@@ -578,7 +578,7 @@ impl Epa {
         self.link_new_facets(first_new)
     }
 
-    /// The facets that see `p` (into `visible[..n_visible]`, from `f0`, which does, by
+    /// The facets that see `p` (into the start of `visible`, from `f0`, which does, by
     /// breadth-first search over neighbour links: the visible region of a convex polytope is
     /// connected) and the horizon ridges (into `horizon[..n_horizon]`); the visible facets are
     /// marked dead.
@@ -626,7 +626,6 @@ impl Epa {
         for &f in &self.visible[..nv] {
             self.mark[f as usize] = DEAD;
         }
-        self.n_visible = nv;
         self.n_horizon = nh;
     }
 
