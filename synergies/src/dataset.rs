@@ -2,15 +2,15 @@
 //!
 //! | array | dtype | shape | meaning |
 //! |---|---|---|---|
-//! | `forces` | float32 | [N, 46, 18] | normal forces, normalised by `max_force_n`, in 0..1; channel order of [`crate::channels`] |
-//! | `grasp_type` | int64 | [N] | Feix id of the grasp type ([`crate::taxonomy::GRASP_TYPES`]) |
-//! | `object_id` | int64 | [N] | index into the object list (`synergrasp list objects`), 0..[`NUM_OBJECTS`] |
-//! | `max_force_n` | float64 | [] (0-d) | the force in newtons that 1.0 stands for (the data set's largest force) |
-//! | `seed` | int64 | [N] | optional: seed (or subject id) of each demonstration |
-//! | `duration_s` | float64 | [N] | optional: seconds from first contact to stable grasp |
-//! | `joint_angles` | float32 | [N, 46, J] | optional: hand joint angles in radians over the same 46 steps |
-//! | `final_contact_count` | int64 | [N] | optional, with `final_contacts`: number of valid rows per grasp |
-//! | `final_contacts` | float32 | [N, C, 8] | optional: the final contact set, rows (px, py, pz, nx, ny, nz, force_n, friction) in the object frame, metres, inward unit normal; rows past the count are zero |
+//! | `forces` | float32 | `[N, 46, 18]` | normal forces, normalised by `max_force_n`, in 0..1; channel order of [`crate::channels`] |
+//! | `grasp_type` | int64 | `[N]` | Feix id of the grasp type ([`crate::taxonomy::GRASP_TYPES`]) |
+//! | `object_id` | int64 | `[N]` | index into the object list (`synergrasp list objects`), 0..[`NUM_OBJECTS`] |
+//! | `max_force_n` | float64 | `[] (0-d)` | the force in newtons that 1.0 stands for (the data set's largest force) |
+//! | `seed` | int64 | `[N]` | optional: seed (or subject id) of each demonstration |
+//! | `duration_s` | float64 | `[N]` | optional: seconds from first contact to stable grasp |
+//! | `joint_angles` | float32 | `[N, 46, J]` | optional: hand joint angles in radians over the same 46 steps |
+//! | `final_contact_count` | int64 | `[N]` | optional, with `final_contacts`: number of valid rows per grasp |
+//! | `final_contacts` | float32 | `[N, C, 8]` | optional: the final contact set, rows (px, py, pz, nx, ny, nz, force_n, friction) in the object frame, metres, inward unit normal; rows past the count are zero |
 //!
 //! Arrays with other names are ignored on load (numpy does the same), so a file can carry more.
 //! The archive is written uncompressed, like `numpy.savez`, with fixed entry times, so that the same

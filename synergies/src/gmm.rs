@@ -198,7 +198,7 @@ impl Gmm {
     /// Fits a mixture to row-major points of dimension `dim` (k-means++, k-means, EM).
     pub fn fit(data: &[f64], dim: usize, cfg: &GmmConfig) -> Result<(Gmm, FitReport)> {
         let k = cfg.num_components;
-        if dim == 0 || data.len() % dim != 0 {
+        if dim == 0 || !data.len().is_multiple_of(dim) {
             return Err(SynergiesError::invalid("data", format!("{} values are not a whole number of points of dim {dim}", data.len())));
         }
         let n = data.len() / dim;

@@ -4,13 +4,13 @@
 //!
 //! | name | shape | |
 //! |---|---|---|
-//! | `pca.mean` | [18] | mean frame |
-//! | `pca.components` | [18, 18] | all components as rows, by decreasing variance (the first k are active) |
-//! | `pca.variances` | [18] | variance along each component |
-//! | `max_force_n` | [1] | newtons per 1.0 |
-//! | `gmm.<feix>.weights` | [K] | per grasp type (Feix id) |
-//! | `gmm.<feix>.means` | [K, 1 + k] | over (t, s) |
-//! | `gmm.<feix>.covariances` | [K, 1 + k, 1 + k] | |
+//! | `pca.mean` | `[18]` | mean frame |
+//! | `pca.components` | `[18, 18]` | all components as rows, by decreasing variance (the first k are active) |
+//! | `pca.variances` | `[18]` | variance along each component |
+//! | `max_force_n` | `[1]` | newtons per 1.0 |
+//! | `gmm.<feix>.weights` | `[K]` | per grasp type (Feix id) |
+//! | `gmm.<feix>.means` | `[K, 1 + k]` | over (t, s) |
+//! | `gmm.<feix>.covariances` | `[K, 1 + k, 1 + k]` | |
 //!
 //! The safetensors `__metadata__` holds one key, `synergrasp`, whose value is a JSON object
 //! ([`StaticHeader`]): format, version, k, channel names, number of steps, max force, the data set's

@@ -108,7 +108,7 @@ impl Pca {
             for b in 0..C {
                 let dot: f64 = (0..C).map(|c| components[a][c] * components[b][c]).sum();
                 let want = if a == b { 1.0 } else { 0.0 };
-                if !((dot - want).abs() < 1e-9) {
+                if (dot - want).abs() >= 1e-9 || dot.is_nan() {
                     return Err(SynergiesError::invalid("pca components", format!("rows {a} and {b} have dot product {dot}; the basis must be orthonormal")));
                 }
             }
@@ -204,7 +204,7 @@ impl Pca {
         }
     }
 
-    /// Encodes a pattern into its synergy trajectory, row-major [46][k].
+    /// Encodes a pattern into its synergy trajectory, row-major `[46][k]`.
     pub fn encode_pattern(&self, p: &Pattern) -> Vec<f32> {
         let mut out = vec![0.0f32; NUM_STEPS * self.k];
         for (t, f) in p.iter().enumerate() {
@@ -213,7 +213,7 @@ impl Pca {
         out
     }
 
-    /// Decodes a synergy trajectory (row-major [46][k]) into a pattern, without clipping.
+    /// Decodes a synergy trajectory (row-major `[46][k]`) into a pattern, without clipping.
     /// Panics if the trajectory does not hold 46 x k values.
     pub fn decode_pattern(&self, s: &[f32]) -> Pattern {
         assert_eq!(s.len(), NUM_STEPS * self.k, "decode_pattern: {} values, 46 x k = {}", s.len(), NUM_STEPS * self.k);

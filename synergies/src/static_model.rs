@@ -116,7 +116,7 @@ impl StaticModel {
         pattern_rmse(p, &self.reproduce(p)) * self.max_force_n
     }
 
-    /// E_g(t_i) at the 46 steps, row-major [46][k] (synergy coordinates).
+    /// E_g(t_i) at the 46 steps, row-major `[46][k]` (synergy coordinates).
     pub fn mean_trajectory(&self, feix_id: u8) -> Result<Vec<f64>> {
         let m = self.type_model(feix_id)?;
         let times: Vec<f64> = (0..NUM_STEPS).map(step_time).collect();
@@ -138,7 +138,7 @@ impl StaticModel {
         Ok((0..n).map(|_| self.decode_clipped(&m.gmr.sample(&times, &self.config.sample, &mut rng))).collect())
     }
 
-    /// Decodes a trajectory (row-major [46][k], f64) and clips to 0..1.
+    /// Decodes a trajectory (row-major `[46][k]`, f64) and clips to 0..1.
     pub fn decode_clipped(&self, traj: &[f64]) -> Pattern {
         let k = self.k();
         let mut p = [[0.0f32; NUM_CHANNELS]; NUM_STEPS];

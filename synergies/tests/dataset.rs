@@ -1,5 +1,7 @@
 //! Data set format: round trip, numpy interoperability both ways, and the errors of bad files.
 
+#![allow(clippy::needless_range_loop, reason = "index loops mirror the subscripts of the maths")]
+
 mod common;
 
 use common::{run_python, temp_path};

@@ -1,5 +1,7 @@
 //! GMM/EM and GMR: known mixtures, a known linear-Gaussian relation, sampling statistics.
 
+#![allow(clippy::needless_range_loop, reason = "index loops mirror the subscripts of the maths")]
+
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use synergrasp_synergies::gmm::{Gmm, GmmConfig, SampleConfig, gaussian_conditional, standard_normal};

@@ -1,5 +1,7 @@
 //! The importer on synthetic recordings with known first contact, stable time and values.
 
+#![allow(clippy::needless_range_loop, reason = "index loops mirror the subscripts of the maths")]
+
 mod common;
 
 use common::temp_path;

@@ -1,5 +1,7 @@
 //! Static synergies: PCA against numpy's SVD, an exact low-rank structure, reconstruction.
 
+#![allow(clippy::needless_range_loop, reason = "index loops mirror the subscripts of the maths")]
+
 mod common;
 
 use common::{run_python, temp_path};

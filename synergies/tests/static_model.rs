@@ -1,5 +1,7 @@
 //! The static model: fit, reproduction, generation, and its safetensors file.
 
+#![allow(clippy::needless_range_loop, reason = "index loops mirror the subscripts of the maths")]
+
 mod common;
 
 use common::{synthetic_dataset, temp_path};

@@ -1,0 +1,52 @@
+//! The hot paths allocate nothing: the static decoder and the GMR mean/covariance.
+
+#![allow(clippy::needless_range_loop, reason = "index loops mirror the subscripts of the maths")]
+
+mod common;
+
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+use synergrasp_synergies::static_model::{StaticConfig, StaticModel};
+
+struct Counting;
+static ALLOCS: AtomicUsize = AtomicUsize::new(0);
+
+// SAFETY: forwards to the system allocator, only counting calls.
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, l: Layout) -> *mut u8 {
+        ALLOCS.fetch_add(1, Ordering::Relaxed);
+        // SAFETY: same contract as the caller's.
+        unsafe { System.alloc(l) }
+    }
+    unsafe fn dealloc(&self, p: *mut u8, l: Layout) {
+        // SAFETY: same contract as the caller's.
+        unsafe { System.dealloc(p, l) }
+    }
+}
+
+#[global_allocator]
+static A: Counting = Counting;
+
+#[test]
+fn decoder_and_gmr_do_not_allocate() {
+    let ds = common::synthetic_dataset(&["tripod", "lateral"], 10, 2);
+    let (m, _) = StaticModel::fit(&ds, &StaticConfig::default()).unwrap();
+    let gmr = &m.type_model(14).unwrap().gmr;
+    let s = [0.1f32; 8];
+    let mut f = [0.0f32; 18];
+    let mut mean = [0.0f64; 8];
+    let mut cov = [0.0f64; 64];
+    let mut acc = 0.0f32;
+    let before = ALLOCS.load(Ordering::Relaxed);
+    for i in 0..1000 {
+        m.pca.decode_into(&s, &mut f);
+        gmr.mean_cov_into(i as f64 / 999.0, &mut mean, &mut cov);
+        gmr.mean_into(i as f64 / 999.0, &mut mean);
+        acc += f[3] + mean[0] as f32;
+    }
+    let after = ALLOCS.load(Ordering::Relaxed);
+    assert!(acc.is_finite());
+    assert!(before > 0, "the counting allocator is in use");
+    assert_eq!(after - before, 0, "allocations on the hot path");
+}
