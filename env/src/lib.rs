@@ -1,5 +1,6 @@
 //! synergrasp-env: the synergrasp world in MuJoCo.
 pub mod control;
+pub mod episode;
 pub mod error;
 pub mod hand;
 pub mod objects;

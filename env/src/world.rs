@@ -260,6 +260,12 @@ pub struct HoldTrial {
     pub warnings: u32,
 }
 
+/// The trials' force pattern: `force` on every channel the grasp type loads.
+pub fn trial_pattern_uniform(grasp: &str, force: f64) -> [f64; NUM_CHANNELS] {
+    let g = taxonomy::grasp_by_name(grasp);
+    std::array::from_fn(|i| if g.is_some_and(|g| g.channels.contains(i)) { force } else { 0.0 })
+}
+
 /// Default target force of the closing-and-lifting trial on every loaded channel (N).
 pub const TRIAL_FORCE_N: f64 = 5.0;
 /// Timing of the closing-and-lifting trial (s): close, lift 10 cm (smoothstep), hold.

@@ -122,3 +122,26 @@ fn every_grasp_type_has_an_object_and_exported_scenes_load_with_the_preshape_fir
     let m = MjModel::from_xml_string(&xml).unwrap();
     assert_eq!(m.id_to_name(MjtObj::mjOBJ_KEY, 0), Some("palmar_pinch"));
 }
+
+/// The episode protocol: 46 control steps, the lift in the last third; a grasp that holds in
+/// the trial holds in an episode with the same constant pattern.
+#[test]
+fn episode_protocol_lifts_in_the_last_third_and_reports_the_hold() {
+    use synergrasp_env::episode::{GraspRun, Protocol};
+    let mut w = world("wood_block");
+    let target = synergrasp_env::world::trial_pattern_uniform("palmar_pinch", synergrasp_env::world::TRIAL_FORCE_N);
+    let mut run = GraspRun::start(&mut w, "palmar_pinch", Protocol::default()).unwrap();
+    let z0 = w.data.mocap_pos()[0][2];
+    let mut steps = 0;
+    while !run.is_done() {
+        run.step(&mut w, &target);
+        steps += 1;
+        let dz = w.data.mocap_pos()[0][2] - z0;
+        if steps <= 31 {
+            assert_eq!(dz, 0.0, "the mount must not move before the lift (step {steps})");
+        }
+    }
+    assert_eq!(steps, 46);
+    assert!((w.data.mocap_pos()[0][2] - z0 - 0.10).abs() < 1e-12);
+    assert!(run.held(&w), "displacement {:.4} m", run.displacement());
+}

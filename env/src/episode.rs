@@ -1,0 +1,115 @@
+//! The grasp episode protocol shared by the demonstrations and the environment: 46 control
+//! steps from the pre-shape (the paper's 46 time steps from first contact to stable grasp);
+//! in the last third the mount lifts the object 10 cm (smoothstep), so the grasp must hold it.
+
+use synergrasp_synergies::NUM_CHANNELS;
+
+use crate::control::ForceController;
+use crate::error::Result;
+use crate::world::World;
+
+/// The protocol's numbers.
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct Protocol {
+    /// Control steps per episode (default 46).
+    pub control_steps: usize,
+    /// Physics steps (2 ms) per control step (default 20: an episode lasts 1.84 s).
+    pub frame_skip: usize,
+    /// The first control step of the lift (default 31: the last third).
+    pub lift_from_step: usize,
+    /// Lift height (m, default 0.10), reached at the last step.
+    pub lift_height_m: f64,
+    /// Largest displacement of the object in the palm frame from the lift's start, for a
+    /// hold (m, default 0.01).
+    pub hold_tolerance_m: f64,
+}
+
+impl Default for Protocol {
+    fn default() -> Self {
+        Protocol { control_steps: 46, frame_skip: 20, lift_from_step: 31, lift_height_m: 0.10, hold_tolerance_m: 0.01 }
+    }
+}
+
+/// One running grasp episode on a world: the force controller, the step counter and the lift.
+pub struct GraspRun {
+    /// The protocol.
+    pub protocol: Protocol,
+    ctl: ForceController,
+    step: usize,
+    mount_z0: f64,
+    object_z0: f64,
+    reference: Option<[f64; 3]>,
+    displacement: f64,
+}
+
+impl GraspRun {
+    /// Resets `world` to the pre-shape of `grasp` and starts an episode.
+    pub fn start(world: &mut World, grasp: &str, protocol: Protocol) -> Result<GraspRun> {
+        world.reset_to(grasp)?;
+        let ctl = ForceController::new(world.data.model(), world.control.clone());
+        Ok(GraspRun {
+            protocol,
+            ctl,
+            step: 0,
+            mount_z0: world.data.mocap_pos()[0][2],
+            object_z0: world.data.xipos()[world.ids.object_body][2],
+            reference: None,
+            displacement: 0.0,
+        })
+    }
+
+    /// Control steps done.
+    pub fn step_index(&self) -> usize {
+        self.step
+    }
+
+    /// Whether all control steps are done.
+    pub fn is_done(&self) -> bool {
+        self.step >= self.protocol.control_steps
+    }
+
+    /// One control step: `frame_skip` physics steps tracking `targets` (N) with the mount on
+    /// its lift trajectory. Returns the touch readings (N) at the end of the step.
+    pub fn step(&mut self, world: &mut World, targets: &[f64; NUM_CHANNELS]) -> [f64; NUM_CHANNELS] {
+        let p = &self.protocol;
+        let lift_steps = (p.control_steps - p.lift_from_step).max(1) * p.frame_skip;
+        for k in 0..p.frame_skip {
+            let physics = self.step * p.frame_skip + k;
+            let lift_start = p.lift_from_step * p.frame_skip;
+            if physics >= lift_start {
+                let s = ((physics - lift_start + 1) as f64 / lift_steps as f64).min(1.0);
+                world.data.mocap_pos_mut()[0][2] = self.mount_z0 + p.lift_height_m * s * s * (3.0 - 2.0 * s);
+            }
+            self.ctl.apply(&mut world.data, targets);
+            world.data.step();
+        }
+        self.step += 1;
+        if self.step == p.lift_from_step {
+            self.reference = Some(world.object_in_palm());
+        } else if let Some(r) = self.reference {
+            let o = world.object_in_palm();
+            let d = ((o[0] - r[0]).powi(2) + (o[1] - r[1]).powi(2) + (o[2] - r[2]).powi(2)).sqrt();
+            self.displacement = self.displacement.max(d);
+        }
+        world.touch()
+    }
+
+    /// Whether the object is held: after the lift's start it stayed within the tolerance of
+    /// its place in the palm, and it rose at least half the lift height.
+    pub fn held(&self, world: &World) -> bool {
+        let lift = world.data.xipos()[world.ids.object_body][2] - self.object_z0;
+        self.reference.is_some() && self.displacement < self.protocol.hold_tolerance_m && lift > 0.5 * self.protocol.lift_height_m * self.lift_fraction()
+    }
+
+    /// Largest displacement of the object in the palm since the lift's start (m).
+    pub fn displacement(&self) -> f64 {
+        self.displacement
+    }
+
+    fn lift_fraction(&self) -> f64 {
+        let p = &self.protocol;
+        let done = self.step.saturating_sub(p.lift_from_step) as f64;
+        (done / (p.control_steps - p.lift_from_step).max(1) as f64).min(1.0)
+    }
+}
