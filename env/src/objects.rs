@@ -247,6 +247,11 @@ pub struct ObjectSpec {
     /// Position of the object frame on the support surface (x, y), m: the card overhangs the
     /// table edge, everything else stands at the origin.
     pub rest_xy: [f64; 2],
+    /// A fixed support the object rests on, a cylinder (radius, height) in m standing on the
+    /// table under the object's origin: the jar under its lid. Without one the object rests
+    /// on the table (a lid on the table cannot be taken in a power disk: the fingers would have
+    /// to pass below the table top).
+    pub stand: Option<(f64, f64)>,
     /// The grasp types it affords (names of the taxonomy), each with its target.
     pub affordances: Vec<(&'static str, GraspTarget)>,
 }
@@ -306,7 +311,8 @@ impl ObjectSpec {
     pub fn mjcf(&self) -> String {
         let total: f64 = self.parts.iter().map(Part::volume).sum();
         let mut w = String::new();
-        writeln!(w, r#"    <body name="object" pos="{} {} 0">"#, f(self.rest_xy[0]), f(self.rest_xy[1])).unwrap();
+        let z = self.stand.map_or(0.0, |(_, h)| h);
+        writeln!(w, r#"    <body name="object" pos="{} {} {}">"#, f(self.rest_xy[0]), f(self.rest_xy[1]), f(z)).unwrap();
         writeln!(w, r#"      <freejoint name="object_root"/>"#).unwrap();
         for (i, p) in self.parts.iter().enumerate() {
             p.mjcf(&format!("object_{i}"), self.mass * p.volume() / total, self.friction, &mut w);
@@ -353,7 +359,7 @@ pub fn objects() -> Vec<ObjectSpec> {
     let mut v = vec![
         ObjectSpec {
             index: 0, name: "marker", description: "whiteboard marker standing on its cap, 1.8 cm x 12 cm",
-            mass: 0.016, friction: 0.6, parts: vec![cyl(0.009, 0.12)], rest_xy: [0.0, 0.0],
+            mass: 0.016, friction: 0.6, parts: vec![cyl(0.009, 0.12)], rest_xy: [0.0, 0.0], stand: None,
             affordances: vec![
                 ("small_diameter", side_wrap(0.07, 0.009)),
                 ("palmar_pinch", top_pinch(0.105, 0.018)),
@@ -370,7 +376,7 @@ pub fn objects() -> Vec<ObjectSpec> {
                 p.extend(handle(0.06, 0.05, 0.15, 0.035, 0.011));
                 p
             },
-            rest_xy: [0.0, 0.0],
+            rest_xy: [0.0, 0.0], stand: None,
             affordances: vec![
                 ("small_diameter", GraspTarget::Wrap { center: [0.095, 0.0, 0.10], axis: UP, radius: 0.011, approach: NX }),
                 ("fixed_hook", GraspTarget::Wrap { center: [0.095, 0.0, 0.10], axis: UP, radius: 0.011, approach: NX }),
@@ -389,7 +395,7 @@ pub fn objects() -> Vec<ObjectSpec> {
                 }
                 p
             },
-            rest_xy: [0.0, 0.0],
+            rest_xy: [0.0, 0.0], stand: None,
             affordances: vec![
                 ("parallel_extension", GraspTarget::Pinch { center: [-0.076, 0.0, 0.045], opposition: [1.0, 0.0, 0.0], width: 0.012, approach: DOWN }),
                 ("precision_disk", GraspTarget::Around { center: [0.0, 0.0, 0.04], radius: 0.08, half_height: 0.015, approach: DOWN }),
@@ -399,7 +405,7 @@ pub fn objects() -> Vec<ObjectSpec> {
             index: 0, name: "bottle", description: "plastic bottle, 7 cm x 20 cm with a 2.8 cm neck",
             mass: 0.25, friction: 0.5,
             parts: vec![cyl(0.035, 0.17), Part::Cylinder { center: [0.0, 0.0, 0.195], radius: 0.014, half_height: 0.025 }],
-            rest_xy: [0.0, 0.0],
+            rest_xy: [0.0, 0.0], stand: None,
             affordances: vec![
                 ("medium_wrap", side_wrap(0.09, 0.035)),
                 ("small_diameter", side_wrap(0.19, 0.014)),
@@ -413,7 +419,7 @@ pub fn objects() -> Vec<ObjectSpec> {
                 p.extend(handle(0.04, 0.025, 0.075, 0.03, 0.007));
                 p
             },
-            rest_xy: [0.0, 0.0],
+            rest_xy: [0.0, 0.0], stand: None,
             affordances: vec![
                 ("medium_wrap", side_wrap(0.05, 0.04)),
                 ("prismatic_4_finger", top_pinch(0.08, 0.08)),
@@ -422,7 +428,7 @@ pub fn objects() -> Vec<ObjectSpec> {
         ObjectSpec {
             index: 0, name: "tennis_ball", description: "tennis ball, 6.6 cm",
             mass: 0.058, friction: 0.9, parts: vec![Part::Sphere { center: [0.0, 0.0, 0.033], radius: 0.033 }],
-            rest_xy: [0.0, 0.0],
+            rest_xy: [0.0, 0.0], stand: None,
             affordances: vec![
                 ("power_sphere", GraspTarget::Around { center: [0.0, 0.0, 0.033], radius: 0.033, half_height: 0.033, approach: DOWN }),
                 ("precision_sphere", GraspTarget::Around { center: [0.0, 0.0, 0.033], radius: 0.033, half_height: 0.033, approach: DOWN }),
@@ -432,7 +438,7 @@ pub fn objects() -> Vec<ObjectSpec> {
         },
         ObjectSpec {
             index: 0, name: "can", description: "soup can, 6.6 cm x 10 cm",
-            mass: 0.35, friction: 0.5, parts: vec![cyl(0.033, 0.10)], rest_xy: [0.0, 0.0],
+            mass: 0.35, friction: 0.5, parts: vec![cyl(0.033, 0.10)], rest_xy: [0.0, 0.0], stand: None,
             affordances: vec![
                 ("medium_wrap", side_wrap(0.05, 0.033)),
                 ("prismatic_4_finger", top_pinch(0.075, 0.066)),
@@ -444,7 +450,7 @@ pub fn objects() -> Vec<ObjectSpec> {
             index: 0, name: "screwdriver", description: "screwdriver standing on its handle: 3 cm x 10 cm handle, 10 cm shaft",
             mass: 0.09, friction: 0.7,
             parts: vec![cyl(0.015, 0.10), Part::Cylinder { center: [0.0, 0.0, 0.15], radius: 0.003, half_height: 0.05 }],
-            rest_xy: [0.0, 0.0],
+            rest_xy: [0.0, 0.0], stand: None,
             affordances: vec![
                 ("small_diameter", side_wrap(0.05, 0.015)),
                 ("prismatic_2_finger", top_pinch(0.085, 0.03)),
@@ -454,14 +460,14 @@ pub fn objects() -> Vec<ObjectSpec> {
             index: 0, name: "hammer", description: "hammer standing on its handle: 2.8 cm x 25 cm handle, 10 cm head",
             mass: 0.45, friction: 0.7,
             parts: vec![cyl(0.014, 0.25), Part::Box { center: [0.0, 0.0, 0.265], half: [0.05, 0.013, 0.015], yaw: 0.0 }],
-            rest_xy: [0.0, 0.0],
+            rest_xy: [0.0, 0.0], stand: None,
             affordances: vec![("small_diameter", side_wrap(0.11, 0.014)), ("medium_wrap", side_wrap(0.09, 0.014))],
         },
         ObjectSpec {
             index: 0, name: "box", description: "gelatin-like box on its long edge, 9 x 3.5 x 7 cm",
             mass: 0.1, friction: 0.6,
             parts: vec![Part::Box { center: [0.0, 0.0, 0.035], half: [0.045, 0.0175, 0.035], yaw: 0.0 }],
-            rest_xy: [0.0, 0.0],
+            rest_xy: [0.0, 0.0], stand: None,
             affordances: vec![
                 ("parallel_extension", top_pinch(0.045, 0.035)),
                 ("prismatic_4_finger", top_pinch(0.045, 0.035)),
@@ -470,8 +476,8 @@ pub fn objects() -> Vec<ObjectSpec> {
             ],
         },
         ObjectSpec {
-            index: 0, name: "jar_lid", description: "jar lid, 10 cm x 2.5 cm",
-            mass: 0.08, friction: 0.7, parts: vec![cyl(0.05, 0.025)], rest_xy: [0.0, 0.0],
+            index: 0, name: "jar_lid", description: "jar lid, 10 cm x 2.5 cm, on its jar (9 cm high, fixed)",
+            mass: 0.08, friction: 0.7, parts: vec![cyl(0.05, 0.025)], rest_xy: [0.0, 0.0], stand: Some((0.045, 0.09)),
             affordances: vec![
                 ("power_disk", GraspTarget::Around { center: [0.0, 0.0, 0.0125], radius: 0.05, half_height: 0.0125, approach: DOWN }),
                 ("precision_disk", GraspTarget::Around { center: [0.0, 0.0, 0.0125], radius: 0.05, half_height: 0.0125, approach: DOWN }),
@@ -481,7 +487,7 @@ pub fn objects() -> Vec<ObjectSpec> {
             index: 0, name: "card", description: "stiff card 5.4 x 8.6 x 0.4 cm overhanging the table edge",
             mass: 0.012, friction: 0.6,
             parts: vec![Part::Box { center: [0.0, 0.0, 0.002], half: [0.043, 0.027, 0.002], yaw: 0.0 }],
-            rest_xy: [TABLE_EDGE_X, 0.0],
+            rest_xy: [TABLE_EDGE_X, 0.0], stand: None,
             affordances: vec![
                 ("lateral", GraspTarget::Pinch { center: [0.025, 0.0, 0.002], opposition: DOWN, width: 0.004, approach: NX }),
             ],
@@ -489,7 +495,7 @@ pub fn objects() -> Vec<ObjectSpec> {
         ObjectSpec {
             index: 0, name: "apple", description: "apple, 7.6 cm",
             mass: 0.15, friction: 0.6, parts: vec![Part::Sphere { center: [0.0, 0.0, 0.038], radius: 0.038 }],
-            rest_xy: [0.0, 0.0],
+            rest_xy: [0.0, 0.0], stand: None,
             affordances: vec![
                 ("power_sphere", GraspTarget::Around { center: [0.0, 0.0, 0.038], radius: 0.038, half_height: 0.038, approach: DOWN }),
                 ("precision_sphere", GraspTarget::Around { center: [0.0, 0.0, 0.038], radius: 0.038, half_height: 0.038, approach: DOWN }),
@@ -500,7 +506,7 @@ pub fn objects() -> Vec<ObjectSpec> {
             index: 0, name: "wood_block", description: "wooden cube, 5 cm",
             mass: 0.08, friction: 0.6,
             parts: vec![Part::Box { center: [0.0, 0.0, 0.025], half: [0.025, 0.025, 0.025], yaw: 0.0 }],
-            rest_xy: [0.0, 0.0],
+            rest_xy: [0.0, 0.0], stand: None,
             affordances: vec![
                 ("tripod", top_pinch(0.025, 0.05)),
                 ("prismatic_3_finger", top_pinch(0.025, 0.05)),
@@ -518,7 +524,7 @@ pub fn objects() -> Vec<ObjectSpec> {
 }
 
 /// x of the table's edge (m): the table spans x in [-0.3, this].
-pub const TABLE_EDGE_X: f64 = 0.08;
+pub const TABLE_EDGE_X: f64 = 0.25;
 
 /// Look an object up by name.
 pub fn object_by_name(name: &str) -> Option<ObjectSpec> {

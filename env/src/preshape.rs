@@ -153,7 +153,7 @@ pub fn compute(
     let rest = {
         let q = data.qpos();
         let o = ids.object_root_qpos;
-        Vector3::new(q[o], q[o + 1], 0.0)
+        Vector3::new(q[o], q[o + 1], q[o + 2])
     };
     // 2. the palm pose: rotation r (hand -> world) and the world position of a hand-frame point
     let (r, local, world): (Matrix3<f64>, Vector3<f64>, Vector3<f64>) = match *target {
@@ -209,7 +209,7 @@ pub fn compute(
     let q4 = [quat.w, quat.i, quat.j, quat.k];
     data.qpos_mut()[root..root + 3].copy_from_slice(pos.as_slice());
     data.qpos_mut()[root + 3..root + 7].copy_from_slice(&q4);
-    let obstacles: Vec<usize> = ids.object_geoms.iter().copied().chain([ids.table_geom]).collect();
+    let obstacles: Vec<usize> = ids.object_geoms.iter().chain(&ids.support_geoms).copied().collect();
     let clearance = |data: &mut MjData<&MjModel>, geoms: &[usize]| -> f64 {
         data.forward_kinematics();
         let mut m = f64::INFINITY;

@@ -69,19 +69,19 @@ pub fn scene_file(object: &ObjectSpec, keyframes: &[Keyframe]) -> String {
         "  <include file=\"../hand/rh_hand.xml\"/>\n  <include file=\"../objects/{}.xml\"/>\n",
         object.name
     );
-    file(&format!("scene_{}", object.name), &scene_sections(&parts, keyframes))
+    file(&format!("scene_{}", object.name), &scene_sections(object, &parts, keyframes))
 }
 
 /// The MJCF of a scene with the given keyframes, self-contained: the same model as
 /// [`scene_file`] with the hand and the object written in place of their includes.
 pub fn scene_xml(hand: &HandSpec, object: &ObjectSpec, keyframes: &[Keyframe]) -> String {
     let parts = hand_sections(hand) + &object_sections(object);
-    file(&format!("scene_{}", object.name), &scene_sections(&parts, keyframes))
+    file(&format!("scene_{}", object.name), &scene_sections(object, &parts, keyframes))
 }
 
 /// The scene around the hand and object `parts`: physics options, table, floor, the object's
 /// fixing weld (off; for force-tracking measurements) and the keyframes.
-fn scene_sections(parts: &str, keyframes: &[Keyframe]) -> String {
+fn scene_sections(object: &ObjectSpec, parts: &str, keyframes: &[Keyframe]) -> String {
     let mut x = String::new();
     let w = &mut x;
     writeln!(w, r#"  <option timestep="0.002" cone="elliptic" impratio="10" integrator="implicitfast"/>"#).unwrap();
@@ -95,6 +95,10 @@ fn scene_sections(parts: &str, keyframes: &[Keyframe]) -> String {
     writeln!(w, r#"    <geom name="table" type="box" pos="{} 0 -0.05" size="{} 0.3 0.05" contype="1" conaffinity="1" friction="0.5 0.005 0.0001" rgba="0.6 0.5 0.4 1"/>"#,
         f((x0 + x1) / 2.0), f((x1 - x0) / 2.0)).unwrap();
     writeln!(w, r#"    <geom name="floor" type="plane" pos="0 0 -0.75" size="2 2 0.1" rgba="0.3 0.3 0.3 1"/>"#).unwrap();
+    if let Some((r, h)) = object.stand {
+        writeln!(w, r#"    <geom name="stand" type="cylinder" pos="{} {} {}" size="{} {}" contype="1" conaffinity="1" rgba="0.5 0.6 0.5 1"/>"#,
+            f(object.rest_xy[0]), f(object.rest_xy[1]), f(h / 2.0), f(r), f(h / 2.0)).unwrap();
+    }
     writeln!(w, "  </worldbody>").unwrap();
     writeln!(w, "  <equality>").unwrap();
     writeln!(w, r#"    <weld name="object_fix" body1="object" active="false"/>"#).unwrap();

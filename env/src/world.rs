@@ -35,8 +35,8 @@ pub struct Ids {
     pub object_body: usize,
     /// Object geoms.
     pub object_geoms: Vec<usize>,
-    /// Table geom.
-    pub table_geom: usize,
+    /// Support geoms: the table, and the object's stand if it has one.
+    pub support_geoms: Vec<usize>,
     /// qpos address of the hand's free joint and of the object's free joint.
     pub hand_root_qpos: usize,
     /// qpos address of the object's free joint.
@@ -99,7 +99,7 @@ impl Ids {
             palm_site: id(MjtObj::mjOBJ_SITE, "rh_palm_center")?,
             object_body,
             object_geoms,
-            table_geom: id(MjtObj::mjOBJ_GEOM, "table")?,
+            support_geoms: ["table", "stand"].iter().filter_map(|n| m.name_to_id(MjtObj::mjOBJ_GEOM, n)).collect(),
             hand_root_qpos: jnt_qposadr(id(MjtObj::mjOBJ_JOINT, "rh_root")?),
             object_root_qpos: jnt_qposadr(id(MjtObj::mjOBJ_JOINT, "object_root")?),
             digit_geoms,
