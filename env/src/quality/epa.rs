@@ -115,15 +115,45 @@ struct Plane {
     d: f64,
 }
 
+/// A heap entry: the facet's offset as an order-preserving integer (one integer compare per
+/// step instead of `total_cmp` and a tie-break on the id: ties pop in an order fixed by the
+/// sequence of pushes, so every result is still deterministic).
+/// A facet's combinatorics and bookkeeping, the other cache line of a facet.
+#[derive(Clone, Copy)]
+#[repr(C, align(64))]
+struct Topo {
+    /// Vertex ids, increasing.
+    v: [u32; D],
+    /// `nb[k]` is the neighbour across the ridge without `v[k]`.
+    nb: [u32; D],
+    /// A bound on max |a . v - h| over the facet's vertices, divided by the data's scale: how
+    /// far rounding may have moved the plane (see [`Epa::insert`]).
+    err: f64,
+    /// `DEAD`, the stamp of the last insertion whose visibility search found the facet
+    /// visible, or 0.
+    mark: u32,
+}
+
 #[derive(Clone, Copy)]
 struct Entry {
-    h: f64,
+    key: u64,
     id: u32,
+}
+
+impl Entry {
+    #[inline]
+    fn new(h: f64, id: u32) -> Self {
+        // The bits of a float, sign flipped for positives and all bits for negatives, sort as
+        // the floats do.
+        let b = h.to_bits();
+        let key = if b >> 63 == 0 { b | 1 << 63 } else { !b };
+        Entry { key, id }
+    }
 }
 
 impl PartialEq for Entry {
     fn eq(&self, o: &Self) -> bool {
-        self.cmp(o) == Ordering::Equal
+        self.key == o.key
     }
 }
 impl Eq for Entry {}
@@ -133,10 +163,9 @@ impl PartialOrd for Entry {
     }
 }
 impl Ord for Entry {
-    // BinaryHeap is a max-heap: reverse so that the smallest offset pops first; the id breaks
-    // ties so that the order (and so every result) is deterministic.
+    // BinaryHeap is a max-heap: reverse so that the smallest offset pops first.
     fn cmp(&self, o: &Self) -> Ordering {
-        o.h.total_cmp(&self.h).then(o.id.cmp(&self.id))
+        o.key.cmp(&self.key)
     }
 }
 
@@ -163,15 +192,7 @@ pub(crate) struct Epa {
     verts: Vec<W6>,
     // The facets, a structure of arrays indexed by facet id.
     planes: Vec<Plane>,
-    /// Vertex ids, increasing; `nb[f][k]` is the neighbour across the ridge without `fv[f][k]`.
-    fv: Vec<[u32; D]>,
-    nb: Vec<[u32; D]>,
-    /// `DEAD`, the stamp of the last insertion whose visibility search found the facet
-    /// visible, or 0.
-    mark: Vec<u32>,
-    /// A bound on max |a . v - h| over the facet's vertices, divided by the data's scale: how
-    /// far rounding may have moved the plane (see [`Epa::insert`]).
-    err: Vec<f64>,
+    topo: Vec<Topo>,
     heap: BinaryHeap<Entry>,
     seed_vertex: Vec<bool>,
     resid: Vec<W6>,
@@ -220,10 +241,7 @@ impl Epa {
     fn clear(&mut self) {
         self.verts.clear();
         self.planes.clear();
-        self.fv.clear();
-        self.nb.clear();
-        self.mark.clear();
-        self.err.clear();
+        self.topo.clear();
         self.heap.clear();
         self.seed_vertex.clear();
         self.stamp = 0;
@@ -284,7 +302,7 @@ impl Epa {
                 return Ok(0.0);
             };
             let id = e.id as usize;
-            if self.mark[id] == DEAD {
+            if self.topo[id].mark == DEAD {
                 continue;
             }
             let f = self.planes[id];
@@ -341,14 +359,11 @@ impl Epa {
     fn push_facet(&mut self, v: [u32; D], nb: [u32; D], a: W6, h: f64, err: f64) -> u32 {
         let id = self.planes.len() as u32;
         self.planes.push(Plane { a, h, d: 0.0 });
-        self.fv.push(v);
-        self.nb.push(nb);
-        self.mark.push(0);
-        self.err.push(err);
+        self.topo.push(Topo { v, nb, err, mark: 0 });
         // A facet beyond the best upper bound can never be the nearest one (see `cutoff`):
         // it stays in the complex, out of the heap.
         if h <= self.cutoff {
-            self.heap.push(Entry { h, id });
+            self.heap.push(Entry::new(h, id));
         }
         self.stats.facets_created += 1;
         id
@@ -499,7 +514,7 @@ impl Epa {
     /// normal), or the stored offset if they are degenerate.
     fn final_offset(&self, id: usize, scale: f64) -> f64 {
         let pl = &self.planes[id];
-        match self.plane_from_vertices(&self.fv[id], scale) {
+        match self.plane_from_vertices(&self.topo[id].v, scale) {
             Some((a, h, _)) => {
                 if dot(&a, &pl.a) >= 0.0 {
                     h
@@ -529,8 +544,8 @@ impl Epa {
             let (fu, gu, k) = (f as usize, g as usize, k as usize);
             // The new facet's vertices: the ridge (f's without the k-th, still increasing) and
             // then p, the largest id so far. Its neighbour across the ridge (opposite p) is g.
-            let fv = self.fv[fu];
-            let v = cone_ridge(&fv, k, p);
+            let (tf, tg) = (&self.topo[fu], &self.topo[gu]);
+            let v = cone_ridge(&tf.v, k, p);
             let (pf, pg) = (&self.planes[fu], &self.planes[gu]);
             // The new facet's hyperplane is in the pencil of the two planes through its ridge:
             // a = d_f a_g - d_g a_f, h = d_f h_g - d_g h_f (d the signed distances of p, d_f > 0
@@ -548,7 +563,7 @@ impl Epa {
             let l = norm(&a);
             let w = df + dg.abs();
             let inv_l = 1.0 / l;
-            let mut e = (df * self.err[gu] + dg.abs() * self.err[fu] + 16.0 * f64::EPSILON * w) * inv_l + 4.0 * f64::EPSILON;
+            let mut e = (df * tg.err + dg.abs() * tf.err + 16.0 * f64::EPSILON * w) * inv_l + 4.0 * f64::EPSILON;
             if l > 1e-9 * w && e <= ERR_MAX {
                 for c in 0..D {
                     a[c] *= inv_l;
@@ -565,7 +580,7 @@ impl Epa {
             let id = self.push_facet(v, nb, a, h, e);
             // g's slot that named f now names the new facet. (A select, not `position`, whose
             // exit is a misprediction half the time.)
-            let gn = &mut self.nb[gu];
+            let gn = &mut self.topo[gu].nb;
             let mut j = D;
             for t in 0..D {
                 j = if gn[t] == f { t } else { j };
@@ -602,29 +617,29 @@ impl Epa {
         }
         let pt = self.verts[p as usize];
         // f0 counts as seen: its support gap passed a finer test than vis_tol.
-        self.mark[f0 as usize] = vis;
+        self.topo[f0 as usize].mark = vis;
         self.visible[0] = f0;
         let (mut nv, mut nh) = (1, 0);
         let mut i = 0;
         while i < nv {
             let f = self.visible[i];
             i += 1;
-            let nb = self.nb[f as usize];
+            let nb = self.topo[f as usize].nb;
             for (k, &g) in nb.iter().enumerate() {
                 let pl = &mut self.planes[g as usize];
                 let d = dot(&pl.a, &pt) - pl.h;
-                let seen = self.mark[g as usize] == vis;
+                let seen = self.topo[g as usize].mark == vis;
                 pl.d = d;
                 let sees = d > vis_tol;
                 self.visible[nv] = g;
                 nv += (sees & !seen) as usize;
-                self.mark[g as usize] = if sees | seen { vis } else { 0 };
+                self.topo[g as usize].mark = if sees | seen { vis } else { 0 };
                 self.horizon[nh] = (f, k as u8, g);
                 nh += !(sees | seen) as usize;
             }
         }
         for &f in &self.visible[..nv] {
-            self.mark[f as usize] = DEAD;
+            self.topo[f as usize].mark = DEAD;
         }
         self.n_horizon = nh;
     }
@@ -657,7 +672,7 @@ impl Epa {
         let shift = 64 - mask.count_ones();
         let mut matched = 0;
         for id in first..self.planes.len() as u32 {
-            let v = self.fv[id as usize];
+            let v = self.topo[id as usize].v;
             for i in 0..D - 1 {
                 let mut key = 0u64;
                 for (t, &u) in v[..D - 1].iter().enumerate() {
@@ -679,8 +694,8 @@ impl Epa {
                             return Err(Inconsistent); // a third facet on the face
                         }
                         slot.facet_slot = NONE;
-                        self.nb[id as usize][i] = other >> 3;
-                        self.nb[(other >> 3) as usize][(other & 7) as usize] = id;
+                        self.topo[id as usize].nb[i] = other >> 3;
+                        self.topo[(other >> 3) as usize].nb[(other & 7) as usize] = id;
                         matched += 1;
                         break;
                     }
@@ -697,9 +712,9 @@ impl Epa {
     /// Moves to a fresh visibility stamp, resetting the marks on a wrap.
     fn next_stamp(&mut self) {
         if self.stamp >= DEAD - 1 {
-            for m in self.mark.iter_mut() {
-                if *m != DEAD {
-                    *m = 0;
+            for t in self.topo.iter_mut() {
+                if t.mark != DEAD {
+                    t.mark = 0;
                 }
             }
             self.stamp = 0;
@@ -715,13 +730,13 @@ impl Epa {
         let pt = self.verts[p as usize];
         self.visible.clear();
         for (i, f) in self.planes.iter().enumerate() {
-            if self.mark[i] != DEAD && dot(&f.a, &pt) - f.h > vis_tol {
+            if self.topo[i].mark != DEAD && dot(&f.a, &pt) - f.h > vis_tol {
                 self.visible.push(i as u32);
             }
         }
         self.keys.clear();
         for &f in &self.visible {
-            let fv = &self.fv[f as usize];
+            let fv = &self.topo[f as usize].v;
             for k in 0..D {
                 // The ridge's ids, increasing (the facet's are), 25 bits each.
                 let mut packed = 0u128;
@@ -734,7 +749,7 @@ impl Epa {
             }
         }
         for &f in &self.visible {
-            self.mark[f as usize] = DEAD;
+            self.topo[f as usize].mark = DEAD;
         }
         self.keys.sort_unstable_by_key(|x| x.0);
         let n = self.keys.len();
@@ -746,7 +761,7 @@ impl Epa {
             }
             if j - i == 1 {
                 let (_, f, k) = self.keys[i];
-                let (fv, k) = (self.fv[f as usize], k as usize);
+                let (fv, k) = (self.topo[f as usize].v, k as usize);
                 let v = cone_ridge(&fv, k, p);
                 if let Some((a, h, e)) = self.plane_from_vertices(&v, scale) {
                     self.push_facet(v, [NONE; D], a, h, e);
