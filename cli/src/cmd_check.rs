@@ -41,9 +41,10 @@ pub fn run(args: &CheckArgs) -> ExitCode {
                 .tracking_error()
                 .map(|(c, e)| format!("{} {:+.0}%", CHANNELS[c].name, 100.0 * e))
                 .unwrap_or_else(|| "-".into());
+            let eps = t.quality.map_or("-".into(), |q| format!("{:.4}", q.epsilon));
             println!(
-                "{:<12} {:<20} {:<5} displacement {:>6.1} mm  lift {:>6.1} mm  worst tracking {}",
-                t.object, t.grasp, if t.held { "held" } else { "FAIL" }, 1e3 * t.displacement, 1e3 * t.lift, worst
+                "{:<12} {:<20} {:<5} displacement {:>6.1} mm  lift {:>6.1} mm  epsilon {:<7} worst tracking {}",
+                t.object, t.grasp, if t.held { "held" } else { "FAIL" }, 1e3 * t.displacement, 1e3 * t.lift, eps, worst
             );
             trials.push(t);
         }

@@ -302,6 +302,26 @@ impl ObjectSpec {
             .expect("an object has parts")
     }
 
+    /// The object as Simox's epsilon sees it (centre and bounding box of a dense surface
+    /// sampling, which stands for Simox's mesh vertices; the object wrench space from
+    /// `per_part` surface samples per part, which stand for its sampled triangles).
+    /// Building the object wrench space costs one small LP per sample point: cache the result.
+    pub fn simox_object(
+        &self,
+        solver: &mut crate::quality::QualitySolver,
+        per_part: usize,
+        params: crate::quality::simox::SimoxParams,
+    ) -> crate::quality::Result<crate::quality::simox::SimoxObject> {
+        let samples: Vec<crate::quality::simox::SurfaceSample> = self
+            .surface_samples(per_part)
+            .into_iter()
+            .map(|(point, normal)| crate::quality::simox::SurfaceSample { point, normal })
+            .collect();
+        // centre and bounding box from a dense sampling (a sparse one misses the extremes)
+        let vertices: Vec<[f64; 3]> = self.surface_samples(2000).into_iter().map(|(p, _)| p).collect();
+        crate::quality::simox::SimoxObject::new(solver, &vertices, &samples, params)
+    }
+
     /// The target of a grasp type on this object, if it affords it.
     pub fn target(&self, grasp: &str) -> Option<&GraspTarget> {
         self.affordances.iter().find(|(g, _)| *g == grasp).map(|(_, t)| t)

@@ -45,6 +45,8 @@ pub struct Ids {
     pub digit_geoms: [Vec<usize>; 5],
     /// Palm geoms.
     pub palm_geoms: Vec<usize>,
+    /// Every body of the hand (`rh_*` but the mount).
+    pub hand_bodies: Vec<usize>,
 }
 
 impl Ids {
@@ -90,7 +92,11 @@ impl Ids {
                 }
             }
         }
+        let hand_bodies = (0..f.nbody as usize)
+            .filter(|&b| m.id_to_name(MjtObj::mjOBJ_BODY, b).is_some_and(|n| n.starts_with("rh_") && n != "rh_mount"))
+            .collect();
         Ok(Ids {
+            hand_bodies,
             touch_adr,
             tendon_actuator,
             tendon,
@@ -127,6 +133,8 @@ pub struct World {
     pub control: crate::control::ForceControlConfig,
     /// The scene without keyframes, for computing other pre-shapes.
     bare: MjModel,
+    /// The object's characteristic radius (m), computed once.
+    pub characteristic_radius: f64,
 }
 
 /// Look an object up by name, with an error listing the valid names.
@@ -166,7 +174,8 @@ impl World {
         let mut data = MjData::new(model);
         data.reset_keyframe(0).expect("keyframe 0 exists: every object affords a grasp");
         data.forward();
-        Ok(World { hand: hand.clone(), object, xml, keyframes, ids, data, control: Default::default(), bare })
+        let characteristic_radius = object.characteristic_radius();
+        Ok(World { hand: hand.clone(), object, xml, keyframes, ids, data, control: Default::default(), bare, characteristic_radius })
     }
 
     /// The model.
@@ -214,6 +223,24 @@ impl World {
         self.data.forward();
     }
 
+    /// The grasp-quality parameters of the object as it lies now: centre = its centre of mass
+    /// (world frame), torque scale = 1 / its characteristic radius, its friction, 8 cone edges.
+    pub fn quality_params(&self) -> crate::quality::QualityParams {
+        crate::quality::QualityParams {
+            friction: self.object.friction,
+            cone_edges: 8,
+            center: self.data.xipos()[self.ids.object_body],
+            torque_scale: 1.0 / self.characteristic_radius,
+        }
+    }
+
+    /// Epsilon, epsilon_unit, epsilon_cone and force closure of the hand's current contacts on
+    /// the object (measured normal forces from `mj_contactForce`).
+    pub fn grasp_quality(&self, solver: &mut crate::quality::QualitySolver) -> crate::quality::Result<crate::quality::GraspQuality> {
+        let contacts = crate::quality::mujoco::contacts(&self.data, self.ids.object_body, &self.ids.hand_bodies);
+        solver.evaluate(&contacts, &self.quality_params())
+    }
+
     /// The 18 touch sensor readings (N).
     pub fn touch(&self) -> [f64; NUM_CHANNELS] {
         let s = self.data.sensordata();
@@ -258,6 +285,8 @@ pub struct HoldTrial {
     pub steady_contact: [bool; NUM_CHANNELS],
     /// Any MuJoCo warning raised.
     pub warnings: u32,
+    /// Grasp quality of the contacts at the end of the hold (None if it could not be scored).
+    pub quality: Option<crate::quality::GraspQuality>,
 }
 
 /// The trials' force pattern: `force` on every channel the grasp type loads.
@@ -409,6 +438,7 @@ impl World {
             }
         }
         let warnings = self.data.ffi().warning.iter().map(|w| w.number as u32).sum();
+        let quality = self.grasp_quality(&mut crate::quality::QualitySolver::new()).ok();
         let lift = self.data.xipos()[self.ids.object_body][2] - obj_z0;
         Ok(HoldTrial {
             object: self.object.name.into(),
@@ -420,6 +450,7 @@ impl World {
             measured,
             steady_contact,
             warnings,
+            quality,
         })
     }
 }

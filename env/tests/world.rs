@@ -145,3 +145,20 @@ fn episode_protocol_lifts_in_the_last_third_and_reports_the_hold() {
     assert!((w.data.mocap_pos()[0][2] - z0 - 0.10).abs() < 1e-12);
     assert!(run.held(&w), "displacement {:.4} m", run.displacement());
 }
+
+/// The world scores its own contacts: a held power sphere is in force closure, with epsilon in
+/// (0, epsilon_cone]; the Simox view of an object builds from its surface samples.
+#[test]
+fn the_world_scores_its_grasps_with_the_quality_metric() {
+    let mut w = world("tennis_ball");
+    let t = w.hold_trial("power_sphere", synergrasp_env::world::TRIAL_FORCE_N).unwrap();
+    assert!(t.held);
+    let q = t.quality.expect("contacts scored");
+    assert!(q.force_closure && q.epsilon > 0.0, "{q:?}");
+    assert!(q.epsilon <= q.epsilon_cone * (1.0 + 1e-8), "{q:?}");
+    // torque scale: 1 / the ball's radius
+    assert!((w.quality_params().torque_scale - 1.0 / 0.033).abs() < 0.05 / 0.033);
+    let mut solver = synergrasp_env::quality::QualitySolver::new();
+    let simox = w.object.simox_object(&mut solver, 16, Default::default()).unwrap();
+    assert!(simox.ows > 0.0 && (simox.torque_factor - 2.0 / 0.066).abs() < 0.05 * 2.0 / 0.066, "{simox:?}");
+}
