@@ -21,6 +21,11 @@ pub struct CheckArgs {
     /// Write the table as JSON to this file.
     #[arg(long)]
     pub json: Option<std::path::PathBuf>,
+    /// Instead of the hold trials, measure force tracking on the fixed object (welded in
+    /// place): the steady-state error of every loaded channel in contact after a step of
+    /// `--force` N, per (object, grasp type).
+    #[arg(long)]
+    pub tracking: bool,
 }
 
 /// Runs the subcommand.
@@ -35,6 +40,19 @@ pub fn run(args: &CheckArgs) -> ExitCode {
             }
         };
         world.control.extensors = args.extensors;
+        if args.tracking {
+            let (mut n, mut within) = (0, 0);
+            for (g, _) in &o.affordances {
+                let t = world.tracking_trial(g, args.force).expect("afforded grasp");
+                let errs = t.tracking_errors();
+                n += errs.len();
+                within += errs.iter().filter(|(_, e)| e.abs() < 0.10).count();
+                let row: Vec<String> = errs.iter().map(|(c, e)| format!("{} {:+.0}%", CHANNELS[*c].name, 100.0 * e)).collect();
+                println!("{:<12} {:<20} {}", o.name, g, row.join(", "));
+            }
+            println!("{:<12} {within} of {n} channels in contact track within 10 %", o.name);
+            continue;
+        }
         for (g, _) in &o.affordances {
             let t = world.hold_trial(g, args.force).expect("afforded grasp");
             let worst = t
@@ -48,6 +66,9 @@ pub fn run(args: &CheckArgs) -> ExitCode {
             );
             trials.push(t);
         }
+    }
+    if args.tracking {
+        return ExitCode::SUCCESS;
     }
     let held = trials.iter().filter(|t| t.held).count();
     println!("{held} of {} grasps held the object for 2 s after a 10 cm lift", trials.len());
