@@ -106,6 +106,24 @@ pub struct HandDims {
 }
 
 impl HandSpec {
+    /// Checks every field against its valid range.
+    pub fn validate(&self) -> crate::Result<()> {
+        let check = |field: &str, v: f64, lo: f64, hi: f64, unit: &str| {
+            if v.is_finite() && (lo..=hi).contains(&v) {
+                Ok(())
+            } else {
+                Err(crate::EnvError::InvalidValue {
+                    field: format!("hand.{field}"),
+                    message: format!("{v} is out of range; valid: {lo} to {hi} {unit}"),
+                })
+            }
+        };
+        // MMM's proportions are for adults; the pre-shapes and the tendon gains are set for them
+        check("body_height", self.body_height, 1.4, 2.1, "m")?;
+        check("max_tendon_force", self.max_tendon_force, 1.0, 1000.0, "N")?;
+        check("skin_friction", self.skin_friction, 0.0, 5.0, "")
+    }
+
     /// Hand length in m.
     pub fn hand_length(&self) -> f64 {
         HAND_LENGTH_PER_BODY_HEIGHT * self.body_height

@@ -158,6 +158,7 @@ impl World {
     /// Builds the scene of `object`: compiles it, computes the pre-shapes and compiles again
     /// with them as keyframes. The data is reset to the first pre-shape.
     pub fn new(hand: &HandSpec, object: &str) -> Result<World> {
+        hand.validate()?;
         let object = find_object(object)?;
         let bare = compile(&scene_xml(hand, &object, &[]), object.name)?;
         let ids = Ids::lookup(&bare)?;

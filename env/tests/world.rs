@@ -162,3 +162,17 @@ fn the_world_scores_its_grasps_with_the_quality_metric() {
     let simox = w.object.simox_object(&mut solver, 16, Default::default()).unwrap();
     assert!(simox.ows > 0.0 && (simox.torque_factor - 2.0 / 0.066).abs() < 0.05 * 2.0 / 0.066, "{simox:?}");
 }
+
+#[test]
+fn out_of_range_hand_parameters_are_errors_naming_the_field_and_range() {
+    use synergrasp_env::hand::HandSpec;
+    for spec in [HandSpec { body_height: f64::NAN, ..Default::default() }, HandSpec { body_height: 0.2, ..Default::default() }] {
+        let e = World::new(&spec, "can").err().unwrap().to_string();
+        assert!(e.contains("hand.body_height") && e.contains("1.4 to 2.1"), "{e}");
+    }
+    // a smaller and a taller adult hand both build, with the hand length scaling
+    for h in [1.55, 1.95] {
+        let w = World::new(&HandSpec { body_height: h, ..Default::default() }, "can").unwrap();
+        assert!((w.hand.hand_length() - 0.108 * h).abs() < 1e-12);
+    }
+}
