@@ -7,8 +7,14 @@
 //! this are tau = sum_k f_k J_k(p_k)^T n_k, plus the passive spring torque of each tendon-driven
 //! joint (gravity is compensated in the model, `gravcomp`). Each digit's tendons are then solved
 //! from tau by back-substitution from the distal joint, which only the distal tendon crosses, to
-//! the knuckle, using the tendon Jacobian (the fixed tendons' moment arms); forces are clipped
-//! to the actuator range (each actuator is a flexor-extensor pair, so it acts both ways).
+//! the knuckle, using the tendon Jacobian (the fixed tendons' moment arms). By default the
+//! tendons only pull: a loaded channel's force is clipped to [0, max] and a channel without a
+//! target is slack. With `extensors`, every actuator acts both ways (a flexor-extensor pair):
+//! all of a digit's tendons take part and a channel without a target that touches is driven to
+//! zero force. Measured on the world check (`synergrasp check [--extensors]`): extensors track
+//! a fixed object better (about 2/3 instead of 1/2 of the channels within 10 %) but hold fewer
+//! objects (11 instead of 20 of 41 grasps), because the unloaded phalanges that help hold in
+//! the pull-only mode are held off; so pull-only is the default.
 //!
 //! **Feedback.** A PI loop on each channel's touch sensor, low-pass filtered, corrects the
 //! commanded force: f_cmd = f* + Kp (f* - f) + Ki int (f* - f) dt. It integrates only while the
