@@ -1,2 +1,9 @@
 //! synergrasp-policies: the `Policy` trait, scripted and learned policies, rollouts and
-//! ablations. Filled in by the GraspEnv and demonstration issues.
+//! ablations. So far: the scripted, human-like [`demonstrator`] that records the demonstration
+//! data set.
+
+pub mod demonstrator;
+pub mod error;
+
+pub use demonstrator::{DemoConfig, DemoParams, Demonstration, demonstrate};
+pub use error::{PolicyError, Result};

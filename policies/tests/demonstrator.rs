@@ -1,0 +1,108 @@
+//! The scripted demonstrator: deterministic for a seed, recorded from the touch sensors, loading
+//! the grasp type's channels, staggered onsets, the world's model restored.
+use synergrasp_env::World;
+use synergrasp_env::hand::HandSpec;
+use synergrasp_policies::demonstrator::{CHANNEL_DIGIT, DemoParams};
+use synergrasp_policies::{DemoConfig, PolicyError, demonstrate};
+use synergrasp_synergies::taxonomy::grasp_by_name;
+use synergrasp_synergies::NUM_CHANNELS;
+
+fn world(object: &str) -> World {
+    World::new(&HandSpec::default(), object).unwrap()
+}
+
+#[test]
+fn same_seed_same_demonstration_on_another_world_other_seed_differs() {
+    let cfg = DemoConfig::default();
+    let mut w1 = world("box");
+    let mut w2 = world("box");
+    let a = demonstrate(&mut w1, "palmar_pinch", 7, &cfg).unwrap();
+    // run something else on w2 first: nothing may carry over between episodes
+    demonstrate(&mut w2, "parallel_extension", 1, &cfg).unwrap();
+    let b = demonstrate(&mut w2, "palmar_pinch", 7, &cfg).unwrap();
+    assert_eq!(a, b);
+    let c = demonstrate(&mut w1, "palmar_pinch", 8, &cfg).unwrap();
+    assert_ne!(a.forces_n, c.forces_n);
+    assert_ne!(a.params, c.params);
+}
+
+#[test]
+fn records_the_touch_sensors_in_range_on_the_types_channels() {
+    let mut w = world("box");
+    let base_mass = w.model().body_mass()[w.ids.object_body];
+    let base_friction = w.model().geom_friction()[w.ids.object_geoms[0]][0];
+    let d = demonstrate(&mut w, "palmar_pinch", 3, &DemoConfig::default()).unwrap();
+    assert_eq!(d.forces_n.len(), 46);
+    assert_eq!(d.targets_n.len(), 46);
+    // the last recorded row is what the touch sensors read in the final state
+    assert_eq!(*d.forces_n.last().unwrap(), w.touch());
+    // measured forces, not the targets
+    assert_ne!(d.forces_n, d.targets_n);
+    let g = grasp_by_name("palmar_pinch").unwrap();
+    for (row, target) in d.forces_n.iter().zip(&d.targets_n) {
+        for c in 0..NUM_CHANNELS {
+            assert!(row[c].is_finite() && row[c] >= 0.0 && row[c] < 100.0, "channel {c}: {}", row[c]);
+            assert!(target[c] >= 0.0 && target[c] <= DemoConfig::default().max_target_n * 1.25 + 1e-9);
+            if !g.channels.contains(c) {
+                assert_eq!(target[c], 0.0, "channel {c} is not loaded by a palmar pinch");
+            }
+        }
+    }
+    // the loaded channels carry force at the end (which phalanx the object meets is the world's
+    // business: the box also presses on the proximal thumb phalanx)
+    let last = d.forces_n.last().unwrap();
+    assert!(g.channels.iter().any(|c| last[c] > 1.0), "{last:?}");
+    // the loaded channels rise from (nearly) nothing to a plateau of at least the floor
+    let c = g.channels.iter().max_by(|&a, &b| last[a].total_cmp(&last[b])).unwrap();
+    let ch: Vec<f64> = d.forces_n.iter().map(|r| r[c]).collect();
+    assert!(ch[0] < 0.5 * ch[30], "channel {c}: {ch:?}");
+    assert!(d.level_n >= DemoConfig::default().floor_n.0);
+    // the mass and friction were varied for the episode and restored afterwards
+    assert!(d.mass_kg != base_mass && d.friction != base_friction);
+    assert_eq!(w.model().body_mass()[w.ids.object_body], base_mass);
+    assert_eq!(w.model().geom_friction()[w.ids.object_geoms[0]][0], base_friction);
+}
+
+#[test]
+fn without_a_floor_the_level_follows_the_grasp_force_optimum_and_the_weight() {
+    // the plateau is max(floor, margin * gfo / n): with a floor of 0 it follows the optimum
+    let mut w = world("can");
+    let cfg = DemoConfig { floor_n: (0.0, 0.0), margin: (2.0, 2.0), gfo_cap_n: 100.0, mass_scale: (1.0, 1.0), friction_scale: (1.0, 1.0), ..DemoConfig::default() };
+    let d = demonstrate(&mut w, "prismatic_3_finger", 1, &cfg).unwrap();
+    let gfo = d.gfo_total_n.expect("the can's first contacts can hold its weight");
+    assert!(gfo > 0.5 * d.mass_kg * 9.81 / d.friction / 4.0, "gfo {gfo}");
+    assert!((d.level_n - 2.0 * gfo / 4.0).abs() < 1e-9, "level {} gfo {gfo}", d.level_n);
+    let heavy = DemoConfig { mass_scale: (2.0, 2.0), ..cfg };
+    let h = demonstrate(&mut w, "prismatic_3_finger", 1, &heavy).unwrap();
+    assert!(h.level_n > 1.5 * d.level_n, "{} vs {}", h.level_n, d.level_n);
+}
+
+#[test]
+fn thumb_and_index_start_first_and_draws_vary() {
+    let cfg = DemoConfig::default();
+    let mut onsets = Vec::new();
+    for seed in 0..50 {
+        let p = DemoParams::draw("small_diameter", seed, &cfg).unwrap();
+        let first = |d: usize| (0..NUM_CHANNELS).filter(|&c| CHANNEL_DIGIT[c] == d).map(|c| p.onset[c]).fold(f64::MAX, f64::min);
+        for late in [3, 4, 5] {
+            assert!(first(0) < first(late) && first(1) < first(late), "seed {seed}: {:?}", p.onset);
+        }
+        assert!(p.margin >= 1.5 && p.margin < 3.0);
+        assert!(p.weight.iter().all(|&w| w > 0.0), "a small diameter loads every channel");
+        onsets.push(p.onset[0]);
+    }
+    onsets.sort_by(f64::total_cmp);
+    assert!(onsets[49] - onsets[0] > 0.5);
+    let pinch = DemoParams::draw("palmar_pinch", 0, &cfg).unwrap();
+    assert_eq!(pinch.weight.iter().filter(|&&w| w > 0.0).count(), 2);
+}
+
+#[test]
+fn bad_config_and_unafforded_grasp_are_errors() {
+    let mut w = world("card");
+    let bad = DemoConfig { speed: (1.0, 0.5), ..DemoConfig::default() };
+    let e = demonstrate(&mut w, "lateral", 0, &bad).unwrap_err();
+    assert!(matches!(e, PolicyError::InvalidValue { .. }) && e.to_string().contains("speed"), "{e}");
+    let e = demonstrate(&mut w, "power_disk", 0, &DemoConfig::default()).unwrap_err();
+    assert!(e.to_string().contains("lateral"), "{e}");
+}
