@@ -11,10 +11,11 @@
 //! tendons only pull: a loaded channel's force is clipped to [0, max] and a channel without a
 //! target is slack. With `extensors`, every actuator acts both ways (a flexor-extensor pair):
 //! all of a digit's tendons take part and a channel without a target that touches is driven to
-//! zero force. Measured on the world check (`synergrasp check [--extensors]`): extensors track
-//! a fixed object better (about 2/3 instead of 1/2 of the channels within 10 %) but hold fewer
-//! objects (11 instead of 20 of 41 grasps), because the unloaded phalanges that help hold in
-//! the pull-only mode are held off; so pull-only is the default.
+//! zero force. Measured on the world check: extensors track a fixed object far better (158 of
+//! 181 channels in contact within 10 %, against 84 of 172 pulling only: `synergrasp check
+//! --tracking [--extensors]`) but hold fewer objects after their own calibration (10 instead
+//! of 20 of 41 grasps: `synergrasp calibrate [--extensors]`), because the unloaded phalanges
+//! that help hold in the pull-only mode are held off the object; so pull-only is the default.
 //!
 //! **Feedback.** A PI loop on each channel's touch sensor, low-pass filtered, corrects the
 //! commanded force: f_cmd = f* + Kp (f* - f) + Ki int (f* - f) dt. It integrates only while the
