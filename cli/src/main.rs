@@ -6,6 +6,8 @@ use clap::{Parser, Subcommand, ValueEnum};
 mod cmd_assets;
 mod cmd_calibrate;
 mod cmd_check;
+mod cmd_demos;
+mod cmd_evaluate;
 mod cmd_list;
 mod cmd_quality;
 mod cmd_scene;
@@ -53,6 +55,10 @@ enum Cmd {
     Calibrate(cmd_calibrate::CalibrateArgs),
     /// Write the hand, object and scene MJCF files (hand/, objects/, scenes/) into a folder.
     Assets(cmd_assets::AssetsArgs),
+    /// Record the demonstration data set (.npz) with the scripted, human-like demonstrator.
+    Demos(cmd_demos::DemosArgs),
+    /// Fit the static synergy model to a data set; write the figures as JSON and PNG plots.
+    Evaluate(cmd_evaluate::EvaluateArgs),
 }
 
 fn main() -> ExitCode {
@@ -64,5 +70,7 @@ fn main() -> ExitCode {
         Cmd::Check(args) => cmd_check::run(&args),
         Cmd::Calibrate(args) => cmd_calibrate::run(&args),
         Cmd::Assets(args) => cmd_assets::run(&args),
+        Cmd::Demos(args) => cmd_demos::run(&args),
+        Cmd::Evaluate(args) => cmd_evaluate::run(&args),
     }
 }

@@ -97,6 +97,11 @@ pub struct DemoConfig {
     /// Steps over which the plateau moves from the floor level to the planned level (smoothstep,
     /// default 6).
     pub replan_steps: f64,
+    /// Record each control step's touch readings as their mean over its physics steps (a light
+    /// box filter against the 0.05-0.4 N chatter of the sensors) instead of the reading at its
+    /// end (default true). The physics is the same either way: the episode runs the protocol's
+    /// physics steps with the same targets and the same lift.
+    pub record_step_mean: bool,
 }
 
 impl Default for DemoConfig {
@@ -116,6 +121,7 @@ impl Default for DemoConfig {
             friction_scale: (0.85, 1.15),
             plan_step_max: 12,
             replan_steps: 6.0,
+            record_step_mean: true,
         }
     }
 }
@@ -196,7 +202,8 @@ pub struct Demonstration {
     pub seed: u64,
     /// The parameters drawn.
     pub params: DemoParams,
-    /// Touch readings at the end of each of the 46 control steps, N: the recording.
+    /// Touch readings of each of the 46 control steps (their mean over the step, or the reading
+    /// at its end: `DemoConfig::record_step_mean`), N: the recording.
     pub forces_n: Vec<[f64; NUM_CHANNELS]>,
     /// The targets commanded during each step, N.
     pub targets_n: Vec<[f64; NUM_CHANNELS]>,
@@ -313,7 +320,16 @@ fn run_episode(
     let mut level = p.floor_n;
     let plateau_of = |level: f64| -> [f64; NUM_CHANNELS] { std::array::from_fn(|c| (level * p.weight[c]).min(cfg.max_target_n)) };
     let (floor_plateau, mut planned_plateau) = (plateau_of(level), plateau_of(level));
-    let mut run = GraspRun::start(world, grasp, protocol.clone())?;
+    // The same physics as `protocol`, run one physics step per call so that the touch readings
+    // can be averaged over each control step (see `DemoConfig::record_step_mean`).
+    let fs = protocol.frame_skip.max(1);
+    let fine = Protocol {
+        control_steps: protocol.control_steps * fs,
+        frame_skip: 1,
+        lift_from_step: protocol.lift_from_step * fs,
+        ..protocol.clone()
+    };
+    let mut run = GraspRun::start(world, grasp, if cfg.record_step_mean { fine } else { protocol.clone() })?;
     let dt = world.data.model().opt().timestep;
     let steps = protocol.control_steps;
     let mut forces_n = Vec::with_capacity(steps);
@@ -326,7 +342,18 @@ fn run_episode(
         let blend = planned.map_or(0.0, |s| smoothstep((i + 1 - s) as f64 / cfg.replan_steps));
         let plateau: [f64; NUM_CHANNELS] = std::array::from_fn(|c| floor_plateau[c] + blend * (planned_plateau[c] - floor_plateau[c]));
         let targets = targets_at(i, &p, &plateau, &protocol);
-        let touch = run.step(world, &targets);
+        let touch = if cfg.record_step_mean {
+            let mut sum = [0.0; NUM_CHANNELS];
+            for _ in 0..fs {
+                let t = run.step(world, &targets);
+                for c in 0..NUM_CHANNELS {
+                    sum[c] += t[c] / fs as f64;
+                }
+            }
+            sum
+        } else {
+            run.step(world, &targets)
+        };
         forces_n.push(touch);
         targets_n.push(targets);
         if planned.is_none() {

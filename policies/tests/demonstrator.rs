@@ -34,8 +34,19 @@ fn records_the_touch_sensors_in_range_on_the_types_channels() {
     let d = demonstrate(&mut w, "palmar_pinch", 3, &DemoConfig::default()).unwrap();
     assert_eq!(d.forces_n.len(), 46);
     assert_eq!(d.targets_n.len(), 46);
-    // the last recorded row is what the touch sensors read in the final state
-    assert_eq!(*d.forces_n.last().unwrap(), w.touch());
+    // recorded as each control step's mean touch reading; the same episode recorded at the end
+    // of each step has the same physics, and its last row is what the sensors read at the end
+    let final_touch = w.touch();
+    let end = demonstrate(&mut w, "palmar_pinch", 3, &DemoConfig { record_step_mean: false, ..DemoConfig::default() }).unwrap();
+    assert_eq!(*end.forces_n.last().unwrap(), w.touch());
+    assert_eq!(w.touch(), final_touch);
+    assert_eq!(end.targets_n, d.targets_n);
+    assert_eq!(end.held, d.held);
+    // a light filter: the step means follow the end readings (they differ where a contact
+    // is made or lost within a step)
+    let total = |f: &Vec<[f64; NUM_CHANNELS]>| f.iter().flatten().sum::<f64>();
+    let (tm, te) = (total(&d.forces_n), total(&end.forces_n));
+    assert!((tm - te).abs() < 0.1 * te, "step means {tm} N vs end readings {te} N in all");
     // measured forces, not the targets
     assert_ne!(d.forces_n, d.targets_n);
     let g = grasp_by_name("palmar_pinch").unwrap();

@@ -1,0 +1,99 @@
+//! `synergrasp demos` and `synergrasp evaluate` end to end on a short data set.
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+use synergrasp_synergies::{Dataset, NUM_CHANNELS, NUM_STEPS, StaticModel};
+
+fn synergrasp(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_synergrasp")).args(args).output().unwrap()
+}
+
+fn temp_dir(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("synergrasp-cli-{name}-{}", std::process::id()));
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn s(p: &Path) -> &str {
+    p.to_str().unwrap()
+}
+
+fn python() -> PathBuf {
+    let p = Path::new(env!("CARGO_MANIFEST_DIR")).join("../.venv/bin/python");
+    assert!(p.exists(), "{} is missing: run scripts/setup, which creates the project's Python environment with numpy", p.display());
+    p
+}
+
+#[test]
+fn short_demos_run_is_a_valid_data_set_deterministic_across_threads_and_evaluates() {
+    let dir = temp_dir("demos");
+    let (a, b) = (dir.join("a.npz"), dir.join("b.npz"));
+    let summary = dir.join("summary.json");
+    let o = synergrasp(&["demos", "--out", s(&a), "--grasps", "24", "--pilot", "1", "--seed", "5", "--threads", "2", "--summary", s(&summary)]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let stdout = String::from_utf8_lossy(&o.stdout);
+    assert!(stdout.contains("grasps recorded") && stdout.contains("dropped"), "{stdout}");
+    let o = synergrasp(&["demos", "--out", s(&b), "--grasps", "24", "--pilot", "1", "--seed", "5", "--threads", "1"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert_eq!(std::fs::read(&a).unwrap(), std::fs::read(&b).unwrap(), "the data set depends on the thread count");
+
+    let ds = Dataset::load(&a).unwrap();
+    assert_eq!(ds.len(), 24);
+    ds.validate().unwrap();
+    let largest = ds.frames().flatten().fold(0.0f32, |m, &v| m.max(v));
+    assert_eq!(largest, 1.0, "normalised by the largest measured force");
+    assert!(ds.max_force_n > 1.0 && ds.max_force_n < 100.0);
+    assert!(ds.seed.as_ref().unwrap().len() == 24 && ds.final_contacts.as_ref().unwrap().len() == 24);
+    let sum: serde_json::Value = serde_json::from_slice(&std::fs::read(&summary).unwrap()).unwrap();
+    assert_eq!(sum["grasps"], 24);
+    assert_eq!(sum["types"].as_array().unwrap().iter().map(|t| t["recorded"].as_u64().unwrap()).sum::<u64>(), 24);
+
+    let code = "import numpy, sys\nd = numpy.load(sys.argv[1])\nf = d['forces']\nassert f.dtype == numpy.float32 and f.shape == (24, 46, 18), f.shape\nassert d['grasp_type'].dtype == numpy.int64 and d['object_id'].shape == (24,)\nassert 0 <= f.min() and f.max() == 1.0\nprint(float(d['max_force_n']))";
+    let out = Command::new(python()).arg("-c").arg(code).arg(&a).output().unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let py_max: f64 = String::from_utf8_lossy(&out.stdout).trim().parse().unwrap();
+    assert_eq!(py_max, ds.max_force_n);
+
+    // evaluate: the JSON keys, the model file and the four PNGs
+    let (json, plots, model) = (dir.join("eval.json"), dir.join("plots"), dir.join("static.safetensors"));
+    let o = synergrasp(&["evaluate", "--data", s(&a), "--json", s(&json), "--plots", s(&plots), "--model", s(&model)]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&std::fs::read(&json).unwrap()).unwrap();
+    let st = &v["static"];
+    assert_eq!(st["k"], 8);
+    assert_eq!(st["explained_variance"].as_array().unwrap().len(), NUM_CHANNELS);
+    let c95 = st["components_95"].as_u64().unwrap();
+    assert!((1..=18).contains(&c95));
+    let (rmse_n, pct) = (st["rmse_n"].as_f64().unwrap(), st["rmse_pct"].as_f64().unwrap());
+    assert!(rmse_n > 0.0 && (pct - 100.0 * rmse_n / ds.max_force_n).abs() < 1e-9);
+    let per_type = st["per_type"].as_object().unwrap();
+    assert_eq!(per_type.values().map(|t| t["n"].as_u64().unwrap()).sum::<u64>(), 24);
+    for t in per_type.values() {
+        assert!(t["rmse_n"].as_f64().unwrap() >= 0.0 && t["rmse_pct"].is_number());
+    }
+    // the mean over grasps of the per-type means, weighted by n, is the overall mean
+    let weighted: f64 = per_type.values().map(|t| t["n"].as_f64().unwrap() * t["rmse_n"].as_f64().unwrap()).sum::<f64>() / 24.0;
+    assert!((weighted - rmse_n).abs() < 1e-9);
+    let m = StaticModel::load(&model).unwrap();
+    assert_eq!(m.k(), 8);
+    let recomputed: f64 = ds.forces.iter().map(|p| m.reproduction_rmse_n(p)).sum::<f64>() / 24.0;
+    assert!((recomputed - rmse_n).abs() < 1e-9);
+    for f in ["fig2_synergy_trajectories.png", "fig3_gmr_means.png", "fig8_reproduction_error.png", "fig9a_palmar_pinch.png"] {
+        let b = std::fs::read(plots.join(f)).unwrap_or_else(|e| panic!("{f}: {e}"));
+        assert!(b.len() > 1000 && b.starts_with(b"\x89PNG\r\n\x1a\n"), "{f} is not a PNG");
+    }
+    let _ = NUM_STEPS;
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn demos_and_evaluate_errors_name_the_problem() {
+    let dir = temp_dir("errors");
+    let o = synergrasp(&["evaluate", "--data", s(&dir.join("missing.npz")), "--json", s(&dir.join("e.json"))]);
+    assert!(!o.status.success());
+    assert!(String::from_utf8_lossy(&o.stderr).contains("missing.npz"));
+    let o = synergrasp(&["demos", "--out", s(&dir.join("x.npz")), "--grasps", "0"]);
+    assert!(!o.status.success());
+    assert!(String::from_utf8_lossy(&o.stderr).contains("--grasps"));
+    std::fs::remove_dir_all(&dir).ok();
+}
