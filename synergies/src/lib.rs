@@ -36,6 +36,7 @@
 
 pub mod channels;
 pub mod dataset;
+pub mod dynamic;
 pub mod error;
 pub mod gmm;
 pub mod import;

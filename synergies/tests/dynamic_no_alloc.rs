@@ -1,0 +1,47 @@
+//! The dynamic decoder's step allocates nothing.
+
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+use synergrasp_synergies::dynamic::{DynamicConfig, DynamicModel};
+
+struct Counting;
+static ALLOCS: AtomicUsize = AtomicUsize::new(0);
+
+// SAFETY: forwards to the system allocator, only counting calls.
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, l: Layout) -> *mut u8 {
+        ALLOCS.fetch_add(1, Ordering::Relaxed);
+        // SAFETY: same contract as the caller's.
+        unsafe { System.alloc(l) }
+    }
+    unsafe fn dealloc(&self, p: *mut u8, l: Layout) {
+        // SAFETY: same contract as the caller's.
+        unsafe { System.dealloc(p, l) }
+    }
+}
+
+#[global_allocator]
+static A: Counting = Counting;
+
+#[test]
+fn decoder_step_does_not_allocate() {
+    let m = DynamicModel::init(&DynamicConfig::default(), 32.4);
+    let mut dec = m.decoder();
+    let mut out = [0.0f32; 18];
+    let mut acc = 0.0f32;
+    let before = ALLOCS.load(Ordering::Relaxed);
+    for ep in 0..20 {
+        dec.reset();
+        for i in 0..46 {
+            let s = [0.01 * (i + ep) as f32; 8];
+            let f = dec.step(&s);
+            dec.step_into(&s, &mut out);
+            acc += f[3] + out[7];
+        }
+    }
+    let after = ALLOCS.load(Ordering::Relaxed);
+    assert!(acc.is_finite());
+    assert!(before > 0, "the counting allocator is in use");
+    assert_eq!(after - before, 0, "allocations in reset/step");
+}
