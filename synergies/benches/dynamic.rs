@@ -2,6 +2,8 @@
 //!
 //! `cargo bench -p synergrasp-synergies --bench dynamic`
 
+#![allow(clippy::needless_range_loop, reason = "index loops mirror the subscripts of the maths")]
+
 use std::hint::black_box;
 
 use criterion::{Criterion, criterion_group, criterion_main};

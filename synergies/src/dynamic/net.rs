@@ -272,6 +272,7 @@ pub(crate) fn dense_forward<T: Real>(s: DenseSpec, p: &[T], x: &[T], rows: usize
     }
 }
 
+#[allow(clippy::too_many_arguments, reason = "one layer's full state")]
 /// Adds the gradients of a dense layer into `g`; `dx = dy W` when `accumulate_dx` is false, `dx += dy W` else.
 pub(crate) fn dense_backward<T: Real>(s: DenseSpec, p: &[T], x: &[T], dy: &[T], rows: usize, g: &mut [T], dx: &mut [T], accumulate_dx: bool) {
     gemm(s.output, rows, s.input, tr(dy, s.output), rm(x, s.input), T::ONE, &mut g[s.w()], s.input);

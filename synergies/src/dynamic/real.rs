@@ -115,6 +115,7 @@ fn fits(len: usize, rows: usize, cols: usize, rs: usize, cs: usize) -> bool {
     rows == 0 || cols == 0 || (rows - 1) * rs + (cols - 1) * cs < len
 }
 
+#[allow(clippy::too_many_arguments, reason = "the BLAS signature")]
 /// `C[m, n] = A[m, k] B[k, n] + beta C`, C row-major with `ldc` columns. Bounds are checked.
 pub(crate) fn gemm<T: Real>(m: usize, k: usize, n: usize, a: Mat<'_, T>, b: Mat<'_, T>, beta: T, c: &mut [T], ldc: usize) {
     if m == 0 || n == 0 {

@@ -64,6 +64,8 @@ fn shuffle<T>(v: &mut [T], rng: &mut ChaCha8Rng) {
     }
 }
 
+type Fill<'a> = &'a mut dyn FnMut(std::ops::Range<usize>, f64, &mut [f32]);
+
 /// Initial parameters (see the module docs), seeded.
 pub(crate) fn init_params(cfg: &DynamicConfig) -> Vec<f32> {
     let a = ARCH;
@@ -74,7 +76,7 @@ pub(crate) fn init_params(cfg: &DynamicConfig) -> Vec<f32> {
             *v = (lim * (2.0 * rng.random::<f64>() - 1.0)) as f32;
         }
     };
-    let lstm = |s: LstmSpec, p: &mut [f32], uniform: &mut dyn FnMut(std::ops::Range<usize>, f64, &mut [f32])| {
+    let lstm = |s: LstmSpec, p: &mut [f32], uniform: Fill<'_>| {
         let lim = 1.0 / (s.hidden as f64).sqrt();
         uniform(s.w_ih(), lim, p);
         uniform(s.w_hh(), lim, p);
@@ -83,7 +85,7 @@ pub(crate) fn init_params(cfg: &DynamicConfig) -> Vec<f32> {
             p[b.start + s.hidden + j] = cfg.forget_bias as f32;
         }
     };
-    let dense = |s: DenseSpec, p: &mut [f32], uniform: &mut dyn FnMut(std::ops::Range<usize>, f64, &mut [f32])| {
+    let dense = |s: DenseSpec, p: &mut [f32], uniform: Fill<'_>| {
         uniform(s.w(), (6.0 / (s.input + s.output) as f64).sqrt(), p);
     };
     lstm(a.enc1, &mut p, &mut uniform);
@@ -263,7 +265,7 @@ impl Trainer {
         while self.epoch < total {
             let full = self.epoch >= cfg.epochs_pretrain;
             let loss = self.epoch(full);
-            let eval = cfg.val_every > 0 && (self.epoch % cfg.val_every == 0 || self.epoch == total) && !self.model.split.val.is_empty();
+            let eval = cfg.val_every > 0 && (self.epoch.is_multiple_of(cfg.val_every) || self.epoch == total) && !self.model.split.val.is_empty();
             let val_rmse = eval.then(|| self.validation_rmse());
             progress(&EpochReport { epoch: self.epoch, full_loss: full, loss, val_rmse });
             if let (Some(patience), Some(r)) = (cfg.early_stopping_patience, val_rmse) {
