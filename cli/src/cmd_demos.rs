@@ -409,3 +409,38 @@ fn record_in_pool(args: &DemosArgs, cfg: &DemoConfig, t0: Instant) -> Result<(),
     }
     Ok(())
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn quotas_have_the_study_shape_and_move_dead_types_onto_reliable_ones() {
+        let q = quotas(466, &[], &[]);
+        assert_eq!(q.iter().map(|x| x.1).sum::<usize>(), 466);
+        for (name, n) in &q {
+            let g = grasp_by_name(name).unwrap();
+            if *name == "lateral" {
+                assert_eq!(*n, 11);
+            } else if g.analysed {
+                assert!(*n > 30, "{name}: {n}");
+            }
+        }
+        let dead = ["power_disk", "medium_wrap"];
+        let q2 = quotas(466, &dead, &["power_sphere"]);
+        assert_eq!(q2.iter().map(|x| x.1).sum::<usize>(), 466);
+        for ((name, a), (_, b)) in q.iter().zip(&q2) {
+            if dead.contains(name) {
+                assert_eq!(*b, 0);
+            } else if grasp_by_name(name).unwrap().analysed || *name == "power_sphere" {
+                assert_eq!(a, b, "{name} keeps its quota");
+            } else {
+                assert!(b > a, "{name} takes a share");
+            }
+        }
+        let small = quotas(24, &[], &[]);
+        assert_eq!(small.iter().map(|x| x.1).sum::<usize>(), 24);
+        assert_ne!(mix(&[1, 2, 3]), mix(&[1, 2, 4]));
+        assert_eq!(mix(&[1, 2, 3]), mix(&[1, 2, 3]));
+    }
+}

@@ -67,7 +67,7 @@ pub struct StaticReport {
     pub num_grasps: usize,
     /// max_force_n of the data set.
     pub max_force_n: f64,
-    /// Per grasp type (taxonomy name), in taxonomy order.
+    /// Per grasp type, keyed by taxonomy name (sorted by name).
     pub per_type: BTreeMap<String, TypeError>,
 }
 
@@ -288,7 +288,7 @@ mod plots {
 
     /// Fig. 8: reproduction error per grasp type, % of the max force.
     fn fig8(path: &Path, report: &StaticReport, text: bool) -> Res {
-        let root = BitMapBackend::new(path, (900, 420)).into_drawing_area();
+        let root = BitMapBackend::new(path, (140 * report.per_type.len().max(8) as u32, 420)).into_drawing_area();
         root.fill(&WHITE).map_err(err)?;
         let names: Vec<&String> = report.per_type.keys().collect();
         let ymax = report.per_type.values().map(|t| t.rmse_pct).fold(report.rmse_pct, f64::max).max(1e-6) * 1.15;
@@ -297,26 +297,35 @@ mod plots {
         b.margin(10);
         if text {
             b.caption(format!("static k={} reproduction error: {:.3} % of {:.1} N (all grasps)", report.k, report.rmse_pct, report.max_force_n), ("sans-serif", 18))
-                .x_label_area_size(110)
+                .x_label_area_size(40)
                 .y_label_area_size(50);
         }
-        let mut c = b.build_cartesian_2d(0.0..n as f64, 0.0..ymax).map_err(err)?;
+        // a segmented 0..m has m + 1 segments
+        let mut c = b.build_cartesian_2d((0..n - 1).into_segmented(), 0.0..ymax).map_err(err)?;
         let mut m = c.configure_mesh();
         m.disable_x_mesh();
+        let lbl = |x: &SegmentValue<usize>| match x {
+            SegmentValue::CenterOf(i) => names.get(*i).map_or(String::new(), |s| s.to_string()),
+            _ => String::new(),
+        };
         if text {
-            let lbl = |x: &f64| names.get(x.floor() as usize).map_or(String::new(), |s| s.to_string());
-            m.x_labels(2 * n + 1)
+            m.x_labels(n)
                 .x_label_formatter(&lbl)
-                .x_label_style(("sans-serif", 11).into_font().transform(FontTransform::Rotate90))
+                .x_label_style(("sans-serif", 10))
                 .y_desc("RMSE, % of max force")
                 .label_style(("sans-serif", 11));
             m.draw().map_err(err)?;
         } else {
             m.x_labels(0).y_labels(0).draw().map_err(err)?;
         }
-        c.draw_series(report.per_type.values().enumerate().map(|(i, t)| Rectangle::new([(i as f64 + 0.15, 0.0), (i as f64 + 0.85, t.rmse_pct)], COLORS[2].filled())))
+        c.draw_series(report.per_type.values().enumerate().map(|(i, t)| {
+            let mut r = Rectangle::new([(SegmentValue::Exact(i), 0.0), (SegmentValue::Exact(i + 1), t.rmse_pct)], COLORS[2].filled());
+            r.set_margin(0, 0, 8, 8);
+            r
+        }))
+        .map_err(err)?;
+        c.draw_series(std::iter::once(PathElement::new(vec![(SegmentValue::Exact(0), report.rmse_pct), (SegmentValue::Last, report.rmse_pct)], COLORS[0].stroke_width(2))))
             .map_err(err)?;
-        c.draw_series(std::iter::once(PathElement::new(vec![(0.0, report.rmse_pct), (n as f64, report.rmse_pct)], COLORS[0].stroke_width(2)))).map_err(err)?;
         root.present().map_err(err)
     }
 
