@@ -20,6 +20,13 @@
 //! 3. **Normalisation.** `max_force_n` is the largest touch reading of the kept grasps (the
 //!    DESIGN's "largest force of the data set"), unless `--max-force-n` fixes it (e.g. the
 //!    paper's 32.4 N; then a larger reading is an error).
+//!
+//! Each grasp is the 46 control steps of the episode protocol from the pre-shape (step 0 is the
+//! first control step after the pre-shape, not a detected first contact: the pre-shapes place
+//! the pads a few millimetres from the object, so contact comes within the first steps), with
+//! the touch readings averaged over each step ([`DemoConfig::record_step_mean`]).
+//! Besides the required arrays the file carries `seed`, `duration_s` (1.84 s) and the final
+//! contact set in the object frame (`final_contacts`, with the demonstration's friction).
 use std::collections::HashMap;
 use std::path::PathBuf;
 use std::process::ExitCode;
