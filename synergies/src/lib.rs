@@ -40,6 +40,7 @@ pub mod dynamic;
 pub mod error;
 pub mod gmm;
 pub mod import;
+pub mod metrics;
 pub mod model_io;
 pub mod pca;
 pub mod static_model;

@@ -1,4 +1,5 @@
 //! The dynamic model: determinism, training on synthetic patterns, step-wise decoding, the file.
+#![allow(clippy::needless_range_loop, reason = "index loops mirror the subscripts of the maths")]
 
 mod common;
 
@@ -140,4 +141,48 @@ fn model_file_round_trips_bitwise_and_corruption_names_the_file() {
     assert!(e.to_string().contains(&bad.display().to_string()), "{e}");
     let e = DynamicModel::load(common::temp_path("missing.safetensors")).unwrap_err();
     assert!(matches!(e, SynergiesError::Io { .. }), "{e}");
+}
+
+#[test]
+fn separation_accuracy_by_hand() {
+    use synergrasp_synergies::metrics::separation_accuracy;
+    // A at 0, 0.1, 0.2; B at 1.0, 1.1, 5.0. Left out, B's 1.0 sees B's centroid at 3.05 and A's at
+    // 0.1 (wrong), B's 1.1 sees 3.0 and 0.1 (wrong); all others are right: 4 / 6.
+    let x = [0.0, 0.1, 0.2, 1.0, 1.1, 5.0];
+    let l = [1u8, 1, 1, 2, 2, 2];
+    assert!((separation_accuracy(&x, 1, &l).unwrap() - 4.0 / 6.0).abs() < 1e-12);
+    // Two well separated 2-D clusters and a singleton class (which counts as wrong).
+    let x = [0.0, 0.0, 0.1, 0.0, 0.0, 0.1, 5.0, 5.0, 5.1, 5.0, 9.0, 9.0];
+    let l = [1u8, 1, 1, 2, 2, 3];
+    assert!((separation_accuracy(&x, 2, &l).unwrap() - 5.0 / 6.0).abs() < 1e-12);
+    assert!(separation_accuracy(&x, 3, &l).is_err());
+}
+
+#[test]
+fn dynamic_space_per_type_models_and_generation() {
+    use synergrasp_synergies::dynamic::{DynamicTemporal, temporal::final_latents};
+    use synergrasp_synergies::gmm::{GmmConfig, SampleConfig};
+    let ds = data();
+    let m = DynamicModel::train(&ds, &short(20, 0), |_| {}).unwrap();
+    let tm = DynamicTemporal::fit(&m, &ds, &GmmConfig::default(), &SampleConfig::default()).unwrap();
+    assert_eq!(tm.types.len(), 3);
+    let enc = m.encode_means(&ds.forces);
+    for t in &tm.types {
+        let idx = ds.indices_of_type(t.feix_id);
+        assert_eq!(t.num_grasps, idx.len());
+        for i in [0, 20, 45] {
+            for k in 0..LATENT {
+                let mean = idx.iter().map(|&g| enc[g][i][k] as f64).sum::<f64>() / idx.len() as f64;
+                assert!((t.pooled_mean[i][k] - mean).abs() < 1e-6);
+                assert!(t.pooled_var[i][k] >= 0.0);
+            }
+        }
+        assert_eq!(tm.mean_trajectory(t.feix_id).unwrap().len(), NUM_STEPS);
+        let a = tm.generate(&m, t.feix_id, 3, 9).unwrap();
+        assert_eq!(a, tm.generate(&m, t.feix_id, 3, 9).unwrap());
+        assert_ne!(a, tm.generate(&m, t.feix_id, 3, 10).unwrap());
+        assert!(a.iter().flatten().flatten().all(|v| (0.0..=1.0).contains(v)));
+    }
+    assert!(tm.type_model(99).is_err());
+    assert_eq!(final_latents(&m, &ds.forces[..2]).len(), 2 * LATENT);
 }

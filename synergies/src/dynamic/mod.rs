@@ -42,12 +42,14 @@
 //! number of pieces, never on the number of threads.
 //!
 //! Submodules: [`net`] (layers, forward, backward, loss), [`train`] (split, Adam, epochs),
-//! [`decoder`] (step-wise decoding for the environment), [`io`] (the model file).
+//! [`decoder`] (step-wise decoding for the environment), [`io`] (the model file), [`temporal`]
+//! (per-type GMR in the dynamic space, generation from the pooled mean and variance).
 
 pub mod decoder;
 pub mod io;
 pub mod net;
 pub mod real;
+pub mod temporal;
 pub mod train;
 
 use serde::{Deserialize, Serialize};
@@ -59,6 +61,7 @@ pub use decoder::DynamicDecoder;
 pub use io::{DYNAMIC_FORMAT, DYNAMIC_VERSION, DynamicHeader};
 pub use net::{LossParts, LossWeights, ParamInfo, Partners, Work, loss_and_grad, param_infos};
 pub use real::Real;
+pub use temporal::{DynamicTemporal, DynamicTypeModel};
 pub use train::{EpochReport, Split, Trainer};
 
 /// Inputs and outputs per step: the 18 channels.
