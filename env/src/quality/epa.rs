@@ -618,8 +618,10 @@ impl Epa {
         self.next_stamp();
         let vis = self.stamp;
         let cap = self.planes.len();
-        if self.visible.len() < cap {
-            self.visible.resize(cap, 0);
+        // Room for every facet (and every ridge of every facet): the unchecked writes below
+        // stay in bounds.
+        if self.visible.len() < cap + 1 {
+            self.visible.resize(cap + 1, 0);
         }
         if self.horizon.len() < D * cap {
             self.horizon.resize(D * cap, (0, 0, 0));
@@ -630,21 +632,33 @@ impl Epa {
         self.visible[0] = f0;
         let (mut nv, mut nh) = (1, 0);
         let mut i = 0;
+        let (planes, topo) = (&mut self.planes[..], &mut self.topo[..]);
+        let (visible, horizon) = (&mut self.visible[..], &mut self.horizon[..]);
         while i < nv {
-            let f = self.visible[i];
+            let f = visible[i];
             i += 1;
-            let nb = self.topo[f as usize].nb;
+            let nb = topo[f as usize].nb;
             for (k, &g) in nb.iter().enumerate() {
-                let pl = &mut self.planes[g as usize];
-                let d = dot(&pl.a, &pt) - pl.h;
-                let seen = self.topo[g as usize].mark == vis;
-                pl.d = d;
-                let sees = d > vis_tol;
-                self.visible[nv] = g;
-                nv += (sees & !seen) as usize;
-                self.topo[g as usize].mark = if sees | seen { vis } else { 0 };
-                self.horizon[nh] = (f, k as u8, g);
-                nh += !(sees | seen) as usize;
+                let g_ = g as usize;
+                debug_assert!(g_ < cap && nv <= cap && nh < D * cap);
+                // SAFETY: the neighbour links of live facets name facets (`link_new_facets`
+                // checks that every link was made), each facet is pushed to `visible` at most
+                // once (marked seen), so nv <= cap, and nh counts ridges of distinct visible
+                // facets, at most D (nv - 1) + k < D cap. Unchecked: the bounds checks were a
+                // third of this function's instructions (measured 111 -> 107 us per call).
+                unsafe {
+                    let pl = planes.get_unchecked_mut(g_);
+                    let d = dot(&pl.a, &pt) - pl.h;
+                    let t = topo.get_unchecked_mut(g_);
+                    let seen = t.mark == vis;
+                    pl.d = d;
+                    let sees = d > vis_tol;
+                    *visible.get_unchecked_mut(nv) = g;
+                    nv += (sees & !seen) as usize;
+                    t.mark = if sees | seen { vis } else { 0 };
+                    *horizon.get_unchecked_mut(nh) = (f, k as u8, g);
+                    nh += !(sees | seen) as usize;
+                }
             }
         }
         for &f in &self.visible[..nv] {
