@@ -186,3 +186,19 @@ fn dynamic_space_per_type_models_and_generation() {
     assert!(tm.type_model(99).is_err());
     assert_eq!(final_latents(&m, &ds.forces[..2]).len(), 2 * LATENT);
 }
+
+#[test]
+fn early_stopping_keeps_the_best_validation_weights() {
+    let ds = data();
+    let cfg = DynamicConfig { val_every: 1, early_stopping_patience: Some(2), learning_rate: 0.05, ..short(40, 0) };
+    let mut reports = Vec::new();
+    let m = DynamicModel::train(&ds, &cfg, |r| reports.push(r.clone())).unwrap();
+    let vals: Vec<f64> = reports.iter().map(|r| r.val_rmse.unwrap()).collect();
+    let (best_epoch, best) = vals.iter().enumerate().fold((0, f64::INFINITY), |a, (i, &v)| if v < a.1 { (i + 1, v) } else { a });
+    eprintln!("ran {} epochs, best {best:.4} at {best_epoch}", reports.len());
+    assert!(reports.len() < 40, "a large step overshoots, so validation stops improving before epoch 40");
+    assert_eq!(reports.len(), best_epoch + 2, "stops after 2 evaluations without improvement");
+    assert_eq!(m.epochs_trained, best_epoch);
+    let val: Vec<Pattern> = m.split.val.iter().map(|&i| ds.forces[i]).collect();
+    assert_eq!(m.reconstruction_rmse(&val), best);
+}
