@@ -539,12 +539,16 @@ impl Epa {
     /// neighbour links from `f0`, one new facet per horizon ridge, links between the new facets
     /// through their shared faces (a hash table of the faces' vertex ids).
     ///
-    /// This is the hot path. Measured on the benchmark (18 x 8, ~21 insertions and ~1,550
-    /// facets created per call, ~125 us per call, ~80 ns per facet; perf): the face links take
-    /// some 30% of a call, the visibility search 12%, the new planes here 14%, `push_facet` 9%.
+    /// This is the hot path. Measured on the benchmark's problems (18 x 8, ~21 insertions and
+    /// ~1,535 facets created per call, ~107 us per call at best on a loaded 2-core machine, ~70
+    /// ns per facet; perf): the face links take some 39% of a call, this function (new planes,
+    /// pushes, heap) 30%, the visibility search 15%, heap pops 4%, the first simplex 4%.
     /// Tried and measured slower: linking by rotation about the faces through the removed
     /// facets (pointer chasing: 250 us), direct links between the new facets of one removed
-    /// facet (branches: +15%), branch-free face pairing (+10-20%).
+    /// facet (branches: +15%), reusing dead facet slots through a free list (no gain), 2-wide
+    /// SSE2 dot products (~1% faster, but the changed rounding breaks the bitwise permutation
+    /// invariance that `quality_properties` checks on a symmetric grasp), unchecked indexing in
+    /// `link_new_facets` (+18%, codegen), a table at load 1/16 (no clear gain).
     fn insert(&mut self, f0: u32, p: u32, scale: f64) -> Result<(), Inconsistent> {
         self.find_visible(f0, p, scale);
         let first_new = self.planes.len() as u32;
