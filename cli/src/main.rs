@@ -11,6 +11,7 @@ mod cmd_evaluate;
 mod cmd_list;
 mod cmd_quality;
 mod cmd_scene;
+mod cmd_train_dynamic;
 
 /// synergrasp: a grasping RL environment with a human-like hand acting in force synergy spaces.
 #[derive(Parser, Debug)]
@@ -59,6 +60,9 @@ enum Cmd {
     Demos(cmd_demos::DemosArgs),
     /// Fit the static synergy model to a data set; write the figures as JSON and PNG plots.
     Evaluate(cmd_evaluate::EvaluateArgs),
+    /// Train the dynamic synergies (the paper's LSTM autoencoder) on a data set; progress bar,
+    /// then the reconstruction RMSE per split and the grasp-type separation as JSON.
+    TrainDynamic(cmd_train_dynamic::TrainDynamicArgs),
 }
 
 fn main() -> ExitCode {
@@ -72,5 +76,6 @@ fn main() -> ExitCode {
         Cmd::Assets(args) => cmd_assets::run(&args),
         Cmd::Demos(args) => cmd_demos::run(&args),
         Cmd::Evaluate(args) => cmd_evaluate::run(&args),
+        Cmd::TrainDynamic(args) => cmd_train_dynamic::run(&args),
     }
 }

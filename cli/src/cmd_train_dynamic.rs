@@ -1,0 +1,117 @@
+//! `synergrasp train-dynamic --data FILE.npz --out MODEL.safetensors`: the dynamic synergies.
+use std::process::ExitCode;
+
+use indicatif::{ProgressBar, ProgressStyle};
+use synergrasp_synergies::dynamic::temporal::final_latents;
+use synergrasp_synergies::dynamic::{DynamicConfig, DynamicModel, LATENT};
+use synergrasp_synergies::metrics::separation_accuracy;
+use synergrasp_synergies::{DEFAULT_K, Dataset, NUM_STEPS, Pca};
+
+/// Arguments of `synergrasp train-dynamic`.
+#[derive(clap::Args, Debug)]
+pub struct TrainDynamicArgs {
+    /// The data set (.npz, see `synergrasp demos`).
+    #[arg(long)]
+    pub data: std::path::PathBuf,
+    /// Output model (safetensors with a JSON header: architecture, split, data set hash).
+    #[arg(long)]
+    pub out: std::path::PathBuf,
+    /// Epochs with the reconstruction loss only (the paper: 1500).
+    #[arg(long, default_value_t = DynamicConfig::default().epochs_pretrain)]
+    pub epochs_pretrain: usize,
+    /// Epochs with the full loss (the paper: 1500).
+    #[arg(long, default_value_t = DynamicConfig::default().epochs_full)]
+    pub epochs_full: usize,
+    /// Seed of the initialisation, the batches and the latent noise.
+    #[arg(long, default_value_t = DynamicConfig::default().seed)]
+    pub seed: u64,
+    /// Seed of the stratified 80/10/10 split.
+    #[arg(long, default_value_t = DynamicConfig::default().split_seed)]
+    pub split_seed: u64,
+    /// Stop when the validation RMSE has not improved for this many evaluations (off by
+    /// default: the paper's schedule runs to the end).
+    #[arg(long)]
+    pub early_stopping: Option<usize>,
+    /// Write the summary (RMSE per split, separation accuracy) as JSON here too.
+    #[arg(long)]
+    pub json: Option<std::path::PathBuf>,
+}
+
+/// Runs the subcommand.
+pub fn run(args: &TrainDynamicArgs) -> ExitCode {
+    let fail = |e: &dyn std::fmt::Display| {
+        eprintln!("synergrasp train-dynamic: {e}");
+        ExitCode::from(2)
+    };
+    let ds = match Dataset::load(&args.data) {
+        Ok(d) => d,
+        Err(e) => return fail(&e),
+    };
+    let cfg = DynamicConfig {
+        epochs_pretrain: args.epochs_pretrain,
+        epochs_full: args.epochs_full,
+        seed: args.seed,
+        split_seed: args.split_seed,
+        early_stopping_patience: args.early_stopping,
+        ..DynamicConfig::default()
+    };
+    let bar = ProgressBar::new((cfg.epochs_pretrain + cfg.epochs_full) as u64);
+    bar.set_style(ProgressStyle::with_template("{bar:30} {pos}/{len} epochs {elapsed_precise} eta {eta} {msg}").expect("valid template"));
+    let mut last_val = None;
+    let trained = DynamicModel::train(&ds, &cfg, |r| {
+        if r.val_rmse.is_some() {
+            last_val = r.val_rmse;
+        }
+        bar.set_position(r.epoch as u64);
+        bar.set_message(format!(
+            "{} recon {:.5} same {:.5} other {:.5} val RMSE {}",
+            if r.full_loss { "full" } else { "recon" },
+            r.loss.recon,
+            r.loss.same,
+            r.loss.other,
+            last_val.map_or("-".into(), |v| format!("{:.2} %", 100.0 * v))
+        ));
+    });
+    bar.finish();
+    let model = match trained {
+        Ok(m) => m,
+        Err(e) => return fail(&e),
+    };
+    if let Err(e) = model.save(&args.out) {
+        return fail(&e);
+    }
+    let pick = |idx: &[usize]| idx.iter().map(|&i| ds.forces[i]).collect::<Vec<_>>();
+    let mut report = serde_json::json!({"epochs": model.epochs_trained, "grasps": ds.len(), "max_force_n": ds.max_force_n});
+    for (name, set) in [("train", pick(&model.split.train)), ("val", pick(&model.split.val)), ("test", pick(&model.split.test)), ("all", ds.forces.clone())] {
+        let r = model.reconstruction_rmse(&set);
+        report[format!("rmse_pct_{name}")] = (100.0 * r).into();
+        report[format!("rmse_n_{name}")] = (r * ds.max_force_n).into();
+    }
+    // grasp-type separation (leave-one-out nearest centroid) of the final latent state, against
+    // that of the final frame's static synergies
+    let dynamic = separation_accuracy(&final_latents(&model, &ds.forces), LATENT, &ds.grasp_type);
+    let pca = Pca::fit_dataset(&ds, DEFAULT_K);
+    if let (Ok(dynamic), Ok(pca)) = (dynamic, pca) {
+        let mut s = vec![0.0f32; DEFAULT_K];
+        let feats: Vec<f64> = ds
+            .forces
+            .iter()
+            .flat_map(|p| {
+                pca.encode_into(&p[NUM_STEPS - 1], &mut s);
+                s.iter().map(|&v| v as f64).collect::<Vec<_>>()
+            })
+            .collect();
+        report["separation_accuracy_dynamic"] = dynamic.into();
+        if let Ok(st) = separation_accuracy(&feats, DEFAULT_K, &ds.grasp_type) {
+            report["separation_accuracy_static"] = st.into();
+        }
+    }
+    let text = serde_json::to_string_pretty(&report).expect("plain values");
+    println!("{text}");
+    if let Some(path) = &args.json
+        && let Err(e) = std::fs::write(path, text + "\n")
+    {
+        return fail(&format!("cannot write {}: {e}", path.display()));
+    }
+    ExitCode::SUCCESS
+}
