@@ -376,5 +376,4 @@ fn thumb(w: &mut String, l: f64, pl: f64, hw: f64, ht: f64) {
     writeln!(w, "          </body>").unwrap();
     writeln!(w, "        </body>").unwrap();
     writeln!(w, "      </body>").unwrap();
-    let _ = (hw, ht);
 }

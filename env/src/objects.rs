@@ -539,7 +539,6 @@ pub fn objects() -> Vec<ObjectSpec> {
     for (i, o) in v.iter_mut().enumerate() {
         o.index = i;
     }
-    let _ = Y;
     v
 }
 
