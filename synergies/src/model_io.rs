@@ -84,7 +84,7 @@ pub struct HeaderGraspType {
 }
 
 /// SHA-256 (hex) over (name, data) pairs, sorted by name.
-fn tensors_sha256<'a>(items: impl Iterator<Item = (&'a str, &'a [u8])>) -> String {
+pub(crate) fn tensors_sha256<'a>(items: impl Iterator<Item = (&'a str, &'a [u8])>) -> String {
     use sha2::{Digest, Sha256};
     let mut v: Vec<(&str, &[u8])> = items.collect();
     v.sort_by(|a, b| a.0.cmp(b.0));
@@ -96,6 +96,47 @@ fn tensors_sha256<'a>(items: impl Iterator<Item = (&'a str, &'a [u8])>) -> Strin
         h.update(b);
     }
     h.finalize().iter().map(|b| format!("{b:02x}")).collect()
+}
+
+/// Serialises named little-endian tensors of one dtype with `header_json` under
+/// [`METADATA_KEY`] (the static and the dynamic model files share this).
+pub(crate) fn serialize_model(owned: &[(String, Vec<usize>, Vec<u8>)], dtype: Dtype, header_json: String) -> Result<Vec<u8>> {
+    let views: Vec<(String, TensorView<'_>)> = owned
+        .iter()
+        .map(|(n, s, b)| Ok((n.clone(), TensorView::new(dtype, s.clone(), b).map_err(|e| SynergiesError::invalid(n.clone(), e.to_string()))?)))
+        .collect::<Result<_>>()?;
+    let meta = HashMap::from([(METADATA_KEY.to_string(), header_json)]);
+    safetensors::serialize(views, Some(meta)).map_err(|e| SynergiesError::invalid("model", e.to_string()))
+}
+
+/// Writes model bytes to `path`.
+pub(crate) fn save_model_bytes(path: &Path, bytes: Vec<u8>) -> Result<()> {
+    std::fs::write(path, bytes).map_err(|e| SynergiesError::io(path, e))
+}
+
+/// Reads a model file and parses it with `from_bytes`, putting the path into every error.
+pub(crate) fn load_model_file<T>(path: &Path, from_bytes: impl FnOnce(&[u8]) -> Result<T>) -> Result<T> {
+    let b = std::fs::read(path).map_err(|e| SynergiesError::io(path, e))?;
+    from_bytes(&b).map_err(|e| match e {
+        SynergiesError::Format { message, .. } => SynergiesError::format(path, message),
+        SynergiesError::Array { array, message, .. } => SynergiesError::Array { path: path.to_path_buf(), array, message },
+        other => SynergiesError::format(path, other.to_string()),
+    })
+}
+
+/// Opens safetensors bytes and parses the JSON header under [`METADATA_KEY`] (errors name the
+/// file as `<bytes>`; [`load_model_file`] puts the path in).
+pub(crate) fn read_model_header<H: serde::de::DeserializeOwned>(b: &[u8]) -> Result<(SafeTensors<'_>, H)> {
+    let ferr = |m: String| SynergiesError::format(Path::new("<bytes>"), m);
+    let st = SafeTensors::deserialize(b).map_err(|e| ferr(format!("not a readable safetensors file (truncated or corrupt?): {e}")))?;
+    let (_, meta) = SafeTensors::read_metadata(b).map_err(|e| ferr(format!("unreadable safetensors header: {e}")))?;
+    let json = meta
+        .metadata()
+        .as_ref()
+        .and_then(|m| m.get(METADATA_KEY))
+        .ok_or_else(|| ferr(format!("no `{METADATA_KEY}` entry in the safetensors metadata: not a synergrasp model")))?;
+    let h = serde_json::from_str(json).map_err(|e| ferr(format!("bad JSON header: {e}")))?;
+    Ok((st, h))
 }
 
 fn bytes(v: &[f64]) -> Vec<u8> {
@@ -143,47 +184,27 @@ impl StaticModel {
             owned.push((format!("gmm.{}.means", t.feix_id), vec![kc, d], bytes(t.gmm.means())));
             owned.push((format!("gmm.{}.covariances", t.feix_id), vec![kc, d, d], bytes(t.gmm.covariances())));
         }
-        let views: Vec<(String, TensorView<'_>)> = owned
-            .iter()
-            .map(|(n, s, b)| Ok((n.clone(), TensorView::new(Dtype::F64, s.clone(), b).map_err(|e| SynergiesError::invalid(n.clone(), e.to_string()))?)))
-            .collect::<Result<_>>()?;
         let mut header = self.header();
         header.tensors_sha256 = tensors_sha256(owned.iter().map(|(n, _, b)| (n.as_str(), b.as_slice())));
         let header = serde_json::to_string(&header).map_err(|e| SynergiesError::invalid("model header", e.to_string()))?;
-        let meta = HashMap::from([(METADATA_KEY.to_string(), header)]);
-        safetensors::serialize(views, Some(meta)).map_err(|e| SynergiesError::invalid("model", e.to_string()))
+        serialize_model(&owned, Dtype::F64, header)
     }
 
     /// Writes the model as a safetensors file.
     pub fn save(&self, path: impl AsRef<Path>) -> Result<()> {
-        let path = path.as_ref();
-        let b = self.to_bytes()?;
-        std::fs::write(path, b).map_err(|e| SynergiesError::io(path, e))
+        save_model_bytes(path.as_ref(), self.to_bytes()?)
     }
 
     /// Reads a model file; every error names the file.
     pub fn load(path: impl AsRef<Path>) -> Result<StaticModel> {
-        let path = path.as_ref();
-        let b = std::fs::read(path).map_err(|e| SynergiesError::io(path, e))?;
-        Self::from_bytes(&b).map_err(|e| match e {
-            SynergiesError::Format { message, .. } => SynergiesError::format(path, message),
-            SynergiesError::Array { array, message, .. } => SynergiesError::Array { path: path.to_path_buf(), array, message },
-            other => SynergiesError::format(path, other.to_string()),
-        })
+        load_model_file(path.as_ref(), Self::from_bytes)
     }
 
     /// Parses safetensors bytes (errors name the file as `<bytes>`; [`StaticModel::load`] puts the path in).
     pub fn from_bytes(b: &[u8]) -> Result<StaticModel> {
         let here = Path::new("<bytes>");
         let ferr = |m: String| SynergiesError::format(here, m);
-        let st = SafeTensors::deserialize(b).map_err(|e| ferr(format!("not a readable safetensors file (truncated or corrupt?): {e}")))?;
-        let (_, meta) = SafeTensors::read_metadata(b).map_err(|e| ferr(format!("unreadable safetensors header: {e}")))?;
-        let json = meta
-            .metadata()
-            .as_ref()
-            .and_then(|m| m.get(METADATA_KEY))
-            .ok_or_else(|| ferr(format!("no `{METADATA_KEY}` entry in the safetensors metadata: not a synergrasp model")))?;
-        let h: StaticHeader = serde_json::from_str(json).map_err(|e| ferr(format!("bad JSON header: {e}")))?;
+        let (st, h): (_, StaticHeader) = read_model_header(b)?;
         if h.format != STATIC_FORMAT || h.version != STATIC_VERSION {
             return Err(ferr(format!("format {} version {}; this build reads {STATIC_FORMAT} version {STATIC_VERSION}", h.format, h.version)));
         }

@@ -4,11 +4,10 @@
 //! architecture, channels, steps, max force, the data set's hash, the split (seed and indices), the
 //! configuration and a checksum of the tensors.
 
-use std::collections::HashMap;
 use std::path::Path;
 
 use safetensors::tensor::TensorView;
-use safetensors::{Dtype, SafeTensors};
+use safetensors::Dtype;
 use serde::{Deserialize, Serialize};
 
 use super::net::param_infos;
@@ -16,7 +15,7 @@ use super::{Activation, DEC_UNITS, DynamicConfig, DynamicModel, ENC_UNITS, LATEN
 use crate::channels::channel_names;
 use crate::dataset::NUM_STEPS;
 use crate::error::{Result, SynergiesError};
-use crate::model_io::METADATA_KEY;
+use crate::model_io::{load_model_file, read_model_header, save_model_bytes, serialize_model, tensors_sha256};
 
 /// The `format` of a dynamic model file.
 pub const DYNAMIC_FORMAT: &str = "synergrasp-dynamic-model";
@@ -82,19 +81,6 @@ fn architecture(a: Activation) -> Architecture {
     }
 }
 
-fn tensors_sha256<'a>(items: impl Iterator<Item = (&'a str, &'a [u8])>) -> String {
-    use sha2::{Digest, Sha256};
-    let mut v: Vec<(&str, &[u8])> = items.collect();
-    v.sort_by(|a, b| a.0.cmp(b.0));
-    let mut h = Sha256::new();
-    for (n, b) in v {
-        h.update(n.as_bytes());
-        h.update([0]);
-        h.update((b.len() as u64).to_le_bytes());
-        h.update(b);
-    }
-    h.finalize().iter().map(|b| format!("{b:02x}")).collect()
-}
 
 impl DynamicModel {
     /// The JSON header (without the checksum, which [`Self::to_bytes`] fills in).
@@ -124,47 +110,27 @@ impl DynamicModel {
                 (pi.name.to_string(), pi.shape, b)
             })
             .collect();
-        let views: Vec<(String, TensorView<'_>)> = owned
-            .iter()
-            .map(|(n, s, b)| Ok((n.clone(), TensorView::new(Dtype::F32, s.clone(), b).map_err(|e| SynergiesError::invalid(n.clone(), e.to_string()))?)))
-            .collect::<Result<_>>()?;
         let mut header = self.header();
         header.tensors_sha256 = tensors_sha256(owned.iter().map(|(n, _, b)| (n.as_str(), b.as_slice())));
         let header = serde_json::to_string(&header).map_err(|e| SynergiesError::invalid("model header", e.to_string()))?;
-        let meta = HashMap::from([(METADATA_KEY.to_string(), header)]);
-        safetensors::serialize(views, Some(meta)).map_err(|e| SynergiesError::invalid("model", e.to_string()))
+        serialize_model(&owned, Dtype::F32, header)
     }
 
     /// Writes the model as a safetensors file.
     pub fn save(&self, path: impl AsRef<Path>) -> Result<()> {
-        let path = path.as_ref();
-        let b = self.to_bytes()?;
-        std::fs::write(path, b).map_err(|e| SynergiesError::io(path, e))
+        save_model_bytes(path.as_ref(), self.to_bytes()?)
     }
 
     /// Reads a model file; every error names the file.
     pub fn load(path: impl AsRef<Path>) -> Result<DynamicModel> {
-        let path = path.as_ref();
-        let b = std::fs::read(path).map_err(|e| SynergiesError::io(path, e))?;
-        Self::from_bytes(&b).map_err(|e| match e {
-            SynergiesError::Format { message, .. } => SynergiesError::format(path, message),
-            SynergiesError::Array { array, message, .. } => SynergiesError::Array { path: path.to_path_buf(), array, message },
-            other => SynergiesError::format(path, other.to_string()),
-        })
+        load_model_file(path.as_ref(), Self::from_bytes)
     }
 
     /// Parses safetensors bytes (errors name the file as `<bytes>`; [`Self::load`] puts the path in).
     pub fn from_bytes(b: &[u8]) -> Result<DynamicModel> {
         let here = Path::new("<bytes>");
         let ferr = |m: String| SynergiesError::format(here, m);
-        let st = SafeTensors::deserialize(b).map_err(|e| ferr(format!("not a readable safetensors file (truncated or corrupt?): {e}")))?;
-        let (_, meta) = SafeTensors::read_metadata(b).map_err(|e| ferr(format!("unreadable safetensors header: {e}")))?;
-        let json = meta
-            .metadata()
-            .as_ref()
-            .and_then(|m| m.get(METADATA_KEY))
-            .ok_or_else(|| ferr(format!("no `{METADATA_KEY}` entry in the safetensors metadata: not a synergrasp model")))?;
-        let h: DynamicHeader = serde_json::from_str(json).map_err(|e| ferr(format!("bad JSON header: {e}")))?;
+        let (st, h): (_, DynamicHeader) = read_model_header(b)?;
         if h.format != DYNAMIC_FORMAT || h.version != DYNAMIC_VERSION {
             return Err(ferr(format!("format {} version {}; this build reads {DYNAMIC_FORMAT} version {DYNAMIC_VERSION}", h.format, h.version)));
         }
