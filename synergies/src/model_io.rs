@@ -139,6 +139,26 @@ pub(crate) fn read_model_header<H: serde::de::DeserializeOwned>(b: &[u8]) -> Res
     Ok((st, h))
 }
 
+/// Little-endian bytes of f64 values (a tensor's data).
+pub(crate) fn f64_le_bytes(v: &[f64]) -> Vec<u8> {
+    v.iter().flat_map(|x| x.to_le_bytes()).collect()
+}
+
+/// Reads the F64 tensor `name` of `shape` from `st`; an error names the tensor and what is wrong
+/// (missing, another dtype or shape, a value that is not finite), with the file as `<bytes>`.
+pub(crate) fn read_f64_tensor(st: &SafeTensors<'_>, name: &str, shape: &[usize]) -> Result<Vec<f64>> {
+    let aerr = |m: String| SynergiesError::Array { path: Path::new("<bytes>").to_path_buf(), array: name.to_string(), message: m };
+    let t = st.tensor(name).map_err(|e| aerr(format!("missing or unreadable: {e}")))?;
+    if t.dtype() != Dtype::F64 || t.shape() != shape {
+        return Err(aerr(format!("{:?} {:?}; expected F64 {shape:?}", t.dtype(), t.shape())));
+    }
+    let v: Vec<f64> = t.data().chunks_exact(8).map(|c| f64::from_le_bytes(c.try_into().unwrap_or([0; 8]))).collect();
+    if v.iter().any(|x| !x.is_finite()) {
+        return Err(aerr("holds a value that is not finite".into()));
+    }
+    Ok(v)
+}
+
 fn bytes(v: &[f64]) -> Vec<u8> {
     v.iter().flat_map(|x| x.to_le_bytes()).collect()
 }

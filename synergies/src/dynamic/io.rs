@@ -101,15 +101,28 @@ impl DynamicModel {
         }
     }
 
-    /// The model as safetensors bytes.
-    pub fn to_bytes(&self) -> Result<Vec<u8>> {
-        let owned: Vec<(String, Vec<usize>, Vec<u8>)> = param_infos()
+    /// The named tensors (name, shape, little-endian bytes) of the model file.
+    fn owned_tensors(&self) -> Vec<(String, Vec<usize>, Vec<u8>)> {
+        param_infos()
             .into_iter()
             .map(|pi| {
                 let b: Vec<u8> = self.params[pi.offset..pi.offset + pi.len()].iter().flat_map(|x| x.to_le_bytes()).collect();
                 (pi.name.to_string(), pi.shape, b)
             })
-            .collect();
+            .collect()
+    }
+
+    /// SHA-256 (hex) of the weights as the model file stores them: the header's `tensors_sha256`.
+    /// It identifies the weights (not the header), so a [`super::DynamicTemporal`] fitted in this
+    /// model's latent space can tell whether it is paired with the same model.
+    pub fn tensors_sha256(&self) -> String {
+        let owned = self.owned_tensors();
+        tensors_sha256(owned.iter().map(|(n, _, b)| (n.as_str(), b.as_slice())))
+    }
+
+    /// The model as safetensors bytes.
+    pub fn to_bytes(&self) -> Result<Vec<u8>> {
+        let owned = self.owned_tensors();
         let mut header = self.header();
         header.tensors_sha256 = tensors_sha256(owned.iter().map(|(n, _, b)| (n.as_str(), b.as_slice())));
         let header = serde_json::to_string(&header).map_err(|e| SynergiesError::invalid("model header", e.to_string()))?;

@@ -9,15 +9,75 @@
 //! v_i = 1/N sum_n (exp(lv_(n,i)) + mu_(n,i)^2) - m_i^2. A new pattern decodes
 //! s_i = m_i + sqrt(v_i) z_i with z_i an AR(1) sequence of standard normal vectors (the static
 //! model's [`SampleConfig::correlation_time`]), step by step through the decoder, clipped to 0..1.
+//!
+//! # The file
+//!
+//! [`DynamicTemporal::save`] writes safetensors with float64 little-endian tensors, per grasp type
+//! (Feix id `<feix>`):
+//!
+//! | name | shape | |
+//! |---|---|---|
+//! | `gmm.<feix>.weights` | `[K]` | the GMM over (t, s) |
+//! | `gmm.<feix>.means` | `[K, 9]` | |
+//! | `gmm.<feix>.covariances` | `[K, 9, 9]` | |
+//! | `pooled.<feix>.mean` | `[46, 8]` | pooled mean m_i |
+//! | `pooled.<feix>.var` | `[46, 8]` | pooled variance v_i |
+//!
+//! and the safetensors `__metadata__` key `synergrasp` holding a JSON [`TemporalHeader`]: format,
+//! version, latent dimension, steps, the data set's hash, the identity of the dynamic model whose
+//! latent space it lives in (the `tensors_sha256` of that model's file), the grasp types, the GMM
+//! fit's and the sampling's settings and a checksum of the tensors. The regressions are rebuilt
+//! from the GMMs on load ([`Gmm::from_parts`], [`Gmm::regression`]), so they are bitwise those of
+//! the fit. A temporal model is only meaningful with its own dynamic model:
+//! [`DynamicTemporal::check_matches`] (or [`DynamicTemporal::load_for`]) refuses another one.
+
+use std::path::Path;
 
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
+use safetensors::Dtype;
+use safetensors::tensor::TensorView;
+use serde::{Deserialize, Serialize};
 
 use super::{DynamicModel, LATENT, Latent, Work};
 use crate::dataset::{Dataset, NUM_STEPS, Pattern, step_time};
 use crate::error::{Result, SynergiesError};
 use crate::gmm::{Gmm, GmmConfig, Gmr, SampleConfig, standard_normal};
+use crate::model_io::{
+    HeaderGraspType, f64_le_bytes, load_model_file, read_f64_tensor, read_model_header, save_model_bytes, serialize_model, tensors_sha256,
+};
 use crate::taxonomy::grasp_by_feix_id;
+
+/// The `format` of a dynamic temporal model file.
+pub const TEMPORAL_FORMAT: &str = "synergrasp-dynamic-temporal";
+/// The version written; files of other versions are refused.
+pub const TEMPORAL_VERSION: u32 = 1;
+
+/// The JSON header of a dynamic temporal model file.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TemporalHeader {
+    /// Always [`TEMPORAL_FORMAT`].
+    pub format: String,
+    /// [`TEMPORAL_VERSION`].
+    pub version: u32,
+    /// Dimension of the dynamic synergy space (8).
+    pub latent: usize,
+    /// Time steps of a pattern (46).
+    pub num_steps: usize,
+    /// [`crate::Dataset::content_hash`] of the data fitted (and the dynamic model's training data).
+    pub dataset_hash: String,
+    /// [`DynamicModel::tensors_sha256`] of the dynamic model whose latent space this is.
+    pub dynamic_model_sha256: String,
+    /// The grasp types, in the model's order.
+    pub grasp_types: Vec<HeaderGraspType>,
+    /// The GMM fit's settings.
+    pub gmm: GmmConfig,
+    /// The sampling's settings.
+    pub sample: SampleConfig,
+    /// SHA-256 (hex) over the tensors (name, length, bytes; by name).
+    pub tensors_sha256: String,
+}
 
 /// One grasp type in the dynamic space.
 #[derive(Clone, Debug, PartialEq)]
@@ -43,6 +103,12 @@ pub struct DynamicTemporal {
     pub types: Vec<DynamicTypeModel>,
     /// Sampling of new patterns.
     pub sample: SampleConfig,
+    /// The GMM fit's settings (type g used the seed `gmm.seed + feix id`).
+    pub gmm: GmmConfig,
+    /// [`Dataset::content_hash`] of the data fitted.
+    pub dataset_hash: String,
+    /// [`DynamicModel::tensors_sha256`] of the dynamic model it was fitted with.
+    pub dynamic_model_sha256: String,
 }
 
 /// Latent means and log-variances `[46]` of each pattern.
@@ -79,6 +145,8 @@ pub fn final_latents(model: &DynamicModel, patterns: &[Pattern]) -> Vec<f64> {
 
 impl DynamicTemporal {
     /// Fits every grasp type of `ds` (seed of type g: `gmm.seed + feix id`, as the static model's).
+    /// `ds` should be the data set the dynamic model was trained on; the result records its hash
+    /// and the model's identity ([`Self::check_matches`]).
     pub fn fit(model: &DynamicModel, ds: &Dataset, gmm: &GmmConfig, sample: &SampleConfig) -> Result<DynamicTemporal> {
         let enc = encode_mean_logvar(model, &ds.forces);
         let mut types = Vec::new();
@@ -112,7 +180,13 @@ impl DynamicTemporal {
             let gmr = g.regression()?;
             types.push(DynamicTypeModel { feix_id: feix, num_grasps: idx.len(), gmm: g, gmr, pooled_mean, pooled_var });
         }
-        Ok(DynamicTemporal { types, sample: sample.clone() })
+        Ok(DynamicTemporal {
+            types,
+            sample: sample.clone(),
+            gmm: gmm.clone(),
+            dataset_hash: ds.content_hash(),
+            dynamic_model_sha256: model.tensors_sha256(),
+        })
     }
 
     /// The model of a grasp type.
@@ -165,5 +239,168 @@ impl DynamicTemporal {
             out.push(p);
         }
         Ok(out)
+    }
+}
+
+impl DynamicTemporal {
+    /// Whether this was fitted in the latent space of `model`: the same weights (the model file's
+    /// tensor checksum) and the same training data. An error says which differs and what to do.
+    pub fn check_matches(&self, model: &DynamicModel) -> Result<()> {
+        let sha = model.tensors_sha256();
+        if sha != self.dynamic_model_sha256 {
+            return Err(SynergiesError::invalid(
+                "dynamic temporal model",
+                format!(
+                    "fitted in the latent space of the dynamic model with tensors_sha256 {}, but the dynamic model given has {sha} \
+                     (trained on data set {}): use the temporal file written with that model (`synergrasp train-dynamic --temporal`)",
+                    self.dynamic_model_sha256, model.dataset_hash
+                ),
+            ));
+        }
+        if model.dataset_hash != self.dataset_hash {
+            return Err(SynergiesError::invalid(
+                "dynamic temporal model",
+                format!("fitted to data set {}, but its dynamic model was trained on data set {}", self.dataset_hash, model.dataset_hash),
+            ));
+        }
+        Ok(())
+    }
+
+    /// The JSON header, without the tensors' checksum (filled in by [`Self::to_bytes`]).
+    pub fn header(&self) -> TemporalHeader {
+        TemporalHeader {
+            format: TEMPORAL_FORMAT.into(),
+            version: TEMPORAL_VERSION,
+            latent: LATENT,
+            num_steps: NUM_STEPS,
+            dataset_hash: self.dataset_hash.clone(),
+            dynamic_model_sha256: self.dynamic_model_sha256.clone(),
+            grasp_types: self
+                .types
+                .iter()
+                .map(|t| HeaderGraspType {
+                    feix_id: t.feix_id,
+                    name: grasp_by_feix_id(t.feix_id).map_or("?", |g| g.name).into(),
+                    num_grasps: t.num_grasps,
+                    num_components: t.gmm.num_components(),
+                })
+                .collect(),
+            gmm: self.gmm.clone(),
+            sample: self.sample.clone(),
+            tensors_sha256: String::new(),
+        }
+    }
+
+    /// The model as safetensors bytes. The sampling and fit settings must be finite (JSON has no
+    /// infinity).
+    pub fn to_bytes(&self) -> Result<Vec<u8>> {
+        let s = &self.sample;
+        let g = &self.gmm;
+        for (name, v) in [("sample.correlation_time", s.correlation_time), ("sample.scale", s.scale), ("gmm.tol", g.tol), ("gmm.reg_covar", g.reg_covar), ("gmm.reg_dof", g.reg_dof)] {
+            if !v.is_finite() {
+                return Err(SynergiesError::invalid(name, format!("{v} cannot be stored in the JSON header; use a finite value")));
+            }
+        }
+        let mut owned: Vec<(String, Vec<usize>, Vec<u8>)> = Vec::with_capacity(5 * self.types.len());
+        for t in &self.types {
+            let (kc, d) = (t.gmm.num_components(), t.gmm.dim());
+            if d != 1 + LATENT || t.pooled_mean.len() != NUM_STEPS || t.pooled_var.len() != NUM_STEPS {
+                return Err(SynergiesError::invalid(
+                    format!("dynamic temporal model of Feix id {}", t.feix_id),
+                    format!("GMM of dim {d} and {} / {} pooled steps; expected dim {} and {NUM_STEPS} steps", t.pooled_mean.len(), t.pooled_var.len(), 1 + LATENT),
+                ));
+            }
+            let f = t.feix_id;
+            owned.push((format!("gmm.{f}.weights"), vec![kc], f64_le_bytes(t.gmm.weights())));
+            owned.push((format!("gmm.{f}.means"), vec![kc, d], f64_le_bytes(t.gmm.means())));
+            owned.push((format!("gmm.{f}.covariances"), vec![kc, d, d], f64_le_bytes(t.gmm.covariances())));
+            owned.push((format!("pooled.{f}.mean"), vec![NUM_STEPS, LATENT], f64_le_bytes(t.pooled_mean.as_flattened())));
+            owned.push((format!("pooled.{f}.var"), vec![NUM_STEPS, LATENT], f64_le_bytes(t.pooled_var.as_flattened())));
+        }
+        let mut header = self.header();
+        header.tensors_sha256 = tensors_sha256(owned.iter().map(|(n, _, b)| (n.as_str(), b.as_slice())));
+        let header = serde_json::to_string(&header).map_err(|e| SynergiesError::invalid("dynamic temporal header", e.to_string()))?;
+        serialize_model(&owned, Dtype::F64, header)
+    }
+
+    /// Writes the model as a safetensors file.
+    pub fn save(&self, path: impl AsRef<Path>) -> Result<()> {
+        save_model_bytes(path.as_ref(), self.to_bytes()?)
+    }
+
+    /// Reads a model file; every error names the file. It does not check the pairing with a
+    /// dynamic model: [`Self::load_for`] does.
+    pub fn load(path: impl AsRef<Path>) -> Result<DynamicTemporal> {
+        load_model_file(path.as_ref(), Self::from_bytes)
+    }
+
+    /// Reads a model file and checks that it belongs to `model` ([`Self::check_matches`]); every
+    /// error names the file.
+    pub fn load_for(path: impl AsRef<Path>, model: &DynamicModel) -> Result<DynamicTemporal> {
+        let path = path.as_ref();
+        let t = Self::load(path)?;
+        t.check_matches(model).map_err(|e| SynergiesError::format(path, e.to_string()))?;
+        Ok(t)
+    }
+
+    /// Parses safetensors bytes (errors name the file as `<bytes>`; [`Self::load`] puts the path in).
+    pub fn from_bytes(b: &[u8]) -> Result<DynamicTemporal> {
+        let ferr = |m: String| SynergiesError::format(Path::new("<bytes>"), m);
+        // the format first, so that another synergrasp model file is named as such
+        let (st, v): (_, serde_json::Value) = read_model_header(b)?;
+        let (format, version) = (v.get("format").and_then(|f| f.as_str()).unwrap_or("?"), v.get("version").and_then(|f| f.as_u64()));
+        if format != TEMPORAL_FORMAT || version != Some(TEMPORAL_VERSION as u64) {
+            return Err(ferr(format!(
+                "format {format} version {}; this build reads {TEMPORAL_FORMAT} version {TEMPORAL_VERSION} (written by `synergrasp train-dynamic --temporal`)",
+                version.map_or("?".into(), |v| v.to_string())
+            )));
+        }
+        let h: TemporalHeader = serde_json::from_value(v).map_err(|e| ferr(format!("bad JSON header: {e}")))?;
+        if h.latent != LATENT || h.num_steps != NUM_STEPS {
+            return Err(ferr(format!("latent dimension {} and {} steps; this build has {LATENT} and {NUM_STEPS}", h.latent, h.num_steps)));
+        }
+        let listed: Vec<(String, TensorView<'_>)> = st.tensors();
+        let sum = tensors_sha256(listed.iter().map(|(n, t)| (n.as_str(), t.data())));
+        if sum != h.tensors_sha256 {
+            return Err(ferr(format!("tensor data checksum {sum} differs from the header's {}: the file is corrupt", h.tensors_sha256)));
+        }
+        if listed.len() != 5 * h.grasp_types.len() {
+            return Err(ferr(format!("{} tensors for {} grasp types; a temporal model has 5 per type", listed.len(), h.grasp_types.len())));
+        }
+        let d = 1 + LATENT;
+        let mut types: Vec<DynamicTypeModel> = Vec::with_capacity(h.grasp_types.len());
+        for g in &h.grasp_types {
+            let f = g.feix_id;
+            if grasp_by_feix_id(f).is_none() {
+                return Err(ferr(format!("grasp type with Feix id {f} is not in the taxonomy")));
+            }
+            if types.iter().any(|t| t.feix_id == f) {
+                return Err(ferr(format!("grasp type with Feix id {f} is listed twice")));
+            }
+            if g.num_grasps == 0 {
+                return Err(ferr(format!("grasp type with Feix id {f} has 0 grasps")));
+            }
+            let kc = g.num_components;
+            let w = read_f64_tensor(&st, &format!("gmm.{f}.weights"), &[kc])?;
+            let m = read_f64_tensor(&st, &format!("gmm.{f}.means"), &[kc, d])?;
+            let c = read_f64_tensor(&st, &format!("gmm.{f}.covariances"), &[kc, d, d])?;
+            let gmm = Gmm::from_parts(d, w, m, c).map_err(|e| ferr(format!("GMM of Feix id {f}: {e}")))?;
+            let gmr = gmm.regression().map_err(|e| ferr(format!("GMR of Feix id {f}: {e}")))?;
+            let rows = |name: String| -> Result<Vec<[f64; LATENT]>> {
+                let v = read_f64_tensor(&st, &name, &[NUM_STEPS, LATENT])?;
+                Ok(v.chunks_exact(LATENT).map(|c| std::array::from_fn(|k| c[k])).collect())
+            };
+            let pooled_mean = rows(format!("pooled.{f}.mean"))?;
+            let pooled_var = rows(format!("pooled.{f}.var"))?;
+            if pooled_var.iter().flatten().any(|&v| v < 0.0) {
+                return Err(SynergiesError::Array {
+                    path: Path::new("<bytes>").to_path_buf(),
+                    array: format!("pooled.{f}.var"),
+                    message: "holds a negative variance".into(),
+                });
+            }
+            types.push(DynamicTypeModel { feix_id: f, num_grasps: g.num_grasps, gmm, gmr, pooled_mean, pooled_var });
+        }
+        Ok(DynamicTemporal { types, sample: h.sample, gmm: h.gmm, dataset_hash: h.dataset_hash, dynamic_model_sha256: h.dynamic_model_sha256 })
     }
 }
