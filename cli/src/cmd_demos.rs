@@ -1,67 +1,16 @@
 //! `synergrasp demos`: records the demonstration data set with the scripted demonstrator.
 //!
-//! The default data set has the study's shape, as far as the world allows: 466 grasps; the six
-//! analysed types small diameter, tripod, parallel extension, palmar pinch, prismatic 3 finger
-//! and power disk with more than 30 grasps each, lateral with 11, the rest spread over the other
-//! nine types ([`QUOTAS`]).
-//!
-//! 1. **Pilot.** Every (object, grasp type) pair the object affords is tried `--pilot` times
-//!    (seeds of their own, not recorded). A pair whose pilot grasps never hold contributes nothing;
-//!    a grasp type with no such pair cannot be recorded, and its quota is spread over the
-//!    recordable non-analysed types that held in at least half of their pilot grasps (the
-//!    analysed ones keep the study's counts), so that the total stays `--grasps`.
-//! 2. **Recording.** Per type, attempt a goes to the type's a-th eligible pair (round robin)
-//!    with the seed `mix(seed, feix id, a)`; attempts run in rounds, in parallel (rayon, one
-//!    World per object and thread), and held grasps are accepted in attempt order until the
-//!    quota is met or `--max-attempts-factor x quota` attempts are spent. Grasps in which the
-//!    object was not held are dropped and counted. A type that spends its attempts short of its
-//!    quota hands the rest to the other reliable types. The result depends on the seed only, not
-//!    on the number of threads.
-//! 3. **Normalisation.** `max_force_n` is the largest touch reading of the kept grasps (the
-//!    DESIGN's "largest force of the data set"), unless `--max-force-n` fixes it (e.g. the
-//!    paper's 32.4 N; then a larger reading is an error).
-//!
-//! Each grasp is the 46 control steps of the episode protocol from the pre-shape (step 0 is the
-//! first control step after the pre-shape, not a detected first contact: the pre-shapes place
-//! the pads a few millimetres from the object, so contact comes within the first steps), with
-//! the touch readings averaged over each step ([`DemoConfig::record_step_mean`]).
-//! Besides the required arrays the file carries `seed`, `duration_s` (1.84 s) and the final
-//! contact set in the object frame (`final_contacts`, with the demonstration's friction).
-use std::collections::HashMap;
+//! The recording itself (pilot, per-type quotas, parallel deterministic recording, drops counted,
+//! normalisation) is [`synergrasp_policies::record::record_dataset`]; its module docs describe
+//! it. This command reads the options, shows the progress bars, writes the data set (.npz) and
+//! the summary, and prints the per-type table.
 use std::path::PathBuf;
 use std::process::ExitCode;
-use std::time::Instant;
+use std::sync::Mutex;
 
 use indicatif::{ProgressBar, ProgressStyle};
-use rayon::prelude::*;
-use serde::Serialize;
-use synergrasp_env::World;
-use synergrasp_env::hand::HandSpec;
-use synergrasp_env::objects::objects;
-use synergrasp_policies::{DemoConfig, Demonstration, demonstrate};
-use synergrasp_synergies::dataset::Contact as DsContact;
-use synergrasp_synergies::taxonomy::{GRASP_TYPES, grasp_by_name};
-use synergrasp_synergies::{Dataset, NUM_CHANNELS, NUM_STEPS};
-
-/// Grasps per type in the default data set of 466 (study shape), by taxonomy name.
-pub const QUOTAS: [(&str, usize); 16] = [
-    ("small_diameter", 38),
-    ("tripod", 36),
-    ("parallel_extension", 34),
-    ("palmar_pinch", 40),
-    ("prismatic_3_finger", 36),
-    ("power_disk", 34),
-    ("lateral", 11),
-    ("large_diameter", 27),
-    ("medium_wrap", 27),
-    ("prismatic_4_finger", 27),
-    ("prismatic_2_finger", 26),
-    ("power_sphere", 26),
-    ("precision_disk", 26),
-    ("precision_sphere", 26),
-    ("fixed_hook", 26),
-    ("tip_pinch", 26),
-];
+use synergrasp_policies::DemoConfig;
+use synergrasp_policies::record::{RecordConfig, RecordProgress, record_dataset};
 
 /// Arguments of `synergrasp demos`.
 #[derive(clap::Args, Debug)]
@@ -90,122 +39,41 @@ pub struct DemosArgs {
     /// Write the recording summary (per type and pair counts) as JSON.
     #[arg(long)]
     pub summary: Option<PathBuf>,
-    /// Threads (default: rayon's, all cores).
+    /// Threads (default: all cores). The data set does not depend on it.
     #[arg(long)]
     pub threads: Option<usize>,
 }
 
-/// SplitMix64 of a few words: the seed of one demonstration.
-pub fn mix(words: &[u64]) -> u64 {
-    let mut z: u64 = 0x9E37_79B9_7F4A_7C15;
-    for &w in words {
-        z ^= w;
-        z = z.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut x = z;
-        x = (x ^ (x >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        x = (x ^ (x >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z = x ^ (x >> 31);
-    }
-    z
-}
+/// The progress bars of the two phases.
+struct Bars(Mutex<Option<ProgressBar>>);
 
-/// Per-type counts of the recording.
-#[derive(Clone, Debug, Default, Serialize)]
-pub struct TypeSummary {
-    /// Grasp type name.
-    pub grasp: String,
-    /// The quota after redistribution.
-    pub quota: usize,
-    /// Grasps kept.
-    pub recorded: usize,
-    /// Attempts made.
-    pub attempts: usize,
-    /// Attempts dropped (object not held).
-    pub dropped: usize,
-    /// Objects that contributed.
-    pub objects: Vec<String>,
-    /// Afforded objects whose pilot grasps never held.
-    pub not_holding: Vec<String>,
-}
-
-/// The summary written by `--summary`.
-#[derive(Clone, Debug, Serialize)]
-pub struct Summary {
-    /// The seed.
-    pub seed: u64,
-    /// Grasps kept.
-    pub grasps: usize,
-    /// Grasps dropped (pilot not counted).
-    pub dropped: usize,
-    /// max_force_n of the data set.
-    pub max_force_n: f64,
-    /// Wall time, s.
-    pub wall_s: f64,
-    /// Pilot: (object, grasp, held, tried).
-    pub pilot: Vec<(String, String, usize, usize)>,
-    /// Per grasp type, in taxonomy order.
-    pub types: Vec<TypeSummary>,
-}
-
-/// The quotas for `total` grasps: the 466 quotas scaled by largest remainder, then the quotas
-/// of types in `dead` moved evenly onto the live non-analysed types that are not `unreliable`
-/// (held in less than half of their pilot grasps), or onto all live non-analysed ones, or onto
-/// the live analysed ones (but lateral) if there are none.
-pub fn quotas(total: usize, dead: &[&str], unreliable: &[&str]) -> Vec<(&'static str, usize)> {
-    let base: usize = QUOTAS.iter().map(|q| q.1).sum();
-    let mut q: Vec<(&'static str, usize)> = QUOTAS.iter().map(|&(n, c)| (n, c * total / base)).collect();
-    let mut rem: Vec<(usize, usize)> = QUOTAS.iter().enumerate().map(|(i, &(_, c))| (i, (c * total) % base)).collect();
-    rem.sort_by(|a, b| b.1.cmp(&a.1).then(a.0.cmp(&b.0)));
-    let missing = total - q.iter().map(|x| x.1).sum::<usize>();
-    for &(i, _) in rem.iter().take(missing) {
-        q[i].1 += 1;
+impl RecordProgress for Bars {
+    fn begin(&self, phase: &str, len: usize) {
+        let b = ProgressBar::new(len as u64);
+        b.set_style(ProgressStyle::with_template("{prefix:>9} [{bar:40}] {pos}/{len} {msg} ({elapsed})").expect("valid template").progress_chars("=> "));
+        b.set_prefix(phase.to_string());
+        *self.0.lock().unwrap_or_else(|e| e.into_inner()) = Some(b);
     }
-    let moved: usize = q.iter().filter(|x| dead.contains(&x.0)).map(|x| x.1).sum();
-    for x in q.iter_mut().filter(|x| dead.contains(&x.0)) {
-        x.1 = 0;
-    }
-    let analysed = |n: &str| grasp_by_name(n).is_some_and(|g| g.analysed);
-    let mut takers: Vec<usize> = (0..q.len()).filter(|&i| !dead.contains(&q[i].0) && !analysed(q[i].0) && !unreliable.contains(&q[i].0)).collect();
-    if takers.is_empty() {
-        takers = (0..q.len()).filter(|&i| !dead.contains(&q[i].0) && !analysed(q[i].0)).collect();
-    }
-    if takers.is_empty() {
-        takers = (0..q.len()).filter(|&i| !dead.contains(&q[i].0) && q[i].0 != "lateral").collect();
-    }
-    if !takers.is_empty() {
-        for j in 0..moved {
-            let i = takers[j % takers.len()];
-            q[i].1 += 1;
+    fn set_len(&self, len: usize) {
+        if let Some(b) = &*self.0.lock().unwrap_or_else(|e| e.into_inner()) {
+            b.set_length(len as u64);
         }
     }
-    q
-}
-
-struct Job {
-    object: &'static str,
-    grasp: &'static str,
-    seed: u64,
-}
-
-fn run_jobs(jobs: &[Job], cfg: &DemoConfig, bar: &ProgressBar) -> Vec<Result<Demonstration, String>> {
-    jobs.par_iter()
-        .map_init(HashMap::<&'static str, World>::new, |worlds, j| {
-            let w = match worlds.entry(j.object) {
-                std::collections::hash_map::Entry::Occupied(e) => e.into_mut(),
-                std::collections::hash_map::Entry::Vacant(e) => e.insert(World::new(&HandSpec::default(), j.object).map_err(|e| e.to_string())?),
-            };
-            let d = demonstrate(w, j.grasp, j.seed, cfg).map_err(|e| e.to_string());
-            bar.inc(1);
-            d
-        })
-        .collect()
-}
-
-fn bar(len: usize, what: &str) -> ProgressBar {
-    let b = ProgressBar::new(len as u64);
-    b.set_style(ProgressStyle::with_template("{prefix:>9} [{bar:40}] {pos}/{len} {msg} ({elapsed})").expect("valid template").progress_chars("=> "));
-    b.set_prefix(what.to_string());
-    b
+    fn inc(&self) {
+        if let Some(b) = &*self.0.lock().unwrap_or_else(|e| e.into_inner()) {
+            b.inc(1);
+        }
+    }
+    fn kept(&self, n: usize) {
+        if let Some(b) = &*self.0.lock().unwrap_or_else(|e| e.into_inner()) {
+            b.set_message(format!("{n} kept"));
+        }
+    }
+    fn end(&self) {
+        if let Some(b) = self.0.lock().unwrap_or_else(|e| e.into_inner()).take() {
+            b.finish_and_clear();
+        }
+    }
 }
 
 /// Runs the subcommand.
@@ -220,234 +88,48 @@ pub fn run(args: &DemosArgs) -> ExitCode {
 }
 
 fn record(args: &DemosArgs) -> Result<(), String> {
-    let t0 = Instant::now();
     if args.grasps == 0 {
         return Err("--grasps must be at least 1".into());
     }
-    let cfg: DemoConfig = match &args.config {
+    let demo: DemoConfig = match &args.config {
         Some(p) => serde_json::from_str(&std::fs::read_to_string(p).map_err(|e| format!("cannot read {}: {e}", p.display()))?)
             .map_err(|e| format!("{}: {e}", p.display()))?,
         None => DemoConfig::default(),
     };
-    if let Some(n) = args.threads {
-        // a local pool, so that a test can compare thread counts in one process
-        let pool = rayon::ThreadPoolBuilder::new().num_threads(n).build().map_err(|e| e.to_string())?;
-        return pool.install(|| record_in_pool(args, &cfg, t0));
-    }
-    record_in_pool(args, &cfg, t0)
-}
-
-fn record_in_pool(args: &DemosArgs, cfg: &DemoConfig, t0: Instant) -> Result<(), String> {
-    let objs = objects();
-    // 1. pilot
-    let mut pairs: Vec<(&'static str, &'static str)> = Vec::new();
-    for o in &objs {
-        for (g, _) in &o.affordances {
-            pairs.push((o.name, g));
-        }
-    }
-    let pilot_jobs: Vec<Job> = pairs
-        .iter()
-        .enumerate()
-        .flat_map(|(i, &(object, grasp))| (0..args.pilot).map(move |k| Job { object, grasp, seed: mix(&[args.seed, 0xF1107, i as u64, k as u64]) }))
-        .collect();
-    let b = bar(pilot_jobs.len(), "pilot");
-    let pilot = run_jobs(&pilot_jobs, cfg, &b);
-    b.finish_and_clear();
-    let mut pilot_table = Vec::new();
-    let mut type_pilot: HashMap<&str, (usize, usize)> = HashMap::new();
-    let mut eligible: HashMap<&str, Vec<&'static str>> = HashMap::new();
-    let mut not_holding: HashMap<&str, Vec<String>> = HashMap::new();
-    for (i, &(object, grasp)) in pairs.iter().enumerate() {
-        let rs = &pilot[i * args.pilot..(i + 1) * args.pilot];
-        let mut held = 0;
-        for r in rs {
-            held += r.as_ref().map_err(|e| format!("{object} {grasp}: {e}"))?.held as usize;
-        }
-        pilot_table.push((object.to_string(), grasp.to_string(), held, args.pilot));
-        let tp = type_pilot.entry(grasp).or_default();
-        *tp = (tp.0 + held, tp.1 + args.pilot);
-        if held > 0 || args.pilot == 0 {
-            eligible.entry(grasp).or_default().push(object);
-        } else {
-            not_holding.entry(grasp).or_default().push(object.to_string());
-        }
-    }
-    let dead: Vec<&str> = GRASP_TYPES.iter().map(|g| g.name).filter(|n| !eligible.contains_key(n)).collect();
-    let unreliable: Vec<&str> = type_pilot.iter().filter(|(_, (h, n))| 2 * h < *n).map(|(g, _)| *g).collect();
-    let mut quota = quotas(args.grasps, &dead, &unreliable);
-
-    // 2. recording
-    let total: usize = quota.iter().map(|q| q.1).sum();
-    let b = bar(total, "recording");
-    let mut kept: Vec<Vec<Demonstration>> = quota.iter().map(|_| Vec::new()).collect();
-    let mut attempts = vec![0usize; quota.len()];
-    let mut exhausted: Vec<&str> = Vec::new();
-    let mut dropped = vec![0usize; quota.len()];
-    loop {
-        let mut jobs = Vec::new();
-        let mut owner = Vec::new();
-        for (t, &(grasp, q)) in quota.iter().enumerate() {
-            let need = q.saturating_sub(kept[t].len());
-            let limit = args.max_attempts_factor * q + 8;
-            let Some(objects) = eligible.get(grasp) else { continue };
-            let feix = grasp_by_name(grasp).expect("a taxonomy name").feix_id as u64;
-            for _ in 0..need.min(limit.saturating_sub(attempts[t])) {
-                let a = attempts[t];
-                jobs.push(Job { object: objects[a % objects.len()], grasp, seed: mix(&[args.seed, feix, a as u64]) });
-                owner.push(t);
-                attempts[t] += 1;
-            }
-        }
-        if jobs.is_empty() {
-            // a type that spent its attempts short of its quota hands the rest to the reliable
-            // takers that are not exhausted themselves (each type is exhausted at most once)
-            let mut short = 0;
-            for (t, q) in quota.iter_mut().enumerate() {
-                if kept[t].len() < q.1 {
-                    short += q.1 - kept[t].len();
-                    q.1 = kept[t].len();
-                    exhausted.push(q.0);
-                }
-            }
-            let takers: Vec<usize> = (0..quota.len())
-                .filter(|&t| quota[t].1 > 0 && !exhausted.contains(&quota[t].0) && !unreliable.contains(&quota[t].0) && quota[t].0 != "lateral")
-                .collect();
-            if short == 0 || takers.is_empty() {
-                break;
-            }
-            for j in 0..short {
-                quota[takers[j % takers.len()]].1 += 1;
-            }
-            continue;
-        }
-        b.set_length(b.position() + jobs.len() as u64);
-        let results = run_jobs(&jobs, cfg, &b);
-        for (r, &t) in results.into_iter().zip(&owner) {
-            let d = r?;
-            if d.held && kept[t].len() < quota[t].1 {
-                kept[t].push(d);
-            } else if !d.held {
-                dropped[t] += 1;
-            }
-        }
-        b.set_message(format!("{} kept", kept.iter().map(Vec::len).sum::<usize>()));
-    }
-    b.finish_and_clear();
-
-    // 3. the data set
-    let all: Vec<&Demonstration> = kept.iter().flatten().collect();
-    if all.is_empty() {
-        return Err("no grasp held: nothing to record".into());
-    }
-    let measured_max = all.iter().flat_map(|d| d.forces_n.iter().flatten()).fold(0.0f64, |a, &b| a.max(b));
-    let max_force_n = match args.max_force_n {
-        Some(m) if m < measured_max => return Err(format!("--max-force-n {m} is below the largest measured force {measured_max:.3} N")),
-        Some(m) => m,
-        None => measured_max,
+    let cfg = RecordConfig {
+        seed: args.seed,
+        grasps: args.grasps,
+        pilot: args.pilot,
+        max_attempts_factor: args.max_attempts_factor,
+        max_force_n: args.max_force_n,
+        demo,
+        threads: args.threads,
     };
-    let mut ds = Dataset::new(max_force_n);
-    let mut seeds = Vec::new();
-    let mut durations = Vec::new();
-    let mut contacts = Vec::new();
-    for d in &all {
-        let mut p = [[0.0f32; NUM_CHANNELS]; NUM_STEPS];
-        for (i, row) in d.forces_n.iter().enumerate() {
-            for c in 0..NUM_CHANNELS {
-                p[i][c] = ((row[c] / max_force_n) as f32).clamp(0.0, 1.0);
-            }
-        }
-        ds.forces.push(p);
-        ds.grasp_type.push(grasp_by_name(&d.grasp).expect("a taxonomy name").feix_id);
-        ds.object_id.push(objs.iter().find(|o| o.name == d.object).expect("a known object").index);
-        seeds.push(d.seed as i64);
-        durations.push(d.duration_s);
-        contacts.push(
-            d.final_contacts
-                .iter()
-                .map(|c| DsContact {
-                    position: c.position.map(|v| v as f32),
-                    normal: c.normal.map(|v| v as f32),
-                    force_n: c.force as f32,
-                    friction: d.friction as f32,
-                })
-                .collect(),
-        );
-    }
-    ds.seed = Some(seeds);
-    ds.duration_s = Some(durations);
-    ds.final_contacts = Some(contacts);
+    let rec = record_dataset(&cfg, &Bars(Mutex::new(None))).map_err(|e| match e {
+        synergrasp_policies::PolicyError::InvalidValue { field, message } if field == "max_force_n" => format!("--max-force-n {message}"),
+        e => e.to_string(),
+    })?;
+    let ds = &rec.dataset;
     ds.save(&args.out).map_err(|e| e.to_string())?;
-    let wall_s = t0.elapsed().as_secs_f64();
-
-    // 4. the report
-    let mut types = Vec::new();
+    let s = &rec.summary;
     println!("{:<20} {:>5} {:>8} {:>8} {:>7}  objects", "grasp type", "quota", "recorded", "attempts", "dropped");
-    for (t, &(grasp, q)) in quota.iter().enumerate() {
-        let mut objects: Vec<String> = kept[t].iter().map(|d| d.object.clone()).collect();
-        objects.dedup();
-        objects.sort();
-        objects.dedup();
-        let s = TypeSummary {
-            grasp: grasp.into(),
-            quota: q,
-            recorded: kept[t].len(),
-            attempts: attempts[t],
-            dropped: dropped[t],
-            objects,
-            not_holding: not_holding.get(grasp).cloned().unwrap_or_default(),
-        };
-        let nh = if s.not_holding.is_empty() { String::new() } else { format!("  (not holding: {})", s.not_holding.join(", ")) };
-        println!("{:<20} {:>5} {:>8} {:>8} {:>7}  {}{nh}", grasp, q, s.recorded, s.attempts, s.dropped, s.objects.join(", "));
-        types.push(s);
+    for t in &s.types {
+        let nh = if t.not_holding.is_empty() { String::new() } else { format!("  (not holding: {})", t.not_holding.join(", ")) };
+        println!("{:<20} {:>5} {:>8} {:>8} {:>7}  {}{nh}", t.grasp, t.quota, t.recorded, t.attempts, t.dropped, t.objects.join(", "));
     }
-    let n_dropped: usize = dropped.iter().sum();
     println!(
-        "{} grasps recorded, {n_dropped} dropped (object not held); max_force_n {max_force_n:.3} N; {} in {wall_s:.1} s",
+        "{} grasps recorded, {} dropped (object not held); max_force_n {:.3} N; {} in {:.1} s",
         ds.len(),
-        args.out.display()
+        s.dropped,
+        s.max_force_n,
+        args.out.display(),
+        s.wall_s
     );
-    if !dead.is_empty() {
-        println!("not recordable (no afforded object holds in the pilot): {}", dead.join(", "));
+    if !rec.not_recordable.is_empty() {
+        println!("not recordable (no afforded object holds in the pilot): {}", rec.not_recordable.join(", "));
     }
     if let Some(p) = &args.summary {
-        let s = Summary { seed: args.seed, grasps: ds.len(), dropped: n_dropped, max_force_n, wall_s, pilot: pilot_table, types };
-        std::fs::write(p, serde_json::to_string_pretty(&s).expect("plain values")).map_err(|e| format!("cannot write {}: {e}", p.display()))?;
+        std::fs::write(p, serde_json::to_string_pretty(s).expect("plain values")).map_err(|e| format!("cannot write {}: {e}", p.display()))?;
     }
     Ok(())
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn quotas_have_the_study_shape_and_move_dead_types_onto_reliable_ones() {
-        let q = quotas(466, &[], &[]);
-        assert_eq!(q.iter().map(|x| x.1).sum::<usize>(), 466);
-        for (name, n) in &q {
-            let g = grasp_by_name(name).unwrap();
-            if *name == "lateral" {
-                assert_eq!(*n, 11);
-            } else if g.analysed {
-                assert!(*n > 30, "{name}: {n}");
-            }
-        }
-        let dead = ["power_disk", "medium_wrap"];
-        let q2 = quotas(466, &dead, &["power_sphere"]);
-        assert_eq!(q2.iter().map(|x| x.1).sum::<usize>(), 466);
-        for ((name, a), (_, b)) in q.iter().zip(&q2) {
-            if dead.contains(name) {
-                assert_eq!(*b, 0);
-            } else if grasp_by_name(name).unwrap().analysed || *name == "power_sphere" {
-                assert_eq!(a, b, "{name} keeps its quota");
-            } else {
-                assert!(b > a, "{name} takes a share");
-            }
-        }
-        let small = quotas(24, &[], &[]);
-        assert_eq!(small.iter().map(|x| x.1).sum::<usize>(), 24);
-        assert_ne!(mix(&[1, 2, 3]), mix(&[1, 2, 4]));
-        assert_eq!(mix(&[1, 2, 3]), mix(&[1, 2, 3]));
-    }
 }

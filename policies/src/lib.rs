@@ -4,6 +4,7 @@
 
 pub mod demonstrator;
 pub mod error;
+pub mod record;
 
 pub use demonstrator::{DemoConfig, DemoParams, Demonstration, demonstrate};
 pub use error::{PolicyError, Result};
