@@ -41,22 +41,33 @@ pub struct GraspRun {
     object_z0: f64,
     reference: Option<[f64; 3]>,
     displacement: f64,
+    current: f64,
 }
 
 impl GraspRun {
     /// Resets `world` to the pre-shape of `grasp` and starts an episode.
     pub fn start(world: &mut World, grasp: &str, protocol: Protocol) -> Result<GraspRun> {
         world.reset_to(grasp)?;
+        Ok(GraspRun::from_here(world, protocol))
+    }
+
+    /// Starts an episode from the world's current state (after `mj_forward`).
+    pub fn from_here(world: &World, protocol: Protocol) -> GraspRun {
         let ctl = ForceController::new(world.data.model(), world.control.clone());
-        Ok(GraspRun {
-            protocol,
-            ctl,
-            step: 0,
-            mount_z0: world.data.mocap_pos()[0][2],
-            object_z0: world.data.xipos()[world.ids.object_body][2],
-            reference: None,
-            displacement: 0.0,
-        })
+        let mut run = GraspRun { protocol, ctl, step: 0, mount_z0: 0.0, object_z0: 0.0, reference: None, displacement: 0.0, current: 0.0 };
+        run.restart(world);
+        run
+    }
+
+    /// Starts a new episode from the world's current state, reusing the controller (allocation-free).
+    pub fn restart(&mut self, world: &World) {
+        self.ctl.reset();
+        self.step = 0;
+        self.mount_z0 = world.data.mocap_pos()[0][2];
+        self.object_z0 = world.data.xipos()[world.ids.object_body][2];
+        self.reference = None;
+        self.displacement = 0.0;
+        self.current = 0.0;
     }
 
     /// Control steps done.
@@ -90,6 +101,7 @@ impl GraspRun {
         } else if let Some(r) = self.reference {
             let o = world.object_in_palm();
             let d = ((o[0] - r[0]).powi(2) + (o[1] - r[1]).powi(2) + (o[2] - r[2]).powi(2)).sqrt();
+            self.current = d;
             self.displacement = self.displacement.max(d);
         }
         world.touch()
@@ -100,6 +112,21 @@ impl GraspRun {
     pub fn held(&self, world: &World) -> bool {
         let lift = world.data.xipos()[world.ids.object_body][2] - self.object_z0;
         self.reference.is_some() && self.displacement < self.protocol.hold_tolerance_m && lift > 0.5 * self.protocol.lift_height_m * self.lift_fraction()
+    }
+
+    /// Whether the lift has started (the reference place in the palm is taken).
+    pub fn lifting(&self) -> bool {
+        self.reference.is_some()
+    }
+
+    /// The object's distance from its place in the palm at the lift's start, now (m; 0 before).
+    pub fn current_displacement(&self) -> f64 {
+        self.current
+    }
+
+    /// The commanded tendon forces of the last physics step (N).
+    pub fn tendon_forces(&self) -> &[f64; NUM_CHANNELS] {
+        &self.ctl.tendon_force
     }
 
     /// Largest displacement of the object in the palm since the lift's start (m).

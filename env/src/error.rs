@@ -45,6 +45,24 @@ pub enum EnvError {
         /// What is wrong and what is valid.
         message: String,
     },
+    /// A synergy model file that is missing, corrupt or does not fit the others.
+    #[error("synergy model: {message}")]
+    Model {
+        /// What is wrong, with the path.
+        message: String,
+    },
+    /// An action of the wrong length or with a non-finite value.
+    #[error("invalid action: {message}")]
+    InvalidAction {
+        /// What is wrong and what is valid.
+        message: String,
+    },
+    /// `step` called before the first `reset`, or after the episode ended.
+    #[error("{message}")]
+    NeedsReset {
+        /// Which of the two, and what to do.
+        message: String,
+    },
 }
 
 /// Result with [`EnvError`].

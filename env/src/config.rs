@@ -1,0 +1,253 @@
+//! The environment's configuration: one serde struct, every field with its default. The Python
+//! keywords of `gymnasium.make("synergrasp/Grasp-v0", ...)` carry the same names.
+
+use std::fmt;
+use std::path::PathBuf;
+use std::str::FromStr;
+
+use serde::{Deserialize, Serialize};
+use synergrasp_synergies::taxonomy;
+
+use crate::error::{EnvError, Result};
+use crate::objects::objects;
+
+/// The space the agent acts in.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum ActionType {
+    /// The 8-D latent space of the LSTM autoencoder; one decoder step per control step, its
+    /// hidden state carried through the episode (the default).
+    #[default]
+    Dynamic,
+    /// The first k PCA synergies (`synergies` = k): f = mu + W_k^T s.
+    Static,
+    /// The 18 contact-force targets themselves.
+    Raw,
+}
+
+/// How an action maps into the space.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum ActionMode {
+    /// a in [-1, 1] spans the space's range: s = c + a * h, with c and h the centre and half
+    /// width of the human-like region (see [`crate::actions`]); raw: f = (a + 1) / 2 * F_max.
+    #[default]
+    Absolute,
+    /// a is an offset around the grasp type's human-like mean, in units of its GMR standard
+    /// deviation: s = E_g(t) + residual_scale * a * sd_g(t). The zero action is the human prior.
+    Residual,
+}
+
+macro_rules! named_enum {
+    ($t:ident, $field:literal, $($v:ident => $n:literal),*) => {
+        impl $t {
+            /// The name used in configuration files, Python keywords and the CLI.
+            pub fn name(self) -> &'static str {
+                match self { $($t::$v => $n),* }
+            }
+        }
+        impl fmt::Display for $t {
+            fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+                f.write_str(self.name())
+            }
+        }
+        impl FromStr for $t {
+            type Err = EnvError;
+            fn from_str(s: &str) -> Result<Self> {
+                match s {
+                    $($n => Ok($t::$v),)*
+                    _ => Err(EnvError::InvalidValue {
+                        field: $field.into(),
+                        message: format!("'{s}' is not one of {}", [$($n),*].join(", ")),
+                    }),
+                }
+            }
+        }
+    };
+}
+named_enum!(ActionType, "action_type", Dynamic => "dynamic", Static => "static", Raw => "raw");
+named_enum!(ActionMode, "action_mode", Absolute => "absolute", Residual => "residual");
+
+/// Configuration of a [`crate::GraspEnv`]. Unknown fields are an error (serde
+/// `deny_unknown_fields`); every field has the default shown.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct EnvConfig {
+    /// The action space: `dynamic` (default), `static` or `raw`.
+    pub action_type: ActionType,
+    /// Number k of static synergies for `action_type = static`, 1..=18 (default 8). The
+    /// dynamic space has 8 dimensions whatever this says.
+    pub synergies: usize,
+    /// `absolute` (default) or `residual`.
+    pub action_mode: ActionMode,
+    /// Scale of a residual action, in GMR standard deviations per unit of action (default 1.0).
+    pub residual_scale: f64,
+    /// Objects to draw scenarios from (default: empty = all objects). See `synergrasp list objects`.
+    pub objects: Vec<String>,
+    /// Grasp types to draw scenarios from (default: empty = the 7 analysed types, less those the
+    /// synergy models have no demonstrations of: with the shipped models, power_disk, whose
+    /// demonstrations on the jar lid do not hold yet). A scenario is an (object, grasp type) pair
+    /// the object affords; reset draws one uniformly.
+    pub grasp_types: Vec<String>,
+    /// Shorthand for `objects = [object]` (default none).
+    pub object: Option<String>,
+    /// Shorthand for `grasp_types = [grasp_type]` (default none).
+    pub grasp_type: Option<String>,
+    /// Physics steps (2 ms) per control step (default 20; the episode of 46 control steps then
+    /// lasts 1.84 s, as the demonstrations).
+    pub frame_skip: usize,
+    /// Weight w_eps of the grasp-quality term (default 10.0).
+    pub epsilon_weight: f64,
+    /// Weight w_hold of the holding term (default 1.0).
+    pub hold_weight: f64,
+    /// Weight w_effort of the force-effort cost (default 0.5).
+    pub effort_weight: f64,
+    /// Weight w_drop of the drop penalty (default 10.0).
+    pub drop_weight: f64,
+    /// The object counts as dropped, and the episode terminates, when after the lift's start it
+    /// moved more than this from its place in the palm (m, default 0.03).
+    pub drop_distance_m: f64,
+    /// Range [lo, hi] of the object's mass scale, drawn uniformly per episode (default [0.8, 1.2]).
+    pub mass_scale_range: [f64; 2],
+    /// Range of the object's size scale (default [1.0, 1.0]: off). The pre-shapes are calibrated
+    /// for the nominal size: beyond a few per cent the fingers start inside a larger object.
+    pub size_scale_range: [f64; 2],
+    /// Range of the object's friction scale (default [0.9, 1.1]).
+    pub friction_scale_range: [f64; 2],
+    /// Half width of the uniform noise on the starting hand pose (default 0.01): each finger
+    /// joint +-reset_noise_scale rad (pads +-reset_noise_scale x 0.1 m), the hand's position
+    /// +-reset_noise_scale x 0.1 m per axis.
+    pub reset_noise_scale: f64,
+    /// The static synergy model (safetensors; default none: the shipped one).
+    pub static_model: Option<PathBuf>,
+    /// The dynamic synergy model (default none: the shipped one).
+    pub dynamic_model: Option<PathBuf>,
+    /// The dynamic model's per-grasp-type GMR (default none: the shipped one).
+    pub dynamic_temporal: Option<PathBuf>,
+}
+
+impl Default for EnvConfig {
+    fn default() -> Self {
+        EnvConfig {
+            action_type: ActionType::Dynamic,
+            synergies: synergrasp_synergies::DEFAULT_K,
+            action_mode: ActionMode::Absolute,
+            residual_scale: 1.0,
+            objects: Vec::new(),
+            grasp_types: Vec::new(),
+            object: None,
+            grasp_type: None,
+            frame_skip: 20,
+            epsilon_weight: 10.0,
+            hold_weight: 1.0,
+            effort_weight: 0.5,
+            drop_weight: 10.0,
+            drop_distance_m: 0.03,
+            mass_scale_range: [0.8, 1.2],
+            size_scale_range: [1.0, 1.0],
+            friction_scale_range: [0.9, 1.1],
+            reset_noise_scale: 0.01,
+            static_model: None,
+            dynamic_model: None,
+            dynamic_temporal: None,
+        }
+    }
+}
+
+fn invalid(field: &str, message: impl Into<String>) -> EnvError {
+    EnvError::InvalidValue { field: field.into(), message: message.into() }
+}
+
+impl EnvConfig {
+    /// A configuration from JSON (unknown fields are an error naming the valid ones).
+    pub fn from_json(text: &str) -> Result<EnvConfig> {
+        serde_json::from_str(text).map_err(|e| invalid("config", e.to_string()))
+    }
+
+    /// Checks every field; the error names the field, what is wrong and what is valid.
+    pub fn validate(&self) -> Result<()> {
+        if self.action_type == ActionType::Static && !(1..=synergrasp_synergies::NUM_CHANNELS).contains(&self.synergies) {
+            return Err(invalid("synergies", format!("{} is not in 1..=18", self.synergies)));
+        }
+        if self.frame_skip == 0 || self.frame_skip > 1000 {
+            return Err(invalid("frame_skip", format!("{} is not in 1..=1000", self.frame_skip)));
+        }
+        for (name, v) in [
+            ("residual_scale", self.residual_scale),
+            ("epsilon_weight", self.epsilon_weight),
+            ("hold_weight", self.hold_weight),
+            ("effort_weight", self.effort_weight),
+            ("drop_weight", self.drop_weight),
+            ("reset_noise_scale", self.reset_noise_scale),
+        ] {
+            if !v.is_finite() || v < 0.0 {
+                return Err(invalid(name, format!("{v} must be a finite number >= 0")));
+            }
+        }
+        if !(self.drop_distance_m.is_finite() && self.drop_distance_m > 0.0) {
+            return Err(invalid("drop_distance_m", format!("{} must be a finite number > 0", self.drop_distance_m)));
+        }
+        if self.reset_noise_scale > 0.2 {
+            return Err(invalid("reset_noise_scale", format!("{} is more than 0.2", self.reset_noise_scale)));
+        }
+        for (name, [lo, hi], max) in
+            [("mass_scale_range", self.mass_scale_range, 10.0), ("size_scale_range", self.size_scale_range, 1.5), ("friction_scale_range", self.friction_scale_range, 10.0)]
+        {
+            if !(lo.is_finite() && hi.is_finite() && lo > 0.0 && lo <= hi && hi <= max) {
+                return Err(invalid(name, format!("[{lo}, {hi}] must satisfy 0 < lo <= hi <= {max}")));
+            }
+        }
+        if self.object.is_some() && !self.objects.is_empty() {
+            return Err(invalid("object", "give either `object` or `objects`, not both"));
+        }
+        if self.grasp_type.is_some() && !self.grasp_types.is_empty() {
+            return Err(invalid("grasp_type", "give either `grasp_type` or `grasp_types`, not both"));
+        }
+        self.scenarios().map(|_| ())
+    }
+
+    /// The scenarios (object, grasp type) this configuration draws from, in object order then the
+    /// object's affordance order; an error when a name is unknown or no pair is afforded.
+    pub fn scenarios(&self) -> Result<Vec<(&'static str, &'static str)>> {
+        let all = objects();
+        let object_names: Vec<String> = match &self.object {
+            Some(o) => vec![o.clone()],
+            None => self.objects.clone(),
+        };
+        for o in &object_names {
+            crate::world::find_object(o)?;
+        }
+        let grasp_names: Vec<String> = match &self.grasp_type {
+            Some(g) => vec![g.clone()],
+            None => self.grasp_types.clone(),
+        };
+        for g in &grasp_names {
+            crate::world::find_grasp(g)?;
+        }
+        let mut out = Vec::new();
+        for o in &all {
+            if !object_names.is_empty() && !object_names.iter().any(|n| n == o.name) {
+                continue;
+            }
+            for (g, _) in &o.affordances {
+                let gt = taxonomy::grasp_by_name(g).expect("affordances name taxonomy types");
+                let wanted = if grasp_names.is_empty() { gt.analysed } else { grasp_names.iter().any(|n| n == g) };
+                if wanted {
+                    out.push((o.name, gt.name));
+                }
+            }
+        }
+        if out.is_empty() {
+            let afforded: Vec<String> = all
+                .iter()
+                .filter(|o| object_names.is_empty() || object_names.iter().any(|n| n == o.name))
+                .map(|o| format!("{}: {}", o.name, o.affordances.iter().map(|(g, _)| *g).collect::<Vec<_>>().join(" ")))
+                .collect();
+            return Err(invalid(
+                "grasp_types",
+                format!("no object of the selection affords the grasp types asked for; the objects afford: {}", afforded.join("; ")),
+            ));
+        }
+        Ok(out)
+    }
+}

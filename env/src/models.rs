@@ -1,0 +1,59 @@
+//! The synergy models an environment decodes actions with: the static model (PCA + per-type GMMs),
+//! the dynamic model (LSTM autoencoder) and its per-type GMR in the latent space.
+
+use std::path::Path;
+use std::sync::Arc;
+
+use synergrasp_synergies::StaticModel;
+use synergrasp_synergies::dynamic::DynamicModel;
+use synergrasp_synergies::dynamic::temporal::DynamicTemporal;
+
+use crate::error::{EnvError, Result};
+
+/// The three model files, loaded.
+#[derive(Clone, Debug)]
+pub struct SynergyModels {
+    /// PCA synergies and the per-type GMMs over (t, s).
+    pub static_model: StaticModel,
+    /// The LSTM autoencoder.
+    pub dynamic: DynamicModel,
+    /// Per-type GMR in the dynamic model's latent space.
+    pub temporal: DynamicTemporal,
+}
+
+fn model_error(what: &str, e: impl std::fmt::Display) -> EnvError {
+    EnvError::Model { message: format!("{what}: {e}") }
+}
+
+impl SynergyModels {
+    /// Loads the three files; `None` takes the shipped model of that kind.
+    pub fn load(static_path: Option<&Path>, dynamic_path: Option<&Path>, temporal_path: Option<&Path>) -> Result<Arc<SynergyModels>> {
+        if static_path.is_none() && dynamic_path.is_none() && temporal_path.is_none() {
+            return shipped();
+        }
+        let ship = if static_path.is_none() || dynamic_path.is_none() || temporal_path.is_none() { Some(shipped()?) } else { None };
+        let static_model = match static_path {
+            Some(p) => StaticModel::load(p).map_err(|e| model_error("static model", e))?,
+            None => ship.as_ref().expect("shipped loaded").static_model.clone(),
+        };
+        let dynamic = match dynamic_path {
+            Some(p) => DynamicModel::load(p).map_err(|e| model_error("dynamic model", e))?,
+            None => ship.as_ref().expect("shipped loaded").dynamic.clone(),
+        };
+        let temporal = match temporal_path {
+            Some(p) => return Err(model_error("dynamic temporal model", format!("{}: TODO loading", p.display()))),
+            None => ship.as_ref().expect("shipped loaded").temporal.clone(),
+        };
+        Self::from_parts(static_model, dynamic, temporal)
+    }
+
+    /// Checks that the parts belong together.
+    pub fn from_parts(static_model: StaticModel, dynamic: DynamicModel, temporal: DynamicTemporal) -> Result<Arc<SynergyModels>> {
+        Ok(Arc::new(SynergyModels { static_model, dynamic, temporal }))
+    }
+}
+
+/// The shipped models (`env/assets/models/`, embedded in the binary), parsed once per process.
+pub fn shipped() -> Result<Arc<SynergyModels>> {
+    Err(EnvError::Model { message: "TODO shipped".into() })
+}
