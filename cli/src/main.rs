@@ -4,12 +4,14 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand, ValueEnum};
 
 mod cmd_assets;
+mod cmd_bench;
 mod cmd_calibrate;
 mod cmd_check;
 mod cmd_demos;
 mod cmd_evaluate;
 mod cmd_list;
 mod cmd_quality;
+mod cmd_rollout;
 mod cmd_scene;
 mod cmd_train_dynamic;
 
@@ -63,6 +65,12 @@ enum Cmd {
     /// Train the dynamic synergies (the paper's LSTM autoencoder) on a data set; progress bar,
     /// then the reconstruction RMSE per split and the grasp-type separation as JSON.
     TrainDynamic(cmd_train_dynamic::TrainDynamicArgs),
+    /// Run a policy on the environment for a number of episodes; success rate, return,
+    /// epsilon, force, length and speed, as a table or JSON.
+    Rollout(cmd_rollout::RolloutArgs),
+    /// Measure the environment's speed against raw MuJoCo on the same scenes (efficiency),
+    /// the reset, decoder-step and epsilon times, and the VecEnv's throughput.
+    Bench(cmd_bench::BenchArgs),
 }
 
 fn main() -> ExitCode {
@@ -77,5 +85,7 @@ fn main() -> ExitCode {
         Cmd::Demos(args) => cmd_demos::run(&args),
         Cmd::Evaluate(args) => cmd_evaluate::run(&args),
         Cmd::TrainDynamic(args) => cmd_train_dynamic::run(&args),
+        Cmd::Rollout(args) => cmd_rollout::run(&args),
+        Cmd::Bench(args) => cmd_bench::run(&args),
     }
 }

@@ -41,7 +41,7 @@ impl SynergyModels {
             None => ship.as_ref().expect("shipped loaded").dynamic.clone(),
         };
         let temporal = match temporal_path {
-            Some(p) => return Err(model_error("dynamic temporal model", format!("{}: TODO loading", p.display()))),
+            Some(p) => DynamicTemporal::load(p).map_err(|e| model_error("dynamic temporal model", e))?,
             None => ship.as_ref().expect("shipped loaded").temporal.clone(),
         };
         Self::from_parts(static_model, dynamic, temporal)
@@ -49,6 +49,13 @@ impl SynergyModels {
 
     /// Checks that the parts belong together.
     pub fn from_parts(static_model: StaticModel, dynamic: DynamicModel, temporal: DynamicTemporal) -> Result<Arc<SynergyModels>> {
+        temporal.check_matches(&dynamic).map_err(|e| model_error("dynamic temporal model", e))?;
+        if (static_model.max_force_n - dynamic.max_force_n).abs() > 1e-9 * static_model.max_force_n {
+            return Err(model_error(
+                "models",
+                format!("the static model's F_max is {} N, the dynamic model's {} N: they were fitted to different data", static_model.max_force_n, dynamic.max_force_n),
+            ));
+        }
         Ok(Arc::new(SynergyModels { static_model, dynamic, temporal }))
     }
 }

@@ -1,0 +1,199 @@
+//! `synergrasp bench`: the environment's speed against raw MuJoCo on the same scene, in one run.
+//!
+//! Raw physics is measured on a copy of each episode's model and start state, stepped with the
+//! controls and mount positions the environment applied (held over each control step), so it
+//! does the same contact work; the environment's own cost (decoder, force controller, epsilon at
+//! every step, observation) is what `efficiency` = env_steps_per_s * frame_skip /
+//! physics_steps_per_s leaves out of 1.
+use std::process::ExitCode;
+use std::time::Instant;
+
+use mujoco_rs::prelude::*;
+use serde::Serialize;
+use synergrasp_env::quality::QualitySolver;
+use synergrasp_env::quality::mujoco::contacts;
+use synergrasp_env::{ActionMode, ActionType, EnvConfig, GraspEnv, VecEnv};
+use synergrasp_policies::{HumanPrior, Policy};
+
+/// Arguments of `synergrasp bench`.
+#[derive(clap::Args, Debug)]
+pub struct BenchArgs {
+    /// The action space: dynamic, static or raw.
+    #[arg(long, default_value = "dynamic")]
+    pub action_type: ActionType,
+    /// Action mode: absolute or residual.
+    #[arg(long, default_value = "absolute")]
+    pub action_mode: ActionMode,
+    /// Episodes of the single-environment measurement (the human-prior policy, seeds 0..).
+    #[arg(long, default_value_t = 30)]
+    pub episodes: usize,
+    /// Environments of the VecEnv measurement (stepped in parallel on all cores).
+    #[arg(long, default_value_t = 8)]
+    pub num_envs: usize,
+    /// Batch steps of the VecEnv measurement.
+    #[arg(long, default_value_t = 200)]
+    pub vec_steps: usize,
+    /// Print JSON instead of a table.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// The figures.
+#[derive(Serialize, Debug)]
+pub struct BenchReport {
+    /// Raw `mj_step` per second on the same scenes and states.
+    pub physics_steps_per_s: f64,
+    /// `GraspEnv::step` per second (the policy's time excluded).
+    pub env_steps_per_s: f64,
+    /// Physics steps per env step.
+    pub frame_skip: usize,
+    /// env_steps_per_s * frame_skip / physics_steps_per_s.
+    pub efficiency: f64,
+    /// Mean `GraspEnv::reset` time (µs).
+    pub reset_us: f64,
+    /// Mean time of one dynamic decoder step (µs).
+    pub decoder_step_us: f64,
+    /// Mean time of one epsilon on the contacts of a held grasp (µs), and their number.
+    pub epsilon_us: f64,
+    /// Contacts in the epsilon measurement.
+    pub epsilon_contacts: usize,
+    /// VecEnv steps (environment steps, all environments) per second.
+    pub vec_env_steps_per_s: f64,
+    /// Environments in the VecEnv.
+    pub num_envs: usize,
+    /// rayon threads.
+    pub threads: usize,
+    /// The action type measured.
+    pub action_type: String,
+}
+
+/// Runs the subcommand.
+pub fn run(args: &BenchArgs) -> ExitCode {
+    match measure(args) {
+        Ok(r) => {
+            if args.json {
+                println!("{}", serde_json::to_string_pretty(&r).expect("plain values"));
+            } else {
+                println!("physics   {:>10.0} steps/s (raw mj_step, same scenes)", r.physics_steps_per_s);
+                println!("env       {:>10.0} steps/s x frame_skip {} -> efficiency {:.3}", r.env_steps_per_s, r.frame_skip, r.efficiency);
+                println!("vec env   {:>10.0} steps/s ({} envs, {} threads)", r.vec_env_steps_per_s, r.num_envs, r.threads);
+                println!("reset {:.1} µs, decoder step {:.2} µs, epsilon {:.1} µs ({} contacts)", r.reset_us, r.decoder_step_us, r.epsilon_us, r.epsilon_contacts);
+            }
+            ExitCode::SUCCESS
+        }
+        Err(e) => {
+            eprintln!("synergrasp bench: {e}");
+            ExitCode::from(2)
+        }
+    }
+}
+
+fn measure(args: &BenchArgs) -> Result<BenchReport, Box<dyn std::error::Error>> {
+    let cfg = EnvConfig { action_type: args.action_type, action_mode: args.action_mode, ..EnvConfig::default() };
+    let mut env = GraspEnv::new(cfg.clone())?;
+    let fs = env.frame_skip();
+    let mut policy = HumanPrior;
+    let mut action = vec![0.0f32; env.action_dim()];
+    let (mut env_time, mut raw_time, mut reset_time) = (0.0, 0.0, 0.0);
+    let (mut env_steps, mut raw_steps) = (0usize, 0usize);
+    let mut held_contacts = None;
+    for e in 0..args.episodes {
+        let t = Instant::now();
+        env.reset(Some(e as u64))?;
+        reset_time += t.elapsed().as_secs_f64();
+        policy.reset(&env)?;
+        // the raw copy: same model (with this episode's randomisation) and start state
+        let mut raw = MjData::new(std::sync::Arc::new(env.world().model().clone()));
+        copy_state(&env.world().data, &mut raw);
+        let mut controls: Vec<(Vec<f64>, [f64; 3])> = Vec::new();
+        loop {
+            let obs = env.observation().to_vec();
+            policy.act(&env, &obs, &mut action)?;
+            let t = Instant::now();
+            let s = env.step(&action)?;
+            env_time += t.elapsed().as_secs_f64();
+            env_steps += 1;
+            let d = &env.world().data;
+            controls.push((d.ctrl().to_vec(), d.mocap_pos()[0]));
+            if s.terminated || s.truncated {
+                if env.info().is_success && held_contacts.is_none() {
+                    held_contacts = Some((contacts(d, env.world().ids.object_body, &env.world().ids.hand_bodies), env.world().quality_params()));
+                }
+                break;
+            }
+        }
+        let t = Instant::now();
+        for (ctrl, mocap) in &controls {
+            raw.ctrl_mut().copy_from_slice(ctrl);
+            raw.mocap_pos_mut()[0] = *mocap;
+            for _ in 0..fs {
+                raw.step();
+            }
+        }
+        raw_time += t.elapsed().as_secs_f64();
+        raw_steps += controls.len() * fs;
+    }
+    // decoder step
+    let models = synergrasp_env::models::shipped()?;
+    let mut dec = models.dynamic.decoder();
+    let mut out = [0.0f32; synergrasp_synergies::NUM_CHANNELS];
+    let n_dec = 200_000;
+    let t = Instant::now();
+    for i in 0..n_dec {
+        if i % 46 == 0 {
+            dec.reset();
+        }
+        let s = [((i % 7) as f32 - 3.0) * 0.1; synergrasp_synergies::dynamic::LATENT];
+        dec.step_into(std::hint::black_box(&s), &mut out);
+    }
+    let decoder_step_us = t.elapsed().as_secs_f64() * 1e6 / n_dec as f64;
+    // epsilon on a held grasp's contacts
+    let (epsilon_us, epsilon_contacts) = match held_contacts {
+        Some((c, p)) => {
+            let mut solver = QualitySolver::new();
+            let n = 2000;
+            let t = Instant::now();
+            for _ in 0..n {
+                std::hint::black_box(solver.epsilon(std::hint::black_box(&c), &p)?);
+            }
+            (t.elapsed().as_secs_f64() * 1e6 / n as f64, c.len())
+        }
+        None => (f64::NAN, 0),
+    };
+    // VecEnv
+    let mut venv = VecEnv::new(cfg, args.num_envs)?;
+    venv.reset(Some(0))?;
+    let n = venv.num_envs();
+    let actions = vec![0.0f32; n * venv.envs()[0].action_dim()];
+    let t = Instant::now();
+    for _ in 0..args.vec_steps {
+        venv.step(&actions)?;
+    }
+    let vec_env_steps_per_s = (args.vec_steps * n) as f64 / t.elapsed().as_secs_f64();
+    let physics_steps_per_s = raw_steps as f64 / raw_time;
+    let env_steps_per_s = env_steps as f64 / env_time;
+    Ok(BenchReport {
+        physics_steps_per_s,
+        env_steps_per_s,
+        frame_skip: fs,
+        efficiency: env_steps_per_s * fs as f64 / physics_steps_per_s,
+        reset_us: reset_time * 1e6 / args.episodes.max(1) as f64,
+        decoder_step_us,
+        epsilon_us,
+        epsilon_contacts,
+        vec_env_steps_per_s,
+        num_envs: n,
+        threads: rayon::current_num_threads(),
+        action_type: args.action_type.to_string(),
+    })
+}
+
+fn copy_state<A: mujoco_rs::wrappers::mj_model::traits::ModelType, B: mujoco_rs::wrappers::mj_model::traits::ModelType>(from: &MjData<A>, to: &mut MjData<B>) {
+    to.qpos_mut().copy_from_slice(from.qpos());
+    to.qvel_mut().copy_from_slice(from.qvel());
+    to.act_mut().copy_from_slice(from.act());
+    to.ctrl_mut().copy_from_slice(from.ctrl());
+    to.mocap_pos_mut().copy_from_slice(from.mocap_pos());
+    to.mocap_quat_mut().copy_from_slice(from.mocap_quat());
+    to.forward();
+}

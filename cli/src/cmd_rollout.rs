@@ -1,0 +1,214 @@
+//! `synergrasp rollout`: a policy on the environment for a number of episodes.
+use std::process::ExitCode;
+
+use indicatif::{ProgressBar, ProgressStyle};
+use serde::Serialize;
+use synergrasp_env::{ActionMode, ActionType, EnvConfig, GraspEnv};
+use synergrasp_policies::{HumanPrior, Mlp, Policy, Random, Replay};
+use synergrasp_synergies::Dataset;
+
+/// Arguments of `synergrasp rollout`.
+#[derive(clap::Args, Debug)]
+pub struct RolloutArgs {
+    /// The policy: `random`, `human-prior` (the grasp type's GMR mean E_g(t)), `replay` (a
+    /// demonstration of `--data` encoded into the space), or `mlp:FILE` (a stable-baselines3
+    /// actor exported by `python -m synergrasp.export`).
+    #[arg(long)]
+    pub policy: String,
+    /// The action space: dynamic, static or raw (overrides `--config`).
+    #[arg(long)]
+    pub action_type: Option<ActionType>,
+    /// Action mode: absolute or residual (overrides `--config`).
+    #[arg(long)]
+    pub action_mode: Option<ActionMode>,
+    /// Number of static synergies k (overrides `--config`).
+    #[arg(long)]
+    pub synergies: Option<usize>,
+    /// Only this object (overrides `--config`).
+    #[arg(long)]
+    pub object: Option<String>,
+    /// Only this grasp type (overrides `--config`).
+    #[arg(long)]
+    pub grasp_type: Option<String>,
+    /// The environment's configuration as JSON (the `EnvConfig` fields; default: the defaults).
+    #[arg(long)]
+    pub config: Option<std::path::PathBuf>,
+    /// Episodes; episode e is reset with seed + e.
+    #[arg(long, default_value_t = 100)]
+    pub episodes: usize,
+    /// Seed of the first episode (and of the random and replay policies).
+    #[arg(long, default_value_t = 0)]
+    pub seed: u64,
+    /// The demonstrations for `--policy replay`.
+    #[arg(long, default_value = "results/demos.npz")]
+    pub data: std::path::PathBuf,
+    /// Print the report as JSON (keys success_rate, mean_return, mean_final_epsilon,
+    /// mean_force_n, mean_length, steps_per_s, per_grasp_type, per_scenario) instead of a table.
+    #[arg(long)]
+    pub json: bool,
+    /// Also write every step (observation, action, reward, terminated, truncated, the info's
+    /// epsilon and is_success) of every episode as JSON to this file, to compare trajectories.
+    #[arg(long)]
+    pub trajectory: Option<std::path::PathBuf>,
+}
+
+
+/// Builds a policy from its command-line name.
+pub fn make_policy(name: &str, seed: u64, data: &std::path::Path) -> Result<Box<dyn Policy>, String> {
+    Ok(match name {
+        "random" => Box::new(Random::new(seed)),
+        "human-prior" => Box::new(HumanPrior),
+        "replay" => {
+            let ds = Dataset::load(data).map_err(|e| format!("--policy replay needs demonstrations (run `synergrasp demos` or pass --data): {e}"))?;
+            Box::new(Replay::new(ds, seed))
+        }
+        _ => match name.strip_prefix("mlp:") {
+            Some(path) => Box::new(Mlp::load(path).map_err(|e| e.to_string())?),
+            None => return Err(format!("unknown policy '{name}'; valid: random, human-prior, replay, mlp:FILE")),
+        },
+    })
+}
+
+/// The configuration from `--config` and the overrides.
+pub fn env_config(file: Option<&std::path::Path>, at: Option<ActionType>, mode: Option<ActionMode>, k: Option<usize>, object: &Option<String>, grasp: &Option<String>) -> Result<EnvConfig, String> {
+    let mut cfg = match file {
+        Some(p) => {
+            let text = std::fs::read_to_string(p).map_err(|e| format!("cannot read {}: {e}", p.display()))?;
+            EnvConfig::from_json(&text).map_err(|e| format!("{}: {e}", p.display()))?
+        }
+        None => EnvConfig::default(),
+    };
+    if let Some(a) = at {
+        cfg.action_type = a;
+    }
+    if let Some(m) = mode {
+        cfg.action_mode = m;
+    }
+    if let Some(k) = k {
+        cfg.synergies = k;
+    }
+    if object.is_some() {
+        cfg.object = object.clone();
+        cfg.objects.clear();
+    }
+    if grasp.is_some() {
+        cfg.grasp_type = grasp.clone();
+        cfg.grasp_types.clear();
+    }
+    Ok(cfg)
+}
+
+#[derive(Serialize)]
+struct StepRecord {
+    observation: Vec<f32>,
+    action: Vec<f32>,
+    reward: f64,
+    terminated: bool,
+    truncated: bool,
+    epsilon: f64,
+    is_success: bool,
+}
+
+#[derive(Serialize)]
+struct EpisodeRecord {
+    seed: u64,
+    object: String,
+    grasp_type: String,
+    reset_observation: Vec<f32>,
+    steps: Vec<StepRecord>,
+}
+
+/// Runs the subcommand.
+pub fn run(args: &RolloutArgs) -> ExitCode {
+    let fail = |e: &dyn std::fmt::Display| {
+        eprintln!("synergrasp rollout: {e}");
+        ExitCode::from(2)
+    };
+    let cfg = match env_config(args.config.as_deref(), args.action_type, args.action_mode, args.synergies, &args.object, &args.grasp_type) {
+        Ok(c) => c,
+        Err(e) => return fail(&e),
+    };
+    let mut env = match GraspEnv::new(cfg) {
+        Ok(e) => e,
+        Err(e) => return fail(&e),
+    };
+    let mut policy = match make_policy(&args.policy, args.seed, &args.data) {
+        Ok(p) => p,
+        Err(e) => return fail(&e),
+    };
+    let bar = ProgressBar::new(args.episodes as u64);
+    bar.set_style(ProgressStyle::with_template("{bar:30} {pos}/{len} episodes {elapsed_precise} eta {eta}").expect("valid template"));
+    let report = if let Some(path) = &args.trajectory {
+        // the same episodes as `rollout`, recorded
+        let mut episodes = Vec::new();
+        let mut action = vec![0.0f32; env.action_dim()];
+        for e in 0..args.episodes {
+            let seed = args.seed.wrapping_add(e as u64);
+            let obs0 = match env.reset(Some(seed)) {
+                Ok(o) => o.to_vec(),
+                Err(e) => return fail(&e),
+            };
+            if let Err(e) = policy.reset(&env) {
+                return fail(&e);
+            }
+            let mut rec = EpisodeRecord { seed, object: env.info().object.into(), grasp_type: env.info().grasp_type.into(), reset_observation: obs0, steps: Vec::new() };
+            loop {
+                let obs = env.observation().to_vec();
+                if let Err(e) = policy.act(&env, &obs, &mut action) {
+                    return fail(&e);
+                }
+                let s = match env.step(&action) {
+                    Ok(s) => s,
+                    Err(e) => return fail(&e),
+                };
+                let i = env.info();
+                rec.steps.push(StepRecord {
+                    observation: env.observation().to_vec(),
+                    action: action.clone(),
+                    reward: s.reward,
+                    terminated: s.terminated,
+                    truncated: s.truncated,
+                    epsilon: i.epsilon,
+                    is_success: i.is_success,
+                });
+                if s.terminated || s.truncated {
+                    break;
+                }
+            }
+            episodes.push(rec);
+            bar.inc(1);
+        }
+        let text = serde_json::to_string(&episodes).expect("plain values");
+        if let Err(e) = std::fs::write(path, text) {
+            return fail(&format!("cannot write {}: {e}", path.display()));
+        }
+        bar.set_position(0);
+        synergrasp_policies::rollout(&mut env, policy.as_mut(), args.episodes, args.seed, |_| {})
+    } else {
+        synergrasp_policies::rollout(&mut env, policy.as_mut(), args.episodes, args.seed, |n| bar.set_position(n as u64))
+    };
+    bar.finish_and_clear();
+    let report = match report {
+        Ok(r) => r,
+        Err(e) => return fail(&e),
+    };
+    if args.json {
+        println!("{}", serde_json::to_string_pretty(&report).expect("plain values"));
+    } else {
+        println!("policy {} on {} ({} episodes, seed {})", report.policy, report.action_type, report.episodes, report.seed);
+        println!("{:<24} {:>9} {:>9} {:>11}", "grasp type", "episodes", "success", "mean return");
+        for (g, t) in &report.per_grasp_type {
+            println!("{g:<24} {:>9} {:>8.1}% {:>11.3}", t.episodes, 100.0 * t.success_rate, t.mean_return);
+        }
+        println!(
+            "success {:.1}%  mean return {:.3}  final epsilon {:.4}  force {:.2} N  length {:.1}  {:.0} steps/s",
+            100.0 * report.success_rate,
+            report.mean_return,
+            report.mean_final_epsilon,
+            report.mean_force_n,
+            report.mean_length,
+            report.steps_per_s
+        );
+    }
+    ExitCode::SUCCESS
+}
