@@ -1,16 +1,37 @@
 //! `synergrasp evaluate`: fits the static synergy model (PCA + per-type GMM/GMR) to a data set
-//! and reports its figures as JSON, with PNG plots of the paper's Figs. 2, 3, 8 and 9a.
+//! and reports its figures as JSON, with PNG plots of the paper's Figs. 2, 3, 8 and 9a; given a
+//! dynamic model (`--dynamic`, and its per-type models `--dynamic-temporal`), also the dynamic
+//! model's figures and the plots of Figs. 6, 7, 8 (static vs dynamic) and 9b.
 //!
 //! JSON: `{"static": {"k", "rmse_n", "rmse_pct", "explained_variance": [18 ratios],
 //! "cumulative_explained_variance": [18], "components_95", "num_grasps", "max_force_n",
-//! "per_type": {"<name>": {"n", "rmse_n", "rmse_pct"}}}}`. A grasp's RMSE is taken over its
-//! 46 x 18 values in N (reproduction through the k synergies, not clipped); `rmse_n` is the mean
-//! over grasps; pct = 100 rmse_n / max_force_n.
+//! "separation_accuracy", "dataset_hash", "per_type": {"<name>": {"n", "rmse_n", "rmse_pct"}}},
+//! "dynamic": {"latent", "epochs_trained", "rmse_n_test", "rmse_pct_test", "rmse_n_all",
+//! "rmse_pct_all", "rmse_pct_test_pooled", "rmse_pct_all_pooled", "num_test", "num_grasps",
+//! "max_force_n", "separation_accuracy", "dataset_hash", "tensors_sha256", "per_type": {..}}}`
+//! (`dynamic` only with `--dynamic`).
+//!
+//! A grasp's RMSE is taken over its 46 x 18 values in N (static: reproduction through the k
+//! synergies; dynamic: reconstruction from the latent means, no noise; neither clipped); `rmse_n*`
+//! is the mean over grasps (all grasps, or the test split recorded in the dynamic model);
+//! pct = 100 rmse_n / max_force_n. `rmse_pct_*_pooled` is the RMSE over all values of the
+//! split at once, the figure `synergrasp train-dynamic` prints: the root of the mean of the
+//! grasps' squared RMSEs, so never below the mean over grasps. `per_type` is over all grasps of
+//! each type.
+//!
+//! `separation_accuracy`: leave-one-out nearest-centroid accuracy of the grasp type from the
+//! final state ([`separation_accuracy`]): static, the final frame's k synergies; dynamic, the
+//! final latent mean.
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use serde::Serialize;
+use synergrasp_synergies::dynamic::temporal::final_latents;
+use synergrasp_synergies::dynamic::{DynamicModel, DynamicTemporal, LATENT};
+use synergrasp_synergies::gmm::{GmmConfig, SampleConfig};
+use synergrasp_synergies::metrics::separation_accuracy;
+use synergrasp_synergies::pca::pattern_rmse;
 use synergrasp_synergies::taxonomy::grasp_by_feix_id;
 use synergrasp_synergies::{Dataset, NUM_CHANNELS, NUM_STEPS, Pattern, StaticConfig, StaticModel};
 
@@ -35,6 +56,17 @@ pub struct EvaluateArgs {
     /// Seed of the GMM fits and of the generated patterns.
     #[arg(long, default_value_t = 0)]
     pub seed: u64,
+    /// Also evaluate this dynamic model (`synergrasp train-dynamic --out`): adds the JSON section
+    /// `dynamic` (reconstruction RMSE on its test split and on all grasps, per type, grasp-type
+    /// separation) and the plots of Figs. 6, 7, 8b and 9b. It must have been trained on --data
+    /// (the data set hashes are compared): its test split indexes that data set.
+    #[arg(long)]
+    pub dynamic: Option<PathBuf>,
+    /// The dynamic model's per-type models (`synergrasp train-dynamic --temporal`); they must
+    /// belong to --dynamic. Without it they are fitted here with the default settings, as
+    /// train-dynamic does.
+    #[arg(long, requires = "dynamic")]
+    pub dynamic_temporal: Option<PathBuf>,
 }
 
 /// Reproduction error of one grasp type.
@@ -67,7 +99,47 @@ pub struct StaticReport {
     pub num_grasps: usize,
     /// max_force_n of the data set.
     pub max_force_n: f64,
+    /// Leave-one-out nearest-centroid accuracy of the grasp type from the final frame's k
+    /// synergies.
+    pub separation_accuracy: f64,
+    /// [`Dataset::content_hash`] of the data set.
+    pub dataset_hash: String,
     /// Per grasp type, keyed by taxonomy name (sorted by name).
+    pub per_type: BTreeMap<String, TypeError>,
+}
+
+/// The dynamic model's figures.
+#[derive(Clone, Debug, Serialize)]
+pub struct DynamicReport {
+    /// Dimension of the dynamic synergy space.
+    pub latent: usize,
+    /// Epochs the model was trained.
+    pub epochs_trained: usize,
+    /// Mean grasp RMSE over the model's test split, N.
+    pub rmse_n_test: f64,
+    /// 100 rmse_n_test / max_force_n.
+    pub rmse_pct_test: f64,
+    /// Mean grasp RMSE over all grasps, N.
+    pub rmse_n_all: f64,
+    /// 100 rmse_n_all / max_force_n.
+    pub rmse_pct_all: f64,
+    /// RMSE over all values of the test split at once, % of max force (train-dynamic's figure).
+    pub rmse_pct_test_pooled: f64,
+    /// RMSE over all values of all grasps at once, % of max force.
+    pub rmse_pct_all_pooled: f64,
+    /// Grasps in the test split.
+    pub num_test: usize,
+    /// Grasps in the data set.
+    pub num_grasps: usize,
+    /// max_force_n of the data set.
+    pub max_force_n: f64,
+    /// Leave-one-out nearest-centroid accuracy of the grasp type from the final latent mean.
+    pub separation_accuracy: f64,
+    /// [`Dataset::content_hash`] of the data set (the model's training data).
+    pub dataset_hash: String,
+    /// [`DynamicModel::tensors_sha256`]: the weights evaluated.
+    pub tensors_sha256: String,
+    /// Per grasp type over all its grasps, keyed by taxonomy name (sorted by name).
     pub per_type: BTreeMap<String, TypeError>,
 }
 
@@ -75,6 +147,8 @@ pub struct StaticReport {
 struct Report {
     #[serde(rename = "static")]
     static_: StaticReport,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    dynamic: Option<DynamicReport>,
 }
 
 /// Runs the subcommand.
@@ -92,23 +166,45 @@ fn type_name(feix: u8) -> String {
     grasp_by_feix_id(feix).map_or_else(|| format!("feix_{feix}"), |g| g.name.to_string())
 }
 
-fn evaluate(args: &EvaluateArgs) -> Result<(), String> {
-    let ds = Dataset::load(&args.data).map_err(|e| e.to_string())?;
-    let mut cfg = StaticConfig { k: args.k, ..StaticConfig::default() };
-    cfg.gmm.seed = args.seed;
-    let (model, _) = StaticModel::fit(&ds, &cfg).map_err(|e| e.to_string())?;
-    let rmse: Vec<f64> = ds.forces.iter().map(|p| model.reproduction_rmse_n(p)).collect();
-    let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len().max(1) as f64;
-    let mut per_type = BTreeMap::new();
+fn mean(v: &[f64]) -> f64 {
+    v.iter().sum::<f64>() / v.len().max(1) as f64
+}
+
+/// Per grasp type: the mean of `rmse_n` over its grasps.
+fn per_type(ds: &Dataset, rmse_n: &[f64]) -> BTreeMap<String, TypeError> {
+    let mut out = BTreeMap::new();
     for feix in ds.grasp_types_present() {
         let idx = ds.indices_of_type(feix);
-        let r: Vec<f64> = idx.iter().map(|&i| rmse[i]).collect();
+        let r: Vec<f64> = idx.iter().map(|&i| rmse_n[i]).collect();
         let m = mean(&r);
-        per_type.insert(type_name(feix), TypeError { n: idx.len(), rmse_n: m, rmse_pct: 100.0 * m / ds.max_force_n });
+        out.insert(type_name(feix), TypeError { n: idx.len(), rmse_n: m, rmse_pct: 100.0 * m / ds.max_force_n });
     }
+    out
+}
+
+fn print_per_type(per_type: &BTreeMap<String, TypeError>) {
+    println!("{:<20} {:>4} {:>9} {:>8}", "grasp type", "n", "rmse_n", "rmse_%");
+    for (name, t) in per_type {
+        println!("{:<20} {:>4} {:>9.4} {:>8.3}", name, t.n, t.rmse_n, t.rmse_pct);
+    }
+}
+
+/// The static model's figures on `ds`.
+fn static_report(ds: &Dataset, model: &StaticModel) -> Result<StaticReport, String> {
+    let rmse: Vec<f64> = ds.forces.iter().map(|p| model.reproduction_rmse_n(p)).collect();
+    let k = model.k();
+    let mut s = vec![0.0f32; k];
+    let finals: Vec<f64> = ds
+        .forces
+        .iter()
+        .flat_map(|p| {
+            model.pca.encode_into(&p[NUM_STEPS - 1], &mut s);
+            s.iter().map(|&v| v as f64).collect::<Vec<_>>()
+        })
+        .collect();
     let rmse_n = mean(&rmse);
-    let report = StaticReport {
-        k: model.k(),
+    Ok(StaticReport {
+        k,
         rmse_n,
         rmse_pct: 100.0 * rmse_n / ds.max_force_n,
         explained_variance: model.pca.explained_variance_ratio().to_vec(),
@@ -116,26 +212,105 @@ fn evaluate(args: &EvaluateArgs) -> Result<(), String> {
         components_95: model.pca.components_for(0.95),
         num_grasps: ds.len(),
         max_force_n: ds.max_force_n,
-        per_type,
+        separation_accuracy: separation_accuracy(&finals, k, &ds.grasp_type).map_err(|e| e.to_string())?,
+        dataset_hash: model.dataset_hash.clone(),
+        per_type: per_type(ds, &rmse),
+    })
+}
+
+/// The dynamic model and its per-type models, checked against the data set and each other.
+fn load_dynamic(args: &EvaluateArgs, path: &Path, ds: &Dataset, hash: &str) -> Result<(DynamicModel, DynamicTemporal), String> {
+    let model = DynamicModel::load(path).map_err(|e| e.to_string())?;
+    if model.dataset_hash != hash {
+        return Err(format!(
+            "{}: the dynamic model was trained on the data set with hash {}, but {} has hash {hash}; evaluate it on its own data set (its test split indexes that one)",
+            path.display(),
+            model.dataset_hash,
+            args.data.display()
+        ));
+    }
+    let n = model.split.train.len() + model.split.val.len() + model.split.test.len();
+    if n != ds.len() || model.split.test.iter().any(|&i| i >= ds.len()) {
+        return Err(format!("{}: its split covers {n} grasps, the data set has {}", path.display(), ds.len()));
+    }
+    let temporal = match &args.dynamic_temporal {
+        Some(p) => DynamicTemporal::load_for(p, &model).map_err(|e| e.to_string())?,
+        None => {
+            println!("no --dynamic-temporal: fitting the dynamic space's per-type models here (default settings)");
+            DynamicTemporal::fit(&model, ds, &GmmConfig::default(), &SampleConfig::default()).map_err(|e| e.to_string())?
+        }
     };
+    Ok((model, temporal))
+}
+
+/// The dynamic model's figures on `ds`.
+fn dynamic_report(ds: &Dataset, model: &DynamicModel) -> Result<DynamicReport, String> {
+    let rec = model.reconstruct(&ds.forces);
+    let rmse: Vec<f64> = ds.forces.iter().zip(&rec).map(|(p, r)| pattern_rmse(p, r) * ds.max_force_n).collect();
+    let test: Vec<f64> = model.split.test.iter().map(|&i| rmse[i]).collect();
+    let test_patterns: Vec<Pattern> = model.split.test.iter().map(|&i| ds.forces[i]).collect();
+    let (rmse_n_test, rmse_n_all) = (mean(&test), mean(&rmse));
+    let sep = separation_accuracy(&final_latents(model, &ds.forces), LATENT, &ds.grasp_type).map_err(|e| e.to_string())?;
+    Ok(DynamicReport {
+        latent: LATENT,
+        epochs_trained: model.epochs_trained,
+        rmse_n_test,
+        rmse_pct_test: 100.0 * rmse_n_test / ds.max_force_n,
+        rmse_n_all,
+        rmse_pct_all: 100.0 * rmse_n_all / ds.max_force_n,
+        rmse_pct_test_pooled: 100.0 * model.reconstruction_rmse(&test_patterns),
+        rmse_pct_all_pooled: 100.0 * model.reconstruction_rmse(&ds.forces),
+        num_test: test.len(),
+        num_grasps: ds.len(),
+        max_force_n: ds.max_force_n,
+        separation_accuracy: sep,
+        dataset_hash: model.dataset_hash.clone(),
+        tensors_sha256: model.tensors_sha256(),
+        per_type: per_type(ds, &rmse),
+    })
+}
+
+fn evaluate(args: &EvaluateArgs) -> Result<(), String> {
+    let ds = Dataset::load(&args.data).map_err(|e| e.to_string())?;
+    let mut cfg = StaticConfig { k: args.k, ..StaticConfig::default() };
+    cfg.gmm.seed = args.seed;
+    let (model, _) = StaticModel::fit(&ds, &cfg).map_err(|e| e.to_string())?;
+    // the dynamic files first: a mismatch is reported before anything is written
+    let dynamic = match &args.dynamic {
+        Some(p) => Some(load_dynamic(args, p, &ds, &model.dataset_hash)?),
+        None => None,
+    };
+    let report = static_report(&ds, &model)?;
     println!(
-        "static k = {}: reproduction RMSE {:.4} N = {:.3} % of max force {:.2} N; {} components for 95 % explained variance",
-        report.k, report.rmse_n, report.rmse_pct, report.max_force_n, report.components_95
+        "static k = {}: reproduction RMSE {:.4} N = {:.3} % of max force {:.2} N; {} components for 95 % explained variance; separation accuracy {:.3}",
+        report.k, report.rmse_n, report.rmse_pct, report.max_force_n, report.components_95, report.separation_accuracy
     );
     let cum: Vec<String> = report.cumulative_explained_variance.iter().map(|v| format!("{v:.4}")).collect();
     println!("cumulative explained variance: {}", cum.join(" "));
-    println!("{:<20} {:>4} {:>9} {:>8}", "grasp type", "n", "rmse_n", "rmse_%");
-    for (name, t) in &report.per_type {
-        println!("{:<20} {:>4} {:>9.4} {:>8.3}", name, t.n, t.rmse_n, t.rmse_pct);
-    }
-    let json = serde_json::to_string_pretty(&Report { static_: report.clone() }).expect("plain values");
+    print_per_type(&report.per_type);
+    let dyn_report = match &dynamic {
+        Some((m, _)) => {
+            let d = dynamic_report(&ds, m)?;
+            println!(
+                "dynamic ({} epochs): reconstruction RMSE test {:.4} N = {:.3} % ({} grasps), all {:.4} N = {:.3} % (pooled over values: test {:.3} %, all {:.3} %); separation accuracy {:.3}",
+                d.epochs_trained, d.rmse_n_test, d.rmse_pct_test, d.num_test, d.rmse_n_all, d.rmse_pct_all, d.rmse_pct_test_pooled, d.rmse_pct_all_pooled, d.separation_accuracy
+            );
+            print_per_type(&d.per_type);
+            Some(d)
+        }
+        None => None,
+    };
+    let json = serde_json::to_string_pretty(&Report { static_: report.clone(), dynamic: dyn_report.clone() }).expect("plain values");
     std::fs::write(&args.json, json).map_err(|e| format!("cannot write {}: {e}", args.json.display()))?;
     if let Some(p) = &args.model {
         model.save(p).map_err(|e| e.to_string())?;
     }
     if let Some(dir) = &args.plots {
         std::fs::create_dir_all(dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
-        crate::cmd_evaluate::plots::all(dir, &ds, &model, &report, args.seed)?;
+        plots::all(dir, &ds, &model, &report, args.seed)?;
+        if let (Some((m, t)), Some(d)) = (&dynamic, &dyn_report) {
+            plots::dynamic(dir, &ds, m, t, &report, d, args.seed)?;
+        }
     }
     Ok(())
 }
@@ -151,6 +326,7 @@ mod plots {
     //! exists; without one the plots are drawn without any text.
     use plotters::prelude::*;
     use synergrasp_synergies::CHANNELS;
+    use synergrasp_synergies::Gmr;
     use synergrasp_synergies::dataset::step_time;
 
     use super::*;
@@ -188,8 +364,10 @@ mod plots {
     }
 
     const COLORS: [RGBColor; 3] = [RGBColor(214, 39, 40), RGBColor(44, 160, 44), RGBColor(31, 119, 180)];
+    const STATIC_COLOR: RGBColor = RGBColor(31, 119, 180);
+    const DYNAMIC_COLOR: RGBColor = RGBColor(214, 39, 40);
 
-    /// Writes every plot into `dir`.
+    /// Writes the static model's plots into `dir`: Figs. 2, 3, 8 and 9a.
     pub fn all(dir: &Path, ds: &Dataset, model: &StaticModel, report: &StaticReport, seed: u64) -> Res {
         let text = font();
         fig2(&dir.join("fig2_synergy_trajectories.png"), ds, model, text)?;
@@ -199,10 +377,23 @@ mod plots {
         Ok(())
     }
 
+    /// Writes the dynamic model's plots into `dir`: Figs. 6, 7, 8b (per-type error, static vs
+    /// dynamic) and 9b.
+    pub fn dynamic(dir: &Path, ds: &Dataset, model: &DynamicModel, temporal: &DynamicTemporal, st: &StaticReport, dy: &DynamicReport, seed: u64) -> Res {
+        let text = font();
+        fig6(&dir.join("fig6_dynamic_trajectories.png"), ds, model, temporal, text)?;
+        fig7(&dir.join("fig7_dynamic_gmr_means.png"), temporal, text)?;
+        fig8b(&dir.join("fig8b_reproduction_error_static_vs_dynamic.png"), st, dy, text)?;
+        fig9b(&dir.join("fig9b_palmar_pinch_dynamic.png"), ds, model, temporal, seed, text)?;
+        Ok(())
+    }
+
     fn grid(n: usize) -> (usize, usize) {
         let cols = (n as f64).sqrt().ceil().max(1.0) as usize;
         (n.div_ceil(cols).max(1), cols)
     }
+
+    type Chart<'a, DB> = ChartContext<'a, DB, Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>>;
 
     /// A chart in `area` over t in 0..1 and y in `y`, with a caption when text is available.
     fn chart<'a, DB: DrawingBackend + 'a>(
@@ -213,7 +404,7 @@ mod plots {
         text: bool,
         x_desc: &str,
         y_desc: &str,
-    ) -> Result<ChartContext<'a, DB, Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>>, String> {
+    ) -> Result<Chart<'a, DB>, String> {
         let mut b = ChartBuilder::on(area);
         b.margin(8);
         if text {
@@ -240,26 +431,113 @@ mod plots {
         (lo - pad)..(hi + pad)
     }
 
-    /// Fig. 2: each grasp's trajectory in the first three synergies over time, one panel per type.
-    fn fig2(path: &Path, ds: &Dataset, model: &StaticModel, text: bool) -> Res {
+    /// A GMR evaluated at the 46 steps: mean `[46][dim]` and the standard deviation of each
+    /// output dimension.
+    struct Band {
+        mean: Vec<Vec<f64>>,
+        sd: Vec<Vec<f64>>,
+    }
+
+    impl Band {
+        fn of(gmr: &Gmr) -> Band {
+            let times: Vec<f64> = (0..NUM_STEPS).map(step_time).collect();
+            let (m, c) = gmr.evaluate(&times);
+            let k = gmr.out_dim();
+            Band {
+                mean: (0..NUM_STEPS).map(|i| m[i * k..(i + 1) * k].to_vec()).collect(),
+                sd: (0..NUM_STEPS).map(|i| (0..k).map(|a| c[i * k * k + a * k + a].max(0.0).sqrt()).collect()).collect(),
+            }
+        }
+        /// mean + s sd of dimension a at step i.
+        fn at(&self, i: usize, a: usize, s: f64) -> f64 {
+            self.mean[i][a] + s * self.sd[i][a]
+        }
+        /// The values of the band edges of dimensions `0..n` at `sds` standard deviations.
+        fn edges(&self, n: usize, sds: f64) -> impl Iterator<Item = f64> + '_ {
+            (0..NUM_STEPS).flat_map(move |i| (0..n).flat_map(move |a| [self.at(i, a, -sds), self.at(i, a, sds)]))
+        }
+    }
+
+    /// Draws the mean of dimension `a` with a filled band of +-`sds` standard deviations.
+    fn draw_band<DB: DrawingBackend>(c: &mut Chart<'_, DB>, b: &Band, a: usize, sds: f64, color: RGBColor) -> Res {
+        let upper = (0..NUM_STEPS).map(|i| (step_time(i), b.at(i, a, sds)));
+        let lower = (0..NUM_STEPS).rev().map(|i| (step_time(i), b.at(i, a, -sds)));
+        let poly: Vec<(f64, f64)> = upper.chain(lower).collect();
+        c.draw_series(std::iter::once(Polygon::new(poly, color.mix(0.15).filled()))).map_err(err)?;
+        c.draw_series(LineSeries::new((0..NUM_STEPS).map(|i| (step_time(i), b.mean[i][a])), color.stroke_width(2))).map_err(err)?;
+        Ok(())
+    }
+
+    /// What [`trajectory_panels`] draws: every grasp's trajectory in the first `n3` coordinates
+    /// over time (`traj[g][i][a]`), optionally each type's GMR mean +-1 sd (`bands`, in the order
+    /// of the data set's types) and a red circle at the type's mean start point s(0) (`start`).
+    struct Trajectories<'a> {
+        traj: &'a [Vec<Vec<f64>>],
+        n3: usize,
+        bands: Option<&'a [Band]>,
+        start: bool,
+        y_desc: &'a str,
+    }
+
+    /// One panel per grasp type of [`Trajectories`].
+    fn trajectory_panels(path: &Path, ds: &Dataset, p: &Trajectories<'_>, text: bool) -> Res {
         let types = ds.grasp_types_present();
         let (rows, cols) = grid(types.len());
         let root = BitMapBackend::new(path, (360 * cols as u32, 260 * rows as u32)).into_drawing_area();
         root.fill(&WHITE).map_err(err)?;
-        let k = model.k();
-        let n3 = k.min(3);
-        let enc: Vec<Vec<f32>> = ds.forces.iter().map(|p| model.pca.encode_pattern(p)).collect();
-        let y = range(enc.iter().flat_map(|s| (0..NUM_STEPS).flat_map(move |i| (0..n3).map(move |a| s[i * k + a] as f64))));
-        for (area, &feix) in root.split_evenly((rows, cols)).iter().zip(&types) {
-            let mut c = chart(area, &format!("{} (n={})", type_name(feix), ds.indices_of_type(feix).len()), 0.0..1.0, y.clone(), text, "t", "s1 s2 s3")?;
-            for i in ds.indices_of_type(feix) {
-                for a in 0..n3 {
-                    let pts = (0..NUM_STEPS).map(|t| (step_time(t), enc[i][t * k + a] as f64));
-                    c.draw_series(LineSeries::new(pts, COLORS[a].mix(0.35).stroke_width(1))).map_err(err)?;
+        let colors = &COLORS[..p.n3.min(COLORS.len())];
+        let mut y = range(p.traj.iter().flat_map(|s| s.iter().flat_map(|f| f[..colors.len()].iter().copied())));
+        if let Some(bands) = p.bands {
+            let b = range(bands.iter().flat_map(|b| b.edges(colors.len(), 1.0)));
+            y = y.start.min(b.start)..y.end.max(b.end);
+        }
+        for (ti, (area, &feix)) in root.split_evenly((rows, cols)).iter().zip(&types).enumerate() {
+            let idx = ds.indices_of_type(feix);
+            let mut c = chart(area, &format!("{} (n={})", type_name(feix), idx.len()), 0.0..1.0, y.clone(), text, "t", p.y_desc)?;
+            for &i in &idx {
+                for (a, color) in colors.iter().enumerate() {
+                    let pts = p.traj[i].iter().enumerate().map(|(t, s)| (step_time(t), s[a]));
+                    c.draw_series(LineSeries::new(pts, color.mix(0.35).stroke_width(1))).map_err(err)?;
+                }
+            }
+            if let Some(b) = p.bands.and_then(|b| b.get(ti)) {
+                for (a, color) in colors.iter().enumerate() {
+                    draw_band(&mut c, b, a, 1.0, *color)?;
+                }
+            }
+            if p.start {
+                for a in 0..colors.len() {
+                    let s0 = idx.iter().map(|&i| p.traj[i][0][a]).sum::<f64>() / idx.len().max(1) as f64;
+                    c.draw_series(std::iter::once(Circle::new((0.0, s0), 5, COLORS[0].stroke_width(2)))).map_err(err)?;
                 }
             }
         }
         root.present().map_err(err)
+    }
+
+    /// Fig. 2: each grasp's trajectory in the first three synergies over time, one panel per type.
+    fn fig2(path: &Path, ds: &Dataset, model: &StaticModel, text: bool) -> Res {
+        let k = model.k();
+        let traj: Vec<Vec<Vec<f64>>> = ds
+            .forces
+            .iter()
+            .map(|p| {
+                let s = model.pca.encode_pattern(p);
+                (0..NUM_STEPS).map(|i| s[i * k..(i + 1) * k].iter().map(|&v| v as f64).collect()).collect()
+            })
+            .collect();
+        trajectory_panels(path, ds, &Trajectories { traj: &traj, n3: k.min(3), bands: None, start: false, y_desc: "s1 s2 s3" }, text)
+    }
+
+    /// Fig. 6: each grasp's trajectory in the first three dynamic synergies (latent means) over
+    /// time, with its type's GMR mean +-1 sd and a red circle at the mean start s(0), one panel
+    /// per type.
+    fn fig6(path: &Path, ds: &Dataset, model: &DynamicModel, temporal: &DynamicTemporal, text: bool) -> Res {
+        let traj: Vec<Vec<Vec<f64>>> =
+            model.encode_means(&ds.forces).iter().map(|seq| seq.iter().map(|s| s.iter().map(|&v| v as f64).collect()).collect()).collect();
+        // the bands in the order of the data set's types (the temporal model's order, checked)
+        let bands: Vec<Band> = ds.grasp_types_present().iter().map(|&f| temporal.type_model(f).map(|t| Band::of(&t.gmr))).collect::<Result<_, _>>().map_err(err)?;
+        trajectory_panels(path, ds, &Trajectories { traj: &traj, n3: LATENT.min(3), bands: Some(&bands), start: true, y_desc: "dynamic s1 s2 s3" }, text)
     }
 
     /// Fig. 3: GMR mean E_g(t) of the first three synergies with +-2 sd, one panel per type.
@@ -267,38 +545,59 @@ mod plots {
         let (rows, cols) = grid(model.types.len());
         let root = BitMapBackend::new(path, (360 * cols as u32, 260 * rows as u32)).into_drawing_area();
         root.fill(&WHITE).map_err(err)?;
-        let k = model.k();
-        let n3 = k.min(3);
-        let times: Vec<f64> = (0..NUM_STEPS).map(step_time).collect();
-        let evals: Vec<(Vec<f64>, Vec<f64>)> = model.types.iter().map(|t| t.gmr.evaluate(&times)).collect();
-        let band = |m: &[f64], c: &[f64], i: usize, a: usize, s: f64| m[i * k + a] + s * 2.0 * c[i * k * k + a * k + a].max(0.0).sqrt();
-        let y = range(evals.iter().flat_map(|(m, c)| (0..NUM_STEPS).flat_map(move |i| (0..n3).flat_map(move |a| [band(m, c, i, a, -1.0), band(m, c, i, a, 1.0)]))));
-        for ((area, t), (m, cv)) in root.split_evenly((rows, cols)).iter().zip(&model.types).zip(&evals) {
+        let n3 = model.k().min(3);
+        let bands: Vec<Band> = model.types.iter().map(|t| Band::of(&t.gmr)).collect();
+        let y = range(bands.iter().flat_map(|b| b.edges(n3, 2.0)));
+        for ((area, t), b) in root.split_evenly((rows, cols)).iter().zip(&model.types).zip(&bands) {
             let mut c = chart(area, &format!("{} GMR", type_name(t.feix_id)), 0.0..1.0, y.clone(), text, "t", "E(s1..s3)")?;
-            for a in 0..n3 {
-                let upper: Vec<(f64, f64)> = (0..NUM_STEPS).map(|i| (times[i], band(m, cv, i, a, 1.0))).collect();
-                let lower: Vec<(f64, f64)> = (0..NUM_STEPS).rev().map(|i| (times[i], band(m, cv, i, a, -1.0))).collect();
-                let poly: Vec<(f64, f64)> = upper.into_iter().chain(lower).collect();
-                c.draw_series(std::iter::once(Polygon::new(poly, COLORS[a].mix(0.15).filled()))).map_err(err)?;
-                c.draw_series(LineSeries::new((0..NUM_STEPS).map(|i| (times[i], m[i * k + a])), COLORS[a].stroke_width(2))).map_err(err)?;
+            for (a, color) in COLORS.iter().enumerate().take(n3) {
+                draw_band(&mut c, b, a, 2.0, *color)?;
             }
         }
         root.present().map_err(err)
     }
 
-    /// Fig. 8: reproduction error per grasp type, % of the max force.
-    fn fig8(path: &Path, report: &StaticReport, text: bool) -> Res {
-        let root = BitMapBackend::new(path, (140 * report.per_type.len().max(8) as u32, 420)).into_drawing_area();
+    /// Fig. 7: the GMR means E_g(t) +-1 sd of all grasp types together, one panel per dynamic
+    /// synergy (the first three): how the types separate in the dynamic space.
+    fn fig7(path: &Path, temporal: &DynamicTemporal, text: bool) -> Res {
+        let n3 = LATENT.min(3);
+        let root = BitMapBackend::new(path, (420 * n3 as u32, 420)).into_drawing_area();
         root.fill(&WHITE).map_err(err)?;
-        let names: Vec<&String> = report.per_type.keys().collect();
-        let ymax = report.per_type.values().map(|t| t.rmse_pct).fold(report.rmse_pct, f64::max).max(1e-6) * 1.15;
+        let bands: Vec<Band> = temporal.types.iter().map(|t| Band::of(&t.gmr)).collect();
+        let y = range(bands.iter().flat_map(|b| b.edges(n3, 1.0)));
+        for (a, area) in root.split_evenly((1, n3)).iter().enumerate() {
+            let mut c = chart(area, &format!("dynamic s{} GMR by grasp type", a + 1), 0.0..1.0, y.clone(), text, "t", &format!("E(s{})", a + 1))?;
+            for (ti, (t, b)) in temporal.types.iter().zip(&bands).enumerate() {
+                let color = Palette99::pick(ti).to_rgba();
+                let rgb = RGBColor(color.0, color.1, color.2);
+                draw_band(&mut c, b, a, 1.0, rgb)?;
+                if text && a == 0 {
+                    // the legend entry: a line series of one point carries the label
+                    c.draw_series(LineSeries::new(std::iter::once((0.0, b.mean[0][a])), rgb.stroke_width(2)))
+                        .map_err(err)?
+                        .label(type_name(t.feix_id))
+                        .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 14, y)], rgb.stroke_width(2)));
+                }
+            }
+            if text && a == 0 {
+                c.configure_series_labels().background_style(WHITE.mix(0.8)).border_style(BLACK).label_font(("sans-serif", 10)).draw().map_err(err)?;
+            }
+        }
+        root.present().map_err(err)
+    }
+
+    /// A bar chart on a segmented axis: per name one bar per series (side by side), and a
+    /// horizontal line per series at its overall value.
+    fn bars(path: &Path, caption: &str, names: &[&String], series: &[(&str, RGBColor, Vec<f64>, f64)], text: bool) -> Res {
+        let width = 140 * names.len().max(8) as u32;
+        let root = BitMapBackend::new(path, (width, 420)).into_drawing_area();
+        root.fill(&WHITE).map_err(err)?;
+        let ymax = series.iter().flat_map(|s| s.2.iter().copied().chain([s.3])).fold(1e-6, f64::max) * 1.15;
         let n = names.len().max(1);
         let mut b = ChartBuilder::on(&root);
         b.margin(10);
         if text {
-            b.caption(format!("static k={} reproduction error: {:.3} % of {:.1} N (all grasps)", report.k, report.rmse_pct, report.max_force_n), ("sans-serif", 18))
-                .x_label_area_size(40)
-                .y_label_area_size(50);
+            b.caption(caption, ("sans-serif", 18)).x_label_area_size(40).y_label_area_size(50);
         }
         // a segmented 0..m has m + 1 segments
         let mut c = b.build_cartesian_2d((0..n - 1).into_segmented(), 0.0..ymax).map_err(err)?;
@@ -318,35 +617,75 @@ mod plots {
         } else {
             m.x_labels(0).y_labels(0).draw().map_err(err)?;
         }
-        c.draw_series(report.per_type.values().enumerate().map(|(i, t)| {
-            let mut r = Rectangle::new([(SegmentValue::Exact(i), 0.0), (SegmentValue::Exact(i + 1), t.rmse_pct)], COLORS[2].filled());
-            r.set_margin(0, 0, 8, 8);
-            r
-        }))
-        .map_err(err)?;
-        c.draw_series(std::iter::once(PathElement::new(vec![(SegmentValue::Exact(0), report.rmse_pct), (SegmentValue::Last, report.rmse_pct)], COLORS[0].stroke_width(2))))
-            .map_err(err)?;
+        // each segment is cut into equal slots, one per series, 8 px apart at the segment's edges
+        let plot_px = width.saturating_sub(20 + if text { 50 } else { 0 }) as f64;
+        let seg = plot_px / n as f64;
+        let ns = series.len().max(1);
+        let slot = (seg - 16.0) / ns as f64;
+        for (si, (label, color, values, overall)) in series.iter().enumerate() {
+            let (left, right) = (8.0 + si as f64 * slot, 8.0 + (ns - 1 - si) as f64 * slot);
+            let color = *color;
+            let drawn = c
+                .draw_series(values.iter().enumerate().map(|(i, &v)| {
+                    let mut r = Rectangle::new([(SegmentValue::Exact(i), 0.0), (SegmentValue::Exact(i + 1), v)], color.filled());
+                    r.set_margin(0, 0, left as u32, right as u32);
+                    r
+                }))
+                .map_err(err)?;
+            if text && ns > 1 {
+                drawn.label(*label).legend(move |(x, y)| Rectangle::new([(x, y - 5), (x + 12, y + 5)], color.filled()));
+            }
+            c.draw_series(std::iter::once(PathElement::new(vec![(SegmentValue::Exact(0), *overall), (SegmentValue::Last, *overall)], color.mix(0.8).stroke_width(2))))
+                .map_err(err)?;
+        }
+        if text && ns > 1 {
+            c.configure_series_labels().background_style(WHITE.mix(0.8)).border_style(BLACK).label_font(("sans-serif", 12)).draw().map_err(err)?;
+        }
         root.present().map_err(err)
     }
 
-    /// Fig. 9a: demonstrated and generated force patterns of a palmar pinch (or of the first type
-    /// when the data has no palmar pinch), per loaded channel, in N.
-    fn fig9a(path: &Path, ds: &Dataset, model: &StaticModel, seed: u64, text: bool) -> Res {
-        let Some(t) = model.types.iter().find(|t| t.feix_id == 9).or(model.types.first()) else { return Ok(()) };
-        let feix = t.feix_id;
+    /// Fig. 8: reproduction error per grasp type, % of the max force.
+    fn fig8(path: &Path, report: &StaticReport, text: bool) -> Res {
+        let names: Vec<&String> = report.per_type.keys().collect();
+        let caption = format!("static k={} reproduction error: {:.3} % of {:.1} N (all grasps)", report.k, report.rmse_pct, report.max_force_n);
+        let values: Vec<f64> = report.per_type.values().map(|t| t.rmse_pct).collect();
+        bars(path, &caption, &names, &[("static", STATIC_COLOR, values, report.rmse_pct)], text)
+    }
+
+    /// Fig. 8b: reproduction error per grasp type, static and dynamic side by side (all grasps),
+    /// lines at the overall values.
+    fn fig8b(path: &Path, st: &StaticReport, dy: &DynamicReport, text: bool) -> Res {
+        let names: Vec<&String> = st.per_type.keys().filter(|n| dy.per_type.contains_key(*n)).collect();
+        let caption = format!(
+            "reproduction error, all grasps: static k={} {:.3} %, dynamic {:.3} % (test split {:.3} %) of {:.1} N",
+            st.k, st.rmse_pct, dy.rmse_pct_all, dy.rmse_pct_test, st.max_force_n
+        );
+        let s: Vec<f64> = names.iter().map(|n| st.per_type[*n].rmse_pct).collect();
+        let d: Vec<f64> = names.iter().map(|n| dy.per_type[*n].rmse_pct).collect();
+        bars(path, &caption, &names, &[("static", STATIC_COLOR, s, st.rmse_pct), ("dynamic", DYNAMIC_COLOR, d, dy.rmse_pct_all)], text)
+    }
+
+    /// The type of Fig. 9: palmar pinch (Feix 9), or the first type of `present` without one.
+    fn fig9_type(present: &[u8]) -> Option<u8> {
+        present.iter().copied().find(|&f| f == 9).or(present.first().copied())
+    }
+
+    /// Demonstrated (left) and generated (right) force patterns of one grasp type, per loaded
+    /// channel (at most 6), in N, with the `mean` pattern in black.
+    fn patterns(path: &Path, ds: &Dataset, feix: u8, generated: &[Pattern], mean: &Pattern, space: &str, text: bool) -> Res {
         let name = type_name(feix);
         let g = grasp_by_feix_id(feix);
         let channels: Vec<usize> = (0..NUM_CHANNELS).filter(|&c| g.is_none_or(|g| g.channels.contains(c))).collect();
         let demo: Vec<_> = ds.indices_of_type(feix).iter().map(|&i| pattern_n(&ds.forces[i], ds.max_force_n)).collect();
-        let generated: Vec<_> = model.generate(feix, demo.len().clamp(5, 30), seed).map_err(|e| e.to_string())?.iter().map(|p| pattern_n(p, ds.max_force_n)).collect();
-        let mean = pattern_n(&model.mean_pattern(feix).map_err(|e| e.to_string())?, ds.max_force_n);
+        let generated: Vec<_> = generated.iter().map(|p| pattern_n(p, ds.max_force_n)).collect();
+        let mean = pattern_n(mean, ds.max_force_n);
         let ymax = demo.iter().chain(&generated).flat_map(|p| p.iter().flat_map(|r| channels.iter().map(move |&c| r[c]))).fold(1e-6, f64::max) * 1.05;
-        let root = BitMapBackend::new(path, (1000, 240 * channels.len().min(6) as u32)).into_drawing_area();
+        let root = BitMapBackend::new(path, (1000, 240 * channels.len().clamp(1, 6) as u32)).into_drawing_area();
         root.fill(&WHITE).map_err(err)?;
         let shown = &channels[..channels.len().min(6)];
-        let areas = root.split_evenly((shown.len(), 2));
+        let areas = root.split_evenly((shown.len().max(1), 2));
         for (r, &ch) in shown.iter().enumerate() {
-            for (col, (label, pats)) in [("demonstrated", &demo), ("generated", &generated)].into_iter().enumerate() {
+            for (col, (label, pats)) in [("demonstrated", &demo), (space, &generated)].into_iter().enumerate() {
                 let area = &areas[2 * r + col];
                 let mut c = chart(area, &format!("{name} {label}: {}", CHANNELS[ch].name), 0.0..1.0, 0.0..ymax, text, "t", "N")?;
                 for p in pats.iter() {
@@ -356,5 +695,31 @@ mod plots {
             }
         }
         root.present().map_err(err)
+    }
+
+    /// Fig. 9a: demonstrated and generated (static space) force patterns of a palmar pinch (or of
+    /// the first type when the data has no palmar pinch); black: the decoded GMR mean.
+    fn fig9a(path: &Path, ds: &Dataset, model: &StaticModel, seed: u64, text: bool) -> Res {
+        let Some(feix) = fig9_type(&model.types.iter().map(|t| t.feix_id).collect::<Vec<_>>()) else { return Ok(()) };
+        let n = ds.indices_of_type(feix).len().clamp(5, 30);
+        let generated = model.generate(feix, n, seed).map_err(|e| e.to_string())?;
+        let mean = model.mean_pattern(feix).map_err(|e| e.to_string())?;
+        patterns(path, ds, feix, &generated, &mean, "generated", text)
+    }
+
+    /// Fig. 9b: the same for the dynamic space: patterns generated from the type's pooled mean and
+    /// variance through the step decoder; black: the decoded GMR mean E_g(t), clipped to 0..1.
+    fn fig9b(path: &Path, ds: &Dataset, model: &DynamicModel, temporal: &DynamicTemporal, seed: u64, text: bool) -> Res {
+        let Some(feix) = fig9_type(&temporal.types.iter().map(|t| t.feix_id).collect::<Vec<_>>()) else { return Ok(()) };
+        let n = ds.indices_of_type(feix).len().clamp(5, 30);
+        let generated = temporal.generate(model, feix, n, seed).map_err(|e| e.to_string())?;
+        let frames = model.decode(&[temporal.mean_trajectory(feix).map_err(|e| e.to_string())?]).remove(0);
+        let mut mean: Pattern = [[0.0; NUM_CHANNELS]; NUM_STEPS];
+        for (m, f) in mean.iter_mut().zip(&frames) {
+            for c in 0..NUM_CHANNELS {
+                m[c] = f[c].clamp(0.0, 1.0);
+            }
+        }
+        patterns(path, ds, feix, &generated, &mean, "generated (dynamic)", text)
     }
 }

@@ -1,9 +1,12 @@
-//! `synergrasp train-dynamic --data FILE.npz --out MODEL.safetensors`: the dynamic synergies.
+//! `synergrasp train-dynamic --data FILE.npz --out MODEL.safetensors [--temporal FILE]`: the
+//! dynamic synergies, and with `--temporal` their per-type GMR and pooled statistics in the latent
+//! space ([`DynamicTemporal`], default GMM and sampling settings) as a second file.
 use std::process::ExitCode;
 
 use indicatif::{ProgressBar, ProgressStyle};
 use synergrasp_synergies::dynamic::temporal::final_latents;
-use synergrasp_synergies::dynamic::{DynamicConfig, DynamicModel, LATENT};
+use synergrasp_synergies::dynamic::{DynamicConfig, DynamicModel, DynamicTemporal, LATENT};
+use synergrasp_synergies::gmm::{GmmConfig, SampleConfig};
 use synergrasp_synergies::metrics::separation_accuracy;
 use synergrasp_synergies::{DEFAULT_K, Dataset, NUM_STEPS, Pca};
 
@@ -32,6 +35,12 @@ pub struct TrainDynamicArgs {
     /// default: the paper's schedule runs to the end).
     #[arg(long)]
     pub early_stopping: Option<usize>,
+    /// Also fit the per-type models of the dynamic space (GMM/GMR over (t, s) with 5 Gaussians,
+    /// pooled mean and variance for generation; default settings) and write them here
+    /// (safetensors; the header records this model's checksum, so that a mismatched pair is
+    /// refused on load). `synergrasp evaluate --dynamic-temporal` and the environment read it.
+    #[arg(long)]
+    pub temporal: Option<std::path::PathBuf>,
     /// Write the summary (RMSE per split, separation accuracy) as JSON here too.
     #[arg(long)]
     pub json: Option<std::path::PathBuf>,
@@ -81,7 +90,23 @@ pub fn run(args: &TrainDynamicArgs) -> ExitCode {
         return fail(&e);
     }
     let pick = |idx: &[usize]| idx.iter().map(|&i| ds.forces[i]).collect::<Vec<_>>();
-    let mut report = serde_json::json!({"epochs": model.epochs_trained, "grasps": ds.len(), "max_force_n": ds.max_force_n});
+    let mut report = serde_json::json!({
+        "epochs": model.epochs_trained,
+        "grasps": ds.len(),
+        "max_force_n": ds.max_force_n,
+        "dataset_hash": model.dataset_hash,
+        "tensors_sha256": model.tensors_sha256(),
+    });
+    if let Some(path) = &args.temporal {
+        let temporal = match DynamicTemporal::fit(&model, &ds, &GmmConfig::default(), &SampleConfig::default()) {
+            Ok(t) => t,
+            Err(e) => return fail(&e),
+        };
+        if let Err(e) = temporal.save(path) {
+            return fail(&e);
+        }
+        report["temporal_grasp_types"] = temporal.types.len().into();
+    }
     for (name, set) in [("train", pick(&model.split.train)), ("val", pick(&model.split.val)), ("test", pick(&model.split.test)), ("all", ds.forces.clone())] {
         let r = model.reconstruction_rmse(&set);
         report[format!("rmse_pct_{name}")] = (100.0 * r).into();
