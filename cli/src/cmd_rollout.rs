@@ -4,15 +4,16 @@ use std::process::ExitCode;
 use indicatif::{ProgressBar, ProgressStyle};
 use serde::Serialize;
 use synergrasp_env::{ActionMode, ActionType, EnvConfig, GraspEnv};
-use synergrasp_policies::{HumanPrior, Mlp, Policy, Random, Replay};
+use synergrasp_policies::{Demonstrator, HumanPrior, Mlp, Policy, Random, Replay};
 use synergrasp_synergies::Dataset;
 
 /// Arguments of `synergrasp rollout`.
 #[derive(clap::Args, Debug)]
 pub struct RolloutArgs {
     /// The policy: `random`, `human-prior` (the grasp type's GMR mean E_g(t)), `replay` (a
-    /// demonstration of `--data` encoded into the space), or `mlp:FILE` (a stable-baselines3
-    /// actor exported by `python -m synergrasp.export`).
+    /// demonstration of `--data` encoded into the space), `demonstrator` (the scripted
+    /// demonstrator; needs --action-type raw), or `mlp:FILE` (a stable-baselines3 actor exported
+    /// by `python -m synergrasp.export`).
     #[arg(long)]
     pub policy: String,
     /// The action space: dynamic, static or raw (overrides `--config`).
@@ -58,13 +59,14 @@ pub fn make_policy(name: &str, seed: u64, data: &std::path::Path) -> Result<Box<
     Ok(match name {
         "random" => Box::new(Random::new(seed)),
         "human-prior" => Box::new(HumanPrior),
+        "demonstrator" => Box::new(Demonstrator::new(seed)),
         "replay" => {
             let ds = Dataset::load(data).map_err(|e| format!("--policy replay needs demonstrations (run `synergrasp demos` or pass --data): {e}"))?;
             Box::new(Replay::new(ds, seed))
         }
         _ => match name.strip_prefix("mlp:") {
             Some(path) => Box::new(Mlp::load(path).map_err(|e| e.to_string())?),
-            None => return Err(format!("unknown policy '{name}'; valid: random, human-prior, replay, mlp:FILE")),
+            None => return Err(format!("unknown policy '{name}'; valid: random, human-prior, replay, demonstrator, mlp:FILE")),
         },
     })
 }

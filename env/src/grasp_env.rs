@@ -350,6 +350,12 @@ impl GraspEnv {
         &self.worlds[self.scenarios[self.current].world].world
     }
 
+    /// Mutable access to the current scenario's world, for tests and tools (e.g. to inject a
+    /// fault); a changed state takes effect at the next step.
+    pub fn world_mut(&mut self) -> &mut World {
+        &mut self.worlds[self.scenarios[self.current].world].world
+    }
+
     /// The current episode's grasp type.
     pub fn grasp_type(&self) -> &'static taxonomy::GraspType {
         self.scenarios[self.current].grasp

@@ -247,6 +247,103 @@ fn targets_at(i: usize, p: &DemoParams, plateau: &[f64; NUM_CHANNELS], protocol:
     std::array::from_fn(|c| plateau[c] * min_jerk((t - p.onset[c]) / p.rise[c]) * boost)
 }
 
+/// The demonstrator's strategy for one episode, step by step: the targets of each control step,
+/// and after each step the grasp-force planning from the hand's contacts (see the module docs).
+/// [`demonstrate`] runs it; [`crate::Demonstrator`] runs it as a policy in the raw action space.
+pub struct DemoStrategy {
+    p: DemoParams,
+    cfg: DemoConfig,
+    protocol: Protocol,
+    mass: f64,
+    friction: f64,
+    hand_bodies: Vec<usize>,
+    geom_digit: Vec<(usize, usize)>,
+    n_loaded: usize,
+    level: f64,
+    floor_plateau: [f64; NUM_CHANNELS],
+    planned_plateau: [f64; NUM_CHANNELS],
+    planned: Option<usize>,
+    gfo_total_n: Option<f64>,
+    touched: Option<usize>,
+    contacts: Vec<HandContact>,
+}
+
+impl DemoStrategy {
+    /// The strategy of a demonstration with parameters `p` on `world`'s object of mass `mass`
+    /// (kg) and friction `friction`.
+    pub fn new(world: &World, p: DemoParams, cfg: &DemoConfig, protocol: &Protocol, mass: f64, friction: f64) -> DemoStrategy {
+        let (hand_bodies, geom_digit) = hand_layout(world);
+        let n_loaded = p.weight.iter().filter(|&&w| w > 0.0).count().max(1);
+        let level = p.floor_n;
+        let plateau = Self::plateau_of(&p, cfg, level);
+        DemoStrategy {
+            p,
+            cfg: cfg.clone(),
+            protocol: protocol.clone(),
+            mass,
+            friction,
+            hand_bodies,
+            geom_digit,
+            n_loaded,
+            level,
+            floor_plateau: plateau,
+            planned_plateau: plateau,
+            planned: None,
+            gfo_total_n: None,
+            touched: None,
+            contacts: Vec::new(),
+        }
+    }
+
+    fn plateau_of(p: &DemoParams, cfg: &DemoConfig, level: f64) -> [f64; NUM_CHANNELS] {
+        std::array::from_fn(|c| (level * p.weight[c]).min(cfg.max_target_n))
+    }
+
+    /// The targets (N) of control step `i`.
+    pub fn targets(&self, i: usize) -> [f64; NUM_CHANNELS] {
+        let blend = self.planned.map_or(0.0, |s| smoothstep((i + 1 - s) as f64 / self.cfg.replan_steps));
+        let plateau: [f64; NUM_CHANNELS] = std::array::from_fn(|c| self.floor_plateau[c] + blend * (self.planned_plateau[c] - self.floor_plateau[c]));
+        targets_at(i, &self.p, &plateau, &self.protocol)
+    }
+
+    /// After control step `i`: from first contact on, plans the force level by the grasp-force
+    /// optimisation on the hand's contacts, until it is feasible (or `plan_step_max`).
+    pub fn observe(&mut self, i: usize, world: &World) {
+        if self.planned.is_some() {
+            return;
+        }
+        let (p, cfg) = (&self.p, &self.cfg);
+        object_contacts(&world.data, world.ids.object_body, &self.hand_bodies, &mut self.contacts);
+        let mut digits = [false; 6];
+        for h in &self.contacts {
+            if let Some(&(_, d)) = self.geom_digit.iter().find(|(g, _)| *g == h.hand_geom) {
+                digits[d] = true;
+            }
+        }
+        if self.touched.is_none() && digits.iter().filter(|&&d| d).count() >= 2 {
+            self.touched = Some(i + 1);
+        }
+        if self.touched.is_some() {
+            let com = world.data.xipos()[world.ids.object_body];
+            let g = world.data.model().opt().gravity;
+            let ext = weight_wrench(self.mass, com, com, g);
+            let cs: Vec<Contact> = self.contacts.iter().map(|h| Contact { force: 1.0, ..h.contact }).collect();
+            // a solution above the cap means nearly degenerate contacts, not yet a grasp
+            if let Ok(sol) = optimal_forces(&cs, self.friction, com, ext)
+                && p.margin * sol.total_normal / self.n_loaded as f64 <= cfg.gfo_cap_n
+            {
+                self.planned = Some(i + 1);
+                self.gfo_total_n = Some(sol.total_normal);
+                self.level = self.level.max(p.margin * sol.total_normal / self.n_loaded as f64);
+                self.planned_plateau = Self::plateau_of(p, cfg, self.level);
+            }
+        }
+        if self.planned.is_none() && i + 1 >= cfg.plan_step_max {
+            self.planned = Some(i + 1);
+        }
+    }
+}
+
 /// The hand's bodies and the digit (0..4, palm 5) of each hand geom, from the world's ids.
 fn hand_layout(world: &World) -> (Vec<usize>, Vec<(usize, usize)>) {
     let gb = world.data.model().geom_bodyid();
@@ -315,11 +412,7 @@ fn run_episode(
 ) -> Result<Demonstration> {
     let mass = base_mass * p.mass_scale;
     let friction = base_friction * p.friction_scale;
-    let (hand_bodies, geom_digit) = hand_layout(world);
-    let n_loaded = p.weight.iter().filter(|&&w| w > 0.0).count().max(1);
-    let mut level = p.floor_n;
-    let plateau_of = |level: f64| -> [f64; NUM_CHANNELS] { std::array::from_fn(|c| (level * p.weight[c]).min(cfg.max_target_n)) };
-    let (floor_plateau, mut planned_plateau) = (plateau_of(level), plateau_of(level));
+    let mut strategy = DemoStrategy::new(world, p, cfg, &protocol, mass, friction);
     // The same physics as `protocol`, run one physics step per call so that the touch readings
     // can be averaged over each control step (see `DemoConfig::record_step_mean`).
     let fs = protocol.frame_skip.max(1);
@@ -334,14 +427,8 @@ fn run_episode(
     let steps = protocol.control_steps;
     let mut forces_n = Vec::with_capacity(steps);
     let mut targets_n = Vec::with_capacity(steps);
-    let mut contacts: Vec<HandContact> = Vec::new();
-    let mut planned: Option<usize> = None;
-    let mut gfo_total_n = None;
-    let mut touched: Option<usize> = None;
     for i in 0..steps {
-        let blend = planned.map_or(0.0, |s| smoothstep((i + 1 - s) as f64 / cfg.replan_steps));
-        let plateau: [f64; NUM_CHANNELS] = std::array::from_fn(|c| floor_plateau[c] + blend * (planned_plateau[c] - floor_plateau[c]));
-        let targets = targets_at(i, &p, &plateau, &protocol);
+        let targets = strategy.targets(i);
         let touch = if cfg.record_step_mean {
             let mut sum = [0.0; NUM_CHANNELS];
             for _ in 0..fs {
@@ -356,37 +443,9 @@ fn run_episode(
         };
         forces_n.push(touch);
         targets_n.push(targets);
-        if planned.is_none() {
-            object_contacts(&world.data, world.ids.object_body, &hand_bodies, &mut contacts);
-            let mut digits = [false; 6];
-            for h in &contacts {
-                if let Some(&(_, d)) = geom_digit.iter().find(|(g, _)| *g == h.hand_geom) {
-                    digits[d] = true;
-                }
-            }
-            if touched.is_none() && digits.iter().filter(|&&d| d).count() >= 2 {
-                touched = Some(i + 1);
-            }
-            if touched.is_some() {
-                let com = world.data.xipos()[world.ids.object_body];
-                let g = world.data.model().opt().gravity;
-                let ext = weight_wrench(mass, com, com, g);
-                let cs: Vec<Contact> = contacts.iter().map(|h| Contact { force: 1.0, ..h.contact }).collect();
-                // a solution above the cap means nearly degenerate contacts, not yet a grasp
-                if let Ok(sol) = optimal_forces(&cs, friction, com, ext)
-                    && p.margin * sol.total_normal / n_loaded as f64 <= cfg.gfo_cap_n
-                {
-                    planned = Some(i + 1);
-                    gfo_total_n = Some(sol.total_normal);
-                    level = level.max(p.margin * sol.total_normal / n_loaded as f64);
-                    planned_plateau = plateau_of(level);
-                }
-            }
-            if planned.is_none() && i + 1 >= cfg.plan_step_max {
-                planned = Some(i + 1);
-            }
-        }
+        strategy.observe(i, world);
     }
+    let DemoStrategy { p, planned, gfo_total_n, level, hand_bodies, mut contacts, .. } = strategy;
     let held = run.held(world);
     object_contacts(&world.data, world.ids.object_body, &hand_bodies, &mut contacts);
     let o = world.data.xpos()[world.ids.object_body];

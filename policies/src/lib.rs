@@ -1,7 +1,8 @@
 //! synergrasp-policies: the [`Policy`] trait, scripted and learned policies, rollouts.
 //!
 //! - [`policy`]: [`Policy`], [`Random`], [`HumanPrior`] (the grasp type's GMR mean E_g(t) in the
-//!   environment's space), [`Replay`] (a demonstration encoded into the space);
+//!   environment's space), [`Replay`] (a demonstration encoded into the space), [`Demonstrator`]
+//!   (the scripted demonstrator, raw space);
 //! - [`mlp`]: [`Mlp`], a stable-baselines3 actor exported to safetensors;
 //! - [`demonstrator`]: the scripted, human-like demonstrator that records the data set;
 //! - [`rollout`]: episodes of a policy and their figures.
@@ -16,5 +17,5 @@ pub mod rollout;
 pub use demonstrator::{DemoConfig, DemoParams, Demonstration, demonstrate};
 pub use error::{PolicyError, Result};
 pub use mlp::Mlp;
-pub use policy::{HumanPrior, Policy, Random, Replay};
+pub use policy::{Demonstrator, HumanPrior, Policy, Random, Replay};
 pub use rollout::{RolloutReport, rollout};

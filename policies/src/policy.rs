@@ -116,3 +116,63 @@ impl Policy for Replay {
         Ok(())
     }
 }
+
+/// The scripted demonstrator of the data set ([`crate::demonstrator`]) as a policy in the raw
+/// absolute action space: at each reset it draws its parameters for seed + episode, plans its
+/// force level from the contacts as the grasp goes, and commands its targets as
+/// a = 2 f / F_max - 1. The environment's own object randomisation stands in for the
+/// demonstrator's (its mass and friction are read from the episode's model).
+pub struct Demonstrator {
+    cfg: crate::DemoConfig,
+    seed: u64,
+    episode: u64,
+    strategy: Option<crate::demonstrator::DemoStrategy>,
+    observed: usize,
+}
+
+impl Demonstrator {
+    /// The demonstrator with its default ranges.
+    pub fn new(seed: u64) -> Demonstrator {
+        Demonstrator { cfg: crate::DemoConfig::default(), seed, episode: 0, strategy: None, observed: 0 }
+    }
+}
+
+impl Policy for Demonstrator {
+    fn name(&self) -> String {
+        "demonstrator".into()
+    }
+    fn reset(&mut self, env: &GraspEnv) -> Result<()> {
+        let c = env.config();
+        if c.action_type != synergrasp_env::ActionType::Raw || c.action_mode != synergrasp_env::ActionMode::Absolute {
+            return Err(PolicyError::InvalidValue {
+                field: "demonstrator".into(),
+                message: format!("acts on raw forces: it needs action_type raw and action_mode absolute, not {} {}", c.action_type, c.action_mode),
+            });
+        }
+        let g = env.grasp_type();
+        let mut p = crate::DemoParams::draw(g.name, self.seed.wrapping_add(self.episode), &self.cfg)?;
+        self.episode += 1;
+        (p.mass_scale, p.friction_scale) = (1.0, 1.0);
+        let w = env.world();
+        let mass = w.model().body_mass()[w.ids.object_body];
+        let friction = w.object.friction * env.info().object_scales[2];
+        let protocol = synergrasp_env::episode::Protocol { frame_skip: env.frame_skip(), ..Default::default() };
+        self.strategy = Some(crate::demonstrator::DemoStrategy::new(w, p, &self.cfg, &protocol, mass, friction));
+        self.observed = 0;
+        Ok(())
+    }
+    fn act(&mut self, env: &GraspEnv, _obs: &[f32], action: &mut [f32]) -> Result<()> {
+        let s = self.strategy.as_mut().ok_or_else(|| PolicyError::InvalidValue { field: "demonstrator".into(), message: "act called before reset".into() })?;
+        let i = env.step_index();
+        while self.observed < i {
+            s.observe(self.observed, env.world());
+            self.observed += 1;
+        }
+        let t = s.targets(i);
+        let f_max = env.action_map().max_force_n();
+        for (a, f) in action.iter_mut().zip(t) {
+            *a = (2.0 * f / f_max - 1.0).clamp(-1.0, 1.0) as f32;
+        }
+        Ok(())
+    }
+}
