@@ -1,0 +1,97 @@
+"""synergrasp: grasping with a human-like hand in a force-synergy action space (MuJoCo, Rust core).
+
+- :class:`GraspEnv`: the Gymnasium environment, registered as ``synergrasp/Grasp-v0`` on import
+  (``gymnasium.make("synergrasp/Grasp-v0", action_type="static", object="mug")``).
+- :func:`make_vec`: a stable-baselines3 ``VecEnv`` (:class:`SynergraspVecEnv`) that steps all its
+  environments in one call into Rust. Importing it imports stable-baselines3 (and torch), so it
+  is loaded on first use; ``import synergrasp`` alone needs neither.
+- :class:`GraspVectorEnv`: the same batch as a Gymnasium ``VectorEnv`` (SAME_STEP autoreset);
+  ``gymnasium.make_vec("synergrasp/Grasp-v0", n)`` builds it.
+- The exceptions of :mod:`synergrasp.errors`, all subclasses of :class:`SynergraspError`.
+
+The native module ``synergrasp._native`` loads ``libmujoco.so.3.17.0`` from the ``mujoco==3.17.0``
+wheel beside this package (rpath ``$ORIGIN/../mujoco``).
+"""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING, Any
+
+import gymnasium
+
+from . import _native
+from ._config import CONFIG_KEYWORDS, DEFAULTS
+from .env import GraspEnv
+from .errors import (
+    CompileError,
+    InvalidActionError,
+    InvalidValueError,
+    ModelError,
+    NeedsResetError,
+    NotAffordedError,
+    SynergraspError,
+    UnknownGraspError,
+    UnknownObjectError,
+)
+from .vector import GraspVectorEnv
+
+if TYPE_CHECKING:
+    from .sb3 import SynergraspVecEnv
+
+__version__: str = _native.__version__
+
+#: The Gymnasium id of :class:`GraspEnv`.
+ENV_ID = "synergrasp/Grasp-v0"
+
+__all__ = [
+    "ENV_ID",
+    "CONFIG_KEYWORDS",
+    "DEFAULTS",
+    "GraspEnv",
+    "GraspVectorEnv",
+    "SynergraspVecEnv",
+    "make_vec",
+    "SynergraspError",
+    "UnknownObjectError",
+    "UnknownGraspError",
+    "NotAffordedError",
+    "CompileError",
+    "InvalidValueError",
+    "ModelError",
+    "InvalidActionError",
+    "NeedsResetError",
+]
+
+
+def make_vec(num_envs: int, seed: int | None = None, **kwargs: Any) -> SynergraspVecEnv:
+    """A stable-baselines3 ``VecEnv`` of ``num_envs`` environments, stepped in one call into Rust.
+
+    Args:
+        num_envs: number of environments (>= 1).
+        seed: seed of the first ``reset()``: environment i is seeded ``seed + i``; None: unseeded.
+        **kwargs: the ``EnvConfig`` fields and ``render_mode``, ``width``, ``height``,
+            ``camera``, as for :class:`GraspEnv`.
+
+    Returns:
+        A :class:`synergrasp.sb3.SynergraspVecEnv`.
+    """
+    from .sb3 import make_vec as _make_vec
+
+    return _make_vec(num_envs, seed=seed, **kwargs)
+
+
+def __getattr__(name: str) -> Any:
+    if name == "SynergraspVecEnv":
+        from .sb3 import SynergraspVecEnv
+
+        return SynergraspVecEnv
+    raise AttributeError(f"module 'synergrasp' has no attribute {name!r}")
+
+
+def _register() -> None:
+    if ENV_ID not in gymnasium.registry:
+        # no max_episode_steps: the environment truncates itself after its 46 control steps
+        gymnasium.register(id=ENV_ID, entry_point="synergrasp.env:GraspEnv", vector_entry_point="synergrasp.vector:GraspVectorEnv")
+
+
+_register()
