@@ -4,9 +4,10 @@
 //! frame f in 0..1 (x F_max newtons, F_max the models' largest force):
 //! - `dynamic`: v = s in R^8, one step of the LSTM decoder (its state carried through the
 //!   episode); `static`: v = s in R^k, f = mu + W_k^T s; `raw`: v = f.
-//! - `absolute` mode: v = c + a * h, with c the mean and h three standard deviations of the
-//!   demonstrations' coordinates (static: c = 0, h = 3 sqrt(lambda_j); dynamic: the mixture of
-//!   the per-type pooled latent distributions, weighted by grasps; raw: c = h = 0.5).
+//! - `absolute` mode: v = c + a * h, with c and h the centre and half width of the human-like
+//!   region: the smallest box that holds E_g(t_i) +- 2 sd_g(t_i) for every fitted grasp type g and
+//!   step i (static synergies beyond the model's k: c = 0, h = 3 sqrt(lambda_j)); raw: c = h = 0.5,
+//!   so a = -1 is 0 N and a = 1 is F_max.
 //! - `residual` mode: v = E_g(t_i) + r * a * sd_g(t_i), with E_g and sd_g the GMR mean and
 //!   standard deviation (square root of the diagonal of Var_g) of the scenario's grasp type at
 //!   step i, r = `residual_scale` (raw: E_g and Var_g of the static model mapped through W).
@@ -133,29 +134,32 @@ impl ActionMap {
         }
         let (center, half) = match cfg.action_type {
             ActionType::Raw => (vec![0.5; dim], vec![0.5; dim]),
-            ActionType::Static => (vec![0.0; dim], st.pca.variances()[..dim].iter().map(|v| 3.0 * v.max(0.0).sqrt()).collect()),
-            ActionType::Dynamic => {
-                // mixture of the per-type pooled Gaussians at every step, weighted by grasps
-                let (mut n, mut m1, mut m2) = (0.0, [0.0f64; LATENT], [0.0f64; LATENT]);
-                for t in &models.temporal.types {
-                    let w = t.num_grasps as f64;
-                    for i in 0..NUM_STEPS {
-                        for j in 0..LATENT {
-                            let (mu, var) = (t.pooled_mean[i][j], t.pooled_var[i][j]);
-                            m1[j] += w * mu;
-                            m2[j] += w * (var + mu * mu);
-                        }
-                        n += w;
+            _ => {
+                // the smallest box holding E_g(t_i) +- 2 sd_g(t_i) of every fitted type and step
+                let (mut lo, mut hi) = (vec![f64::INFINITY; dim], vec![f64::NEG_INFINITY; dim]);
+                for p in priors.iter().flatten() {
+                    for (n, (m, sd)) in p.mean.iter().zip(&p.sd).enumerate() {
+                        let j = n % dim;
+                        lo[j] = lo[j].min(m - 2.0 * sd);
+                        hi[j] = hi[j].max(m + 2.0 * sd);
                     }
                 }
-                if n == 0.0 {
-                    return Err(EnvError::Model { message: "the dynamic temporal model has no grasp types".into() });
-                }
-                let c: Vec<f64> = m1.iter().map(|v| v / n).collect();
-                let h = (0..LATENT).map(|j| 3.0 * (m2[j] / n - c[j] * c[j]).max(1e-12).sqrt()).collect();
-                (c, h)
+                let lambda = st.pca.variances();
+                (0..dim)
+                    .map(|j| {
+                        if lo[j].is_finite() && hi[j] > lo[j] {
+                            (0.5 * (lo[j] + hi[j]), 0.5 * (hi[j] - lo[j]))
+                        } else {
+                            // a static synergy beyond the model's k: +-3 sd of the data
+                            (0.0, 3.0 * lambda[j].max(1e-12).sqrt())
+                        }
+                    })
+                    .unzip()
             }
         };
+        if priors.iter().all(Option::is_none) && cfg.action_type == ActionType::Dynamic {
+            return Err(EnvError::Model { message: "the dynamic temporal model has no grasp types".into() });
+        }
         Ok(ActionMap {
             kind: cfg.action_type,
             mode: cfg.action_mode,

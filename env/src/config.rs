@@ -159,9 +159,51 @@ fn invalid(field: &str, message: impl Into<String>) -> EnvError {
 }
 
 impl EnvConfig {
-    /// A configuration from JSON (unknown fields are an error naming the valid ones).
+    /// The names of the fields, in declaration order.
+    pub const FIELDS: [&'static str; 21] = [
+        "action_type",
+        "synergies",
+        "action_mode",
+        "residual_scale",
+        "objects",
+        "grasp_types",
+        "object",
+        "grasp_type",
+        "frame_skip",
+        "epsilon_weight",
+        "hold_weight",
+        "effort_weight",
+        "drop_weight",
+        "drop_distance_m",
+        "mass_scale_range",
+        "size_scale_range",
+        "friction_scale_range",
+        "reset_noise_scale",
+        "static_model",
+        "dynamic_model",
+        "dynamic_temporal",
+    ];
+
+    /// A configuration from a JSON object. An unknown field is an error listing the valid ones;
+    /// a bad value an error naming its field.
     pub fn from_json(text: &str) -> Result<EnvConfig> {
-        serde_json::from_str(text).map_err(|e| invalid("config", e.to_string()))
+        let v: serde_json::Value = serde_json::from_str(text).map_err(|e| invalid("config", format!("not valid JSON: {e}")))?;
+        Self::from_value(v)
+    }
+
+    /// [`Self::from_json`] from a parsed value.
+    pub fn from_value(v: serde_json::Value) -> Result<EnvConfig> {
+        let serde_json::Value::Object(map) = &v else {
+            return Err(invalid("config", format!("must be a JSON object of fields, got {v}")));
+        };
+        for (k, val) in map {
+            if !Self::FIELDS.contains(&k.as_str()) {
+                return Err(invalid(k, format!("is not a configuration field; valid fields: {}", Self::FIELDS.join(", "))));
+            }
+            let one = serde_json::Value::Object([(k.clone(), val.clone())].into_iter().collect());
+            serde_json::from_value::<EnvConfig>(one).map_err(|e| invalid(k, format!("{val} is not valid: {e}")))?;
+        }
+        serde_json::from_value(v).map_err(|e| invalid("config", e.to_string()))
     }
 
     /// Checks every field; the error names the field, what is wrong and what is valid.
@@ -249,5 +291,32 @@ impl EnvConfig {
             ));
         }
         Ok(out)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn fields_lists_every_field_of_the_struct() {
+        let v = serde_json::to_value(EnvConfig::default()).unwrap();
+        let keys: Vec<&str> = v.as_object().unwrap().keys().map(String::as_str).collect();
+        let mut fields = EnvConfig::FIELDS.to_vec();
+        let mut keys_sorted = keys.clone();
+        fields.sort();
+        keys_sorted.sort();
+        assert_eq!(fields, keys_sorted);
+    }
+
+    #[test]
+    fn json_round_trips_and_names_the_bad_field() {
+        let c = EnvConfig { action_type: ActionType::Raw, objects: vec!["can".into()], ..EnvConfig::default() };
+        assert_eq!(EnvConfig::from_json(&serde_json::to_string(&c).unwrap()).unwrap(), c);
+        let e = EnvConfig::from_json(r#"{"frame_skip": "ten"}"#).unwrap_err().to_string();
+        assert!(e.contains("frame_skip") && e.contains("ten"), "{e}");
+        let e = EnvConfig::from_json(r#"{"frame_skipp": 3}"#).unwrap_err().to_string();
+        assert!(e.contains("frame_skipp") && e.contains("valid fields") && e.contains("reset_noise_scale"), "{e}");
+        assert!(EnvConfig::from_json("[1]").is_err());
     }
 }

@@ -447,7 +447,7 @@ impl GraspEnv {
             }
             Phase::Running => {}
         }
-        check_action(action, self.actions.dim(), "action")?;
+        check_action(action, self.actions.dim(), None)?;
         let s = &self.scenarios[self.current];
         let (gi, wi) = (s.grasp.index, s.world);
         let slot = &mut self.worlds[wi];
@@ -509,7 +509,8 @@ impl GraspEnv {
         info.sim_unstable = unstable;
         info.num_contacts = self.hand_contacts.len();
         info.displacement_m = run.current_displacement();
-        info.measured_forces = if unstable { [0.0; NUM_CHANNELS] } else { w.touch() };
+        // as in the observation: a non-finite reading (unstable physics) is reported as 0
+        info.measured_forces = w.touch().map(|v| if v.is_finite() { v } else { 0.0 });
         info.target_forces = *targets;
         info.object_scales = self.object_scales;
         if step == 0 {
@@ -585,12 +586,13 @@ impl GraspEnv {
 }
 
 /// Checks an action's length and values.
-pub(crate) fn check_action(action: &[f32], dim: usize, what: &str) -> Result<()> {
+pub(crate) fn check_action(action: &[f32], dim: usize, batch_index: Option<usize>) -> Result<()> {
+    let what = || batch_index.map_or("action".to_string(), |i| format!("actions[{i}]"));
     if action.len() != dim {
-        return Err(EnvError::InvalidAction { message: format!("{what} has {} values; this environment's action space has {dim}", action.len()) });
+        return Err(EnvError::InvalidAction { message: format!("{} has {} values; this environment's action space has {dim}", what(), action.len()) });
     }
     if let Some(j) = action.iter().position(|v| !v.is_finite()) {
-        return Err(EnvError::InvalidAction { message: format!("{what}[{j}] is {}; actions must be finite (they are clipped to [-1, 1])", action[j]) });
+        return Err(EnvError::InvalidAction { message: format!("{}[{j}] is {}; actions must be finite (they are clipped to [-1, 1])", what(), action[j]) });
     }
     Ok(())
 }
@@ -663,7 +665,10 @@ impl WorldSlot {
     /// data's model is swapped out for the spare while it is changed.
     fn randomise(&mut self, [ms, ss, fs]: [f64; 3]) {
         let spare = self.spare.take().expect("the spare model is back after every swap");
-        let mut own = self.world.data.swap_model(spare);
+        // SAFETY: the spare is a clone of the data's own model and only values change here, never
+        // a size, count or address: the layouts stay equal. (The checked `swap_model` would
+        // recompute the changed model's layout, about 200 allocations per reset.)
+        let mut own = unsafe { self.world.data.swap_model_unchecked(spare) };
         let m = Arc::get_mut(&mut own).expect("a world's model is owned by its data alone");
         let (b, n) = (self.world.ids.object_body, &self.nominal);
         m.body_mass_mut()[b] = n.mass * ms * ss.powi(3);
@@ -676,6 +681,7 @@ impl WorldSlot {
             m.geom_aabb_mut()[g] = aabb.map(|v| v * ss);
             m.geom_friction_mut()[g] = [friction[0] * fs, friction[1], friction[2]];
         }
-        self.spare = Some(self.world.data.swap_model(own));
+        // SAFETY: as above
+        self.spare = Some(unsafe { self.world.data.swap_model_unchecked(own) });
     }
 }

@@ -60,7 +60,20 @@ impl SynergyModels {
     }
 }
 
-/// The shipped models (`env/assets/models/`, embedded in the binary), parsed once per process.
+const SHIPPED_STATIC: &[u8] = include_bytes!("../assets/models/static.safetensors");
+const SHIPPED_DYNAMIC: &[u8] = include_bytes!("../assets/models/dynamic.safetensors");
+const SHIPPED_TEMPORAL: &[u8] = include_bytes!("../assets/models/dynamic_temporal.safetensors");
+
+/// The shipped models (`env/assets/models/`, embedded in the binary; how they were made:
+/// `env/assets/models/README.md`), parsed once per process.
 pub fn shipped() -> Result<Arc<SynergyModels>> {
-    Err(EnvError::Model { message: "TODO shipped".into() })
+    static CELL: std::sync::OnceLock<std::result::Result<Arc<SynergyModels>, String>> = std::sync::OnceLock::new();
+    CELL.get_or_init(|| {
+        let s = StaticModel::from_bytes(SHIPPED_STATIC).map_err(|e| format!("shipped static model: {e}"))?;
+        let d = DynamicModel::from_bytes(SHIPPED_DYNAMIC).map_err(|e| format!("shipped dynamic model: {e}"))?;
+        let t = DynamicTemporal::from_bytes(SHIPPED_TEMPORAL).map_err(|e| format!("shipped dynamic temporal model: {e}"))?;
+        SynergyModels::from_parts(s, d, t).map_err(|e| e.to_string())
+    })
+    .clone()
+    .map_err(|message| EnvError::Model { message })
 }

@@ -119,7 +119,7 @@ impl VecEnv {
             });
         }
         for (i, chunk) in actions.chunks_exact(a).enumerate() {
-            check_action(chunk, a, &format!("actions[{i}]"))?;
+            check_action(chunk, a, Some(i))?;
         }
         let d = self.envs[0].observation_dim();
         self.envs

@@ -1,0 +1,92 @@
+//! The hot path allocates nothing after reset: GraspEnv::step (decoder, force control,
+//! physics, contacts, epsilon, observation) and VecEnv::step, counted with a global allocator.
+
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+
+use synergrasp_env::{ActionType, EnvConfig, GraspEnv, VecEnv};
+
+struct Counting;
+static COUNT: AtomicUsize = AtomicUsize::new(0);
+static ON: AtomicBool = AtomicBool::new(false);
+
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, l: Layout) -> *mut u8 {
+        if ON.load(Ordering::Relaxed) {
+            COUNT.fetch_add(1, Ordering::Relaxed);
+        }
+        unsafe { System.alloc(l) }
+    }
+    unsafe fn realloc(&self, p: *mut u8, l: Layout, n: usize) -> *mut u8 {
+        if ON.load(Ordering::Relaxed) {
+            COUNT.fetch_add(1, Ordering::Relaxed);
+        }
+        unsafe { System.realloc(p, l, n) }
+    }
+    unsafe fn dealloc(&self, p: *mut u8, l: Layout) {
+        unsafe { System.dealloc(p, l) }
+    }
+}
+
+#[global_allocator]
+static A: Counting = Counting;
+
+fn counted<T>(f: impl FnOnce() -> T) -> (T, usize) {
+    COUNT.store(0, Ordering::SeqCst);
+    ON.store(true, Ordering::SeqCst);
+    let r = f();
+    ON.store(false, Ordering::SeqCst);
+    (r, COUNT.load(Ordering::SeqCst))
+}
+
+// one test function: the counter is global, tests of one binary run in parallel
+#[test]
+fn steps_allocate_nothing() {
+    for at in [ActionType::Dynamic, ActionType::Static, ActionType::Raw] {
+        let mut env = GraspEnv::new(EnvConfig { action_type: at, ..EnvConfig::default() }).unwrap();
+        let a = vec![0.2f32; env.action_dim()];
+        // warm-up: the contact and epsilon buffers grow to their size
+        for e in 0..4 {
+            env.reset(Some(e)).unwrap();
+            while !env.step(&a).map(|s| s.terminated || s.truncated).unwrap() {}
+        }
+        for e in 0..4 {
+            env.reset(Some(e)).unwrap();
+            let (steps, n) = counted(|| {
+                let mut k = 0;
+                while !env.step(&a).map(|s| s.terminated || s.truncated).unwrap() {
+                    k += 1;
+                }
+                k
+            });
+            assert_eq!(n, 0, "{at}: {n} allocations in {steps} steps of episode {e}");
+            assert!(steps > 10);
+        }
+    }
+    // a reset allocates nothing either (the VecEnv resets finished environments inside step)
+    let mut env = GraspEnv::new(EnvConfig::default()).unwrap();
+    env.reset(Some(0)).unwrap();
+    let (_, n) = counted(|| env.reset(Some(1)).map(|_| ()).unwrap());
+    assert_eq!(n, 0, "reset: {n} allocations");
+    // VecEnv: the same 630 batch steps (about 27 auto-resets) twice from the same seed; the
+    // first run grows the buffers (contacts, the epsilon search's polytope) to their high-water
+    // mark, the second must allocate nothing. Stepped from inside a rayon pool: called from
+    // outside one, rayon's global injector queue allocates a block now and then (measured: 10
+    // allocations in 630 bare `par_iter_mut` calls); that is rayon's, not the environment's.
+    let pool = rayon::ThreadPoolBuilder::new().num_threads(2).build().unwrap();
+    pool.install(|| {
+        let mut venv = VecEnv::new(EnvConfig::default(), 2).unwrap();
+        let a = vec![0.1f32; 16];
+        venv.reset(Some(0)).unwrap();
+        for _ in 0..630 {
+            venv.step(&a).unwrap();
+        }
+        venv.reset(Some(0)).unwrap();
+        let (_, n) = counted(|| {
+            for _ in 0..630 {
+                venv.step(&a).unwrap();
+            }
+        });
+        assert_eq!(n, 0, "VecEnv: {n} allocations in 630 batch steps");
+    });
+}
