@@ -564,5 +564,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(default_config_json, m)?)?;
     m.add_function(wrap_pyfunction!(validate_config, m)?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    // pyo3's exception for a Rust panic (a BaseException), so that Python code can name it
+    m.add("PanicException", m.py().get_type::<PanicException>())?;
     Ok(())
 }

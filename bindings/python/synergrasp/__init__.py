@@ -29,6 +29,7 @@ from .errors import (
     ModelError,
     NeedsResetError,
     NotAffordedError,
+    PanicException,
     SynergraspError,
     UnknownGraspError,
     UnknownObjectError,
@@ -60,6 +61,7 @@ __all__ = [
     "ModelError",
     "InvalidActionError",
     "NeedsResetError",
+    "PanicException",
 ]
 
 

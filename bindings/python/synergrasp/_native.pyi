@@ -11,6 +11,9 @@ import numpy.typing as npt
 
 __version__: str
 
+class PanicException(BaseException):
+    """pyo3's exception for a Rust panic."""
+
 def default_config_json() -> str:
     """The default ``EnvConfig`` as JSON, every field present."""
 

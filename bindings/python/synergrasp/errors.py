@@ -25,8 +25,9 @@ exception                       also a                       raised for
 
 An unknown keyword argument to :class:`synergrasp.GraspEnv` (and so to ``gymnasium.make``) is a
 plain :class:`TypeError`, as for any Python callable, naming the valid keywords. A Rust panic
-(a bug) is pyo3's ``PanicException``, a ``BaseException``: Python survives it and the
-environment raises :class:`NeedsResetError` until it is reset.
+(a bug) is pyo3's :class:`PanicException` (importable from here), a ``BaseException``, so
+``except Exception`` does not swallow it: Python survives it, and the environment raises
+:class:`NeedsResetError` until it is reset.
 
 After any of these errors the environment is unchanged and still works: an invalid action
 leaves the episode where it was, so the next valid ``step`` continues it.
@@ -36,7 +37,10 @@ from __future__ import annotations
 
 import gymnasium.error
 
+from ._native import PanicException
+
 __all__ = [
+    "PanicException",
     "SynergraspError",
     "UnknownObjectError",
     "UnknownGraspError",

@@ -1,0 +1,18 @@
+"""Shared set-up of the Python tests (run by scripts/test after scripts/setup installed the package)."""
+import os
+import pathlib
+import subprocess
+
+# mujoco reads MUJOCO_GL when it is first imported: offscreen Mesa unless the caller chose
+os.environ.setdefault("MUJOCO_GL", "osmesa")
+
+import pytest  # noqa: E402
+
+ROOT = pathlib.Path(__file__).resolve().parents[2]
+
+
+@pytest.fixture(scope="session")
+def synergrasp_bin():
+    """The `synergrasp` CLI binary, built (incrementally) from the same sources as the wheel."""
+    subprocess.run(["cargo", "build", "--release", "--quiet", "-p", "synergrasp-cli"], check=True, cwd=ROOT)
+    return ROOT / "target" / "release" / "synergrasp"
