@@ -5,6 +5,13 @@ import subprocess
 
 # mujoco reads MUJOCO_GL when it is first imported: offscreen Mesa unless the caller chose
 os.environ.setdefault("MUJOCO_GL", "osmesa")
+if os.environ["MUJOCO_GL"] == "osmesa":
+    # before any test module imports mujoco (and so libOSMesa): triton imported after libOSMesa
+    # crashes the process (two LLVMs), and torch imports triton when SB3 builds its optimiser
+    try:
+        import triton  # noqa: F401
+    except ImportError:
+        pass
 
 import pytest  # noqa: E402
 

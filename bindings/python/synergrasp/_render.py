@@ -8,24 +8,46 @@ The Rust environment owns the simulation; for a frame, the scene's compiled MJCF
 display), ``osmesa`` (CPU only, Mesa's libOSMesa; installed by ``scripts/setup``) or ``glfw``
 (a desktop with a display, the default).
 
+Mesa's OSMesa and triton (which torch imports lazily, e.g. when stable-baselines3 builds its
+optimiser) each carry an LLVM; importing triton after libOSMesa is loaded crashes the process
+(segmentation fault; seen with Debian's libosmesa6 and triton 3.9). So with ``MUJOCO_GL=osmesa``
+the first renderer imports triton, when it is installed, before it imports ``mujoco``; the reverse
+order is safe. Code that imports ``mujoco`` itself under ``MUJOCO_GL=osmesa`` and trains with
+torch afterwards should ``import triton`` (or ``import torch._dynamo``) first.
+
 Object randomisation of size (``size_scale_range``, off by default) changes the Rust model's
 geoms; the frame shows the nominal size.
 """
 
 from __future__ import annotations
 
+import importlib.util
+import os
+import sys
 from typing import Any, Callable
 
 import numpy as np
+
+
+def _import_mujoco() -> Any:
+    """``import mujoco``, with triton imported first under OSMesa (see the module docstring)."""
+    if (
+        os.environ.get("MUJOCO_GL", "").strip().lower() == "osmesa"
+        and "mujoco" not in sys.modules  # once it is, libOSMesa is loaded: importing triton now would crash
+        and "triton" not in sys.modules
+        and importlib.util.find_spec("triton") is not None
+    ):
+        import triton  # noqa: F401
+    import mujoco
+
+    return mujoco
 
 
 class SceneRenderer:
     """Draws frames of the scenes of one environment, one ``mujoco.MjModel`` per scenario."""
 
     def __init__(self, width: int, height: int, camera: str | int | None) -> None:
-        import mujoco  # only when rendering: MUJOCO_GL is read at import
-
-        self._mujoco = mujoco
+        self._mujoco = _import_mujoco()  # only when rendering: MUJOCO_GL is read at import
         self.width, self.height, self.camera = int(width), int(height), camera
         self._scenes: dict[Any, tuple[Any, Any]] = {}
         self._key: Any = None

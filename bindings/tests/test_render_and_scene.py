@@ -1,0 +1,55 @@
+"""Rendering (offscreen, through the mujoco Python package) and scene_xml()."""
+import mujoco
+import numpy as np
+import pytest
+
+import synergrasp
+
+
+def test_scene_xml_is_the_current_scene_with_its_preshape_as_keyframe_0():
+    env = synergrasp.GraspEnv(action_type="static", object="mug", grasp_type="medium_wrap", reset_noise_scale=0.0)
+    env.reset(seed=0)
+    model = mujoco.MjModel.from_xml_string(env.scene_xml())
+    qpos = env.qpos()
+    assert model.nq == qpos.shape[0] and model.nmocap == env.mocap_pos().shape[0]
+    assert model.nkey >= 1
+    # without reset noise the episode starts exactly in the pre-shape (up to the MJCF's decimals)
+    np.testing.assert_allclose(model.key_qpos[0], qpos, atol=1e-6)
+    np.testing.assert_allclose(model.key_mpos[0].reshape(-1, 3), env.mocap_pos(), atol=1e-6)
+    data = mujoco.MjData(model)
+    mujoco.mj_resetDataKeyframe(model, data, 0)
+    for _ in range(env.frame_skip):
+        mujoco.mj_step(model, data)
+    assert np.all(np.isfinite(data.qpos))
+
+
+def test_rgb_array_frames_show_the_lift():
+    env = synergrasp.GraspEnv(action_type="static", object="can", grasp_type="prismatic_3_finger", render_mode="rgb_array", width=120, height=90)
+    env.reset(seed=0)
+    first = env.render()
+    assert first.shape == (90, 120, 3) and first.dtype == np.uint8
+    assert first.std() > 10  # not a blank frame
+    for _ in range(46):
+        _, _, term, trunc, info = env.step(np.zeros(8, np.float32))
+        if term or trunc:
+            break
+    assert info["is_success"]  # the zero action (the static space's centre) holds the can
+    last = env.render()
+    assert np.abs(first.astype(int) - last).mean() > 1  # hand and can rose 10 cm
+    env.close()
+    env.close()  # twice is fine
+
+
+def test_render_without_render_mode_returns_none():
+    env = synergrasp.GraspEnv(action_type="static")
+    env.reset(seed=0)
+    with pytest.warns(UserWarning, match="without a render_mode"):
+        assert env.render() is None
+
+
+def test_vector_env_renders_one_frame_per_env():
+    venv = synergrasp.GraspVectorEnv(2, action_type="static", render_mode="rgb_array", width=40, height=30)
+    venv.reset(seed=0)
+    frames = venv.render()
+    assert len(frames) == 2 and all(f.shape == (30, 40, 3) for f in frames)
+    venv.close()
