@@ -82,12 +82,14 @@ pub struct EnvConfig {
     pub action_mode: ActionMode,
     /// Scale of a residual action, in GMR standard deviations per unit of action (default 1.0).
     pub residual_scale: f64,
-    /// Objects to draw scenarios from (default: empty = all objects). See `synergrasp list objects`.
+    /// Objects to draw scenarios from (default: empty = for each grasp type, the objects the
+    /// demonstrator holds it on when the models know them, as the shipped ones do; else all
+    /// objects that afford it). See `synergrasp list objects`.
     pub objects: Vec<String>,
-    /// Grasp types to draw scenarios from (default: empty = the 7 analysed types, less those the
-    /// synergy models have no demonstrations of: with the shipped models, power_disk, whose
-    /// demonstrations on the jar lid do not hold yet). A scenario is an (object, grasp type) pair
-    /// the object affords; reset draws one uniformly.
+    /// Grasp types to draw scenarios from. Default: empty = the 7 analysed types less those the
+    /// models have no demonstrations of (with the shipped models: 6 types on 10 objects-type
+    /// pairs; power_disk has none, as the world does not hold the jar lid yet). A scenario is an
+    /// (object, grasp type) pair the object affords; reset draws one uniformly.
     pub grasp_types: Vec<String>,
     /// Shorthand for `objects = [object]` (default none).
     pub object: Option<String>,

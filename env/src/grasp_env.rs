@@ -240,18 +240,26 @@ impl GraspEnv {
         config.validate()?;
         let mut pairs = config.scenarios()?;
         if config.grasp_types.is_empty() && config.grasp_type.is_none() {
-            // the default set: the analysed types that have demonstrations to learn from
+            // the default types: the analysed ones that have demonstrations to learn from
             let fitted = |g: &str| {
                 let id = taxonomy::grasp_by_name(g).expect("taxonomy name").feix_id;
                 models.static_model.type_model(id).is_ok() && models.temporal.type_model(id).is_ok()
             };
             pairs.retain(|(_, g)| fitted(g));
-            if pairs.is_empty() {
-                return Err(EnvError::InvalidValue {
-                    field: "grasp_types".into(),
-                    message: "none of the analysed grasp types on the objects chosen has demonstrations in the synergy models; name the grasp types".into(),
-                });
-            }
+        }
+        if config.objects.is_empty() && config.object.is_none()
+            && let Some(rec) = &models.recorded_pairs
+        {
+            // the default objects of a type: those the demonstrator holds it on (all that
+            // afford it when there are none)
+            let held: Vec<(&'static str, &'static str)> = pairs.iter().copied().filter(|(o, g)| rec.iter().any(|(ro, rg)| ro == o && rg == g)).collect();
+            pairs.retain(|(o, g)| held.contains(&(o, g)) || !held.iter().any(|(_, hg)| hg == g));
+        }
+        if pairs.is_empty() {
+            return Err(EnvError::InvalidValue {
+                field: "grasp_types".into(),
+                message: "none of the analysed grasp types on the objects chosen has demonstrations in the synergy models; name the grasp types".into(),
+            });
         }
         let protocol = Protocol { frame_skip: config.frame_skip, ..Protocol::default() };
         let hand = HandSpec::default();

@@ -19,6 +19,10 @@ pub struct SynergyModels {
     pub dynamic: DynamicModel,
     /// Per-type GMR in the dynamic model's latent space.
     pub temporal: DynamicTemporal,
+    /// The (object, grasp type) pairs the demonstrations behind the models hold (their pilot
+    /// held at least once), when known: the shipped models know theirs
+    /// (`env/assets/models/demos_summary.json`), models loaded from files do not.
+    pub recorded_pairs: Option<Vec<(String, String)>>,
 }
 
 fn model_error(what: &str, e: impl std::fmt::Display) -> EnvError {
@@ -56,13 +60,25 @@ impl SynergyModels {
                 format!("the static model's F_max is {} N, the dynamic model's {} N: they were fitted to different data", static_model.max_force_n, dynamic.max_force_n),
             ));
         }
-        Ok(Arc::new(SynergyModels { static_model, dynamic, temporal }))
+        Ok(Arc::new(SynergyModels { static_model, dynamic, temporal, recorded_pairs: None }))
     }
 }
 
 const SHIPPED_STATIC: &[u8] = include_bytes!("../assets/models/static.safetensors");
 const SHIPPED_DYNAMIC: &[u8] = include_bytes!("../assets/models/dynamic.safetensors");
 const SHIPPED_TEMPORAL: &[u8] = include_bytes!("../assets/models/dynamic_temporal.safetensors");
+const SHIPPED_SUMMARY: &str = include_str!("../assets/models/demos_summary.json");
+
+/// The pairs whose pilot demonstrations held at least once, from a `synergrasp demos --summary`
+/// file (its `pilot` rows: object, grasp type, held, tried).
+pub fn recorded_pairs(summary_json: &str) -> Result<Vec<(String, String)>> {
+    #[derive(serde::Deserialize)]
+    struct Summary {
+        pilot: Vec<(String, String, usize, usize)>,
+    }
+    let s: Summary = serde_json::from_str(summary_json).map_err(|e| model_error("demonstration summary", e))?;
+    Ok(s.pilot.into_iter().filter(|p| p.2 > 0).map(|(o, g, _, _)| (o, g)).collect())
+}
 
 /// The shipped models (`env/assets/models/`, embedded in the binary; how they were made:
 /// `env/assets/models/README.md`), parsed once per process.
@@ -72,7 +88,9 @@ pub fn shipped() -> Result<Arc<SynergyModels>> {
         let s = StaticModel::from_bytes(SHIPPED_STATIC).map_err(|e| format!("shipped static model: {e}"))?;
         let d = DynamicModel::from_bytes(SHIPPED_DYNAMIC).map_err(|e| format!("shipped dynamic model: {e}"))?;
         let t = DynamicTemporal::from_bytes(SHIPPED_TEMPORAL).map_err(|e| format!("shipped dynamic temporal model: {e}"))?;
-        SynergyModels::from_parts(s, d, t).map_err(|e| e.to_string())
+        let mut m = SynergyModels::from_parts(s, d, t).map_err(|e| e.to_string())?;
+        Arc::get_mut(&mut m).expect("just made").recorded_pairs = Some(recorded_pairs(SHIPPED_SUMMARY).map_err(|e| e.to_string())?);
+        Ok(m)
     })
     .clone()
     .map_err(|message| EnvError::Model { message })
