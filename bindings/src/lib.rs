@@ -280,6 +280,11 @@ impl Env {
         PyArray1::from_slice(py, self.inner.world().data.qvel())
     }
 
+    /// The current scenario world's actuator controls as last applied (a copy).
+    fn ctrl<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        PyArray1::from_slice(py, self.inner.world().data.ctrl())
+    }
+
     /// The current scenario world's mocap body positions, shape (nmocap, 3).
     fn mocap_pos<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
         mocap_pos(py, self.inner.world())

@@ -1,0 +1,169 @@
+"""Speed of the Python bindings, side by side in one run (a benchmark, not a test).
+
+1. ``env.step`` from Python (``synergrasp.GraspEnv``, the GIL released inside) against raw
+   ``mj_step`` of the same scenes in the ``mujoco`` Python package: each episode's scene is loaded
+   from ``env.scene_xml()``, reset to keyframe 0 (the pre-shape) with the episode's start state,
+   and stepped with the controls and mount positions the environment applied, held over each
+   control step (``mj_step(m, d, nstep=frame_skip)``), so it does the same contact work, as
+   ``synergrasp bench`` does in Rust. efficiency = env_steps_per_s * frame_skip /
+   physics_steps_per_s: the share of the time spent in physics; what is missing from 1 is the
+   environment's own work (decoder, force controller, epsilon at every step, observation, info
+   dict) and the Python call.
+2. The batched ``synergrasp.make_vec(n)`` (one call into Rust per batch, rayon) against
+   stable-baselines3's ``DummyVecEnv`` over ``n`` ``synergrasp.GraspEnv`` (a Python loop).
+3. With ``--ppo``: SB3 PPO timesteps per second on ``make_vec(n)`` (torch on 1 thread).
+
+The randomisation of mass and friction is off (scales 1), so that the scene of ``scene_xml()`` is
+the model the environment steps; the policy is the zero action (the centre of the human-like
+region of the space), the same in every measurement.
+
+    .venv/bin/python bindings/bench/speed.py [--action-type static] [--episodes 20] [--num-envs 8] [--ppo] [--json]
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import platform
+import time
+
+import numpy as np
+
+
+def env_kwargs(action_type: str) -> dict:
+    return dict(action_type=action_type, mass_scale_range=[1.0, 1.0], friction_scale_range=[1.0, 1.0])
+
+
+def measure_env(action_type: str, episodes: int) -> dict:
+    import mujoco
+
+    import synergrasp
+
+    env = synergrasp.GraspEnv(**env_kwargs(action_type))
+    zero = np.zeros(env.action_space.shape, np.float32)
+    fs = env.frame_skip
+
+    # 1a. env.step from Python, timed alone
+    steps, elapsed = 0, 0.0
+    for e in range(episodes):
+        env.reset(seed=e)
+        while True:
+            t0 = time.perf_counter()
+            _, _, term, trunc, _ = env.step(zero)
+            elapsed += time.perf_counter() - t0
+            steps += 1
+            if term or trunc:
+                break
+    env_steps_per_s = steps / elapsed
+
+    # 1b. record each episode's start state, controls and mount positions (untimed)
+    recorded = []
+    for e in range(episodes):
+        env.reset(seed=e)
+        start = (env.qpos(), env.qvel(), env.mocap_pos(), env.mocap_quat())
+        controls = []
+        while True:
+            _, _, term, trunc, _ = env.step(zero)
+            controls.append((env._native.ctrl(), env.mocap_pos()))
+            if term or trunc:
+                break
+        recorded.append((env.scene_xml(), start, controls))
+
+    # 1c. the same physics in the mujoco Python package
+    models: dict[str, tuple] = {}
+    physics_steps, physics_elapsed = 0, 0.0
+    for xml, (qpos, qvel, mpos, mquat), controls in recorded:
+        if xml not in models:
+            m = mujoco.MjModel.from_xml_string(xml)
+            models[xml] = (m, mujoco.MjData(m))
+        m, d = models[xml]
+        mujoco.mj_resetDataKeyframe(m, d, 0)
+        d.qpos[:], d.qvel[:], d.mocap_pos[:], d.mocap_quat[:] = qpos, qvel, mpos, mquat
+        mujoco.mj_forward(m, d)
+        t0 = time.perf_counter()
+        for ctrl, mocap in controls:
+            d.ctrl[:] = ctrl
+            d.mocap_pos[:] = mocap
+            mujoco.mj_step(m, d, nstep=fs)
+        physics_elapsed += time.perf_counter() - t0
+        physics_steps += fs * len(controls)
+    physics_steps_per_s = physics_steps / physics_elapsed
+    return {
+        "action_type": action_type,
+        "episodes": episodes,
+        "env_steps": steps,
+        "frame_skip": fs,
+        "env_steps_per_s": env_steps_per_s,
+        "physics_steps_per_s": physics_steps_per_s,
+        "efficiency": env_steps_per_s * fs / physics_steps_per_s,
+    }
+
+
+def measure_vec(action_type: str, num_envs: int, batch_steps: int) -> dict:
+    from stable_baselines3.common.vec_env import DummyVecEnv
+
+    import synergrasp
+
+    kw = env_kwargs(action_type)
+    zeros = None
+
+    def run(venv) -> float:
+        nonlocal zeros
+        venv.seed(0)
+        venv.reset()
+        zeros = np.zeros((num_envs,) + venv.action_space.shape, np.float32)
+        t0 = time.perf_counter()
+        for _ in range(batch_steps):
+            venv.step(zeros)
+        return num_envs * batch_steps / (time.perf_counter() - t0)
+
+    ours = run(synergrasp.make_vec(num_envs, **kw))
+    dummy = run(DummyVecEnv([lambda: synergrasp.GraspEnv(**kw) for _ in range(num_envs)]))
+    return {"num_envs": num_envs, "batch_steps": batch_steps, "vec_env_steps_per_s": ours, "dummy_vec_env_steps_per_s": dummy, "speedup": ours / dummy}
+
+
+def measure_ppo(action_type: str, num_envs: int, timesteps: int) -> dict:
+    import torch
+    from stable_baselines3 import PPO
+
+    import synergrasp
+
+    torch.set_num_threads(1)
+    venv = synergrasp.make_vec(num_envs, seed=0, **env_kwargs(action_type))
+    model = PPO("MlpPolicy", venv, n_steps=256, batch_size=256, n_epochs=10, device="cpu", seed=0, verbose=0)
+    t0 = time.perf_counter()
+    model.learn(total_timesteps=timesteps)
+    return {"ppo_timesteps": model.num_timesteps, "ppo_timesteps_per_s": model.num_timesteps / (time.perf_counter() - t0), "ppo_num_envs": num_envs}
+
+
+def main() -> None:
+    p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    p.add_argument("--action-type", default="dynamic", choices=["dynamic", "static", "raw"])
+    p.add_argument("--episodes", type=int, default=20, help="episodes of the env.step vs mj_step measurement")
+    p.add_argument("--num-envs", type=int, default=8)
+    p.add_argument("--batch-steps", type=int, default=100, help="batch steps of the VecEnv measurements")
+    p.add_argument("--ppo", action="store_true", help="also PPO timesteps/s")
+    p.add_argument("--ppo-timesteps", type=int, default=8192)
+    p.add_argument("--json", action="store_true")
+    a = p.parse_args()
+    report = {"machine": f"{platform.processor() or platform.machine()}, {os.cpu_count()} cores"}
+    report.update(measure_env(a.action_type, a.episodes))
+    report.update(measure_vec(a.action_type, a.num_envs, a.batch_steps))
+    if a.ppo:
+        report.update(measure_ppo(a.action_type, a.num_envs, a.ppo_timesteps))
+    if a.json:
+        print(json.dumps(report, indent=2))
+        return
+    r = report
+    print(f"action type {r['action_type']}, {r['episodes']} episodes ({r['env_steps']} env steps), frame_skip {r['frame_skip']}; {r['machine']}")
+    print(f"  mj_step (mujoco Python, same scenes)  {r['physics_steps_per_s']:>10.0f} physics steps/s")
+    print(f"  env.step from Python                  {r['env_steps_per_s']:>10.1f} steps/s -> efficiency {r['efficiency']:.3f}")
+    print(f"  make_vec({r['num_envs']})                          {r['vec_env_steps_per_s']:>10.1f} env steps/s")
+    print(f"  DummyVecEnv({r['num_envs']})                       {r['dummy_vec_env_steps_per_s']:>10.1f} env steps/s -> x{r['speedup']:.2f}")
+    if "ppo_timesteps_per_s" in r:
+        print(f"  PPO on make_vec({r['ppo_num_envs']})                  {r['ppo_timesteps_per_s']:>10.1f} timesteps/s")
+
+
+if __name__ == "__main__":
+    main()
