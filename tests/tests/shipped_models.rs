@@ -1,17 +1,18 @@
 //! The shipped default synergy models (`env/assets/models/`, made by `scripts/ship-models`): they
 //! load, they belong together, and they are re-creatable: the default demonstrations recorded
 //! again in this process have the data set hash of their headers, and the static model and the
-//! dynamic space's per-type models fitted again on them are bitwise the shipped ones. (The
-//! dynamic model's training, about 4 minutes, is not repeated here.)
+//! dynamic space's per-type models fitted again on them are bitwise the shipped ones, and the
+//! shipped recording summary is theirs. (The dynamic model's training, about 4 minutes, is not
+//! repeated here.)
 use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
 use std::time::Instant;
 
-use synergrasp_policies::record::{RecordConfig, record_dataset};
+use synergrasp_policies::record::{RecordConfig, Recording, record_dataset};
 use synergrasp_synergies::dynamic::{DynamicModel, DynamicTemporal};
 use synergrasp_synergies::gmm::{GmmConfig, SampleConfig};
 use synergrasp_synergies::pca::pattern_rmse;
-use synergrasp_synergies::{Dataset, StaticConfig, StaticModel};
+use synergrasp_synergies::{StaticConfig, StaticModel};
 
 fn models_dir() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../env/assets/models")
@@ -34,13 +35,13 @@ fn shipped() -> Shipped {
 }
 
 /// The default demonstrations, recorded once per test process.
-fn recorded() -> &'static Dataset {
-    static DS: OnceLock<Dataset> = OnceLock::new();
-    DS.get_or_init(|| {
+fn recorded() -> &'static Recording {
+    static REC: OnceLock<Recording> = OnceLock::new();
+    REC.get_or_init(|| {
         let t0 = Instant::now();
         let rec = record_dataset(&RecordConfig::default(), &()).expect("the default recording");
         eprintln!("recorded the default demonstrations ({} grasps) in {:.1} s", rec.dataset.len(), t0.elapsed().as_secs_f64());
-        rec.dataset
+        rec
     })
 }
 
@@ -75,13 +76,20 @@ fn shipped_models_load_and_belong_together() {
 #[test]
 fn shipped_models_are_recreated_from_the_default_demonstrations() {
     let s = shipped();
-    let ds = recorded();
+    let rec = recorded();
+    let ds = &rec.dataset;
     assert_eq!(
         ds.content_hash(),
         s.static_model.dataset_hash,
         "the default demonstrations recorded now differ from those the shipped models were made from: \
          the demonstrator or the world changed; re-create the models with scripts/ship-models"
     );
+    // the shipped recording summary (the environment reads its pilot table) is this recording's,
+    // but for the wall time
+    let mut summary = serde_json::to_value(&rec.summary).unwrap();
+    summary.as_object_mut().unwrap().remove("wall_s");
+    let shipped_summary: serde_json::Value = serde_json::from_slice(&std::fs::read(models_dir().join("demos_summary.json")).unwrap()).unwrap();
+    assert_eq!(summary, shipped_summary, "env/assets/models/demos_summary.json is not the default recording's summary");
     // the fits after the recording are deterministic: bitwise the shipped files
     let (refit, _) = StaticModel::fit(ds, &StaticConfig::default()).unwrap();
     assert_eq!(refit.to_bytes().unwrap(), std::fs::read(models_dir().join("static.safetensors")).unwrap());
