@@ -328,6 +328,9 @@ impl VecEnv {
     }
 }
 
+/// Environments re-seeded alone after a batch reset: (index, first observation).
+type Reseeded = Vec<(usize, Vec<f32>)>;
+
 #[pymethods]
 impl VecEnv {
     /// `num_envs` environments of one configuration (JSON of an `EnvConfig`).
@@ -342,7 +345,8 @@ impl VecEnv {
 
     /// Resets every environment. `seeds`: None (continue every generator), an int s
     /// (environment i seeded s + i), or a list with one int-or-None per environment.
-    /// Returns the observations, shape (num_envs, observation_dim).
+    /// Returns the observations, shape (num_envs, observation_dim); the reset infos are
+    /// `current_infos()` (with a list of seeds that is not s, s + 1, ..., `infos()` is not).
     #[pyo3(signature = (seeds=None))]
     fn reset<'py>(&mut self, py: Python<'py>, seeds: Option<Bound<'py, PyAny>>) -> PyResult<Bound<'py, PyArray2<f32>>> {
         let n = self.inner.num_envs();
@@ -365,7 +369,7 @@ impl VecEnv {
         };
         let v = &mut self.inner;
         let r = py.detach(|| {
-            guarded(|| -> Result<Option<Vec<(usize, Vec<f32>)>>, EnvError> {
+            guarded(|| -> Result<Option<Reseeded>, EnvError> {
                 v.reset(base)?;
                 if base.is_some() || per_env.iter().all(Option::is_none) {
                     return Ok(None);

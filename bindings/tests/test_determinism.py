@@ -128,10 +128,13 @@ def test_gymnasium_vector_env_i_equals_a_single_env_seeded_seed_plus_i_across_au
 
 def test_vector_env_seed_lists_seed_each_environment():
     venv = synergrasp.GraspVectorEnv(3, action_type="static")
-    obs, _ = venv.reset(seed=[7, None, 2])
+    obs, infos = venv.reset(seed=[7, None, 2])
     env = synergrasp.GraspEnv(action_type="static")
-    assert np.array_equal(obs[0], env.reset(seed=7)[0])
-    assert np.array_equal(obs[2], env.reset(seed=2)[0])
+    for i, s in ((0, 7), (2, 2)):
+        single, info = env.reset(seed=s)
+        assert np.array_equal(obs[i], single)
+        assert infos["object_scales"][i].tolist() == info["object_scales"].tolist()
+        assert (infos["object"][i], infos["grasp_type"][i]) == (info["object"], info["grasp_type"])
     obs2, _ = venv.reset(seed=[7, 8, 9])  # s, s+1, s+2: one seeded call in Rust
     assert np.array_equal(obs2[0], obs[0])
     assert np.array_equal(obs2[1], env.reset(seed=8)[0])

@@ -78,7 +78,7 @@ class SynergraspVecEnv(VecEnv):
             raise ValueError(f"synergrasp environments take no reset options; got {self._options}")
         seeds = self._seeds
         obs = self._native.reset(None if all(s is None for s in seeds) else [None if s is None else int(s) for s in seeds])
-        self.reset_infos = self._native.infos()
+        self.reset_infos = self._native.current_infos()
         self._reset_seeds()
         self._reset_options()
         self._actions = None

@@ -68,7 +68,7 @@ class GraspVectorEnv(VectorEnv):
             super().reset(seed=seeds)  # self.np_random
         obs = self._native.reset(seeds)
         infos: dict[str, Any] = {}
-        for i, info in enumerate(self._native.infos()):
+        for i, info in enumerate(self._native.current_infos()):
             infos = self._add_info(infos, info, i)
         return obs, infos
 
