@@ -337,30 +337,9 @@ mod plots {
         format!("plot: {e}")
     }
 
-    /// Registers a font once; whether text can be drawn.
+    /// Whether text can be drawn (a font is registered once, see [`crate::plot_font`]).
     fn font() -> bool {
-        static OK: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
-        *OK.get_or_init(|| {
-            let mut paths: Vec<PathBuf> = std::env::var_os("SYNERGRASP_FONT").map(PathBuf::from).into_iter().collect();
-            for p in [
-                "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf",
-                "/usr/share/fonts/TTF/DejaVuSans.ttf",
-                "/usr/share/fonts/dejavu/DejaVuSans.ttf",
-                "/Library/Fonts/Arial.ttf",
-                "C:\\Windows\\Fonts\\arial.ttf",
-            ] {
-                paths.push(p.into());
-            }
-            for p in paths {
-                if let Ok(b) = std::fs::read(&p) {
-                    let b: &'static [u8] = Box::leak(b.into_boxed_slice());
-                    if plotters::style::register_font("sans-serif", FontStyle::Normal, b).is_ok() {
-                        return true;
-                    }
-                }
-            }
-            false
-        })
+        crate::plot_font()
     }
 
     const COLORS: [RGBColor; 3] = [RGBColor(214, 39, 40), RGBColor(44, 160, 44), RGBColor(31, 119, 180)];

@@ -3,6 +3,7 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand, ValueEnum};
 
+mod cmd_ablate;
 mod cmd_assets;
 mod cmd_bench;
 mod cmd_calibrate;
@@ -14,6 +15,9 @@ mod cmd_quality;
 mod cmd_rollout;
 mod cmd_scene;
 mod cmd_train_dynamic;
+mod fonts;
+
+pub use fonts::plot_font;
 
 /// synergrasp: a grasping RL environment with a human-like hand acting in force synergy spaces.
 #[derive(Parser, Debug)]
@@ -71,6 +75,10 @@ enum Cmd {
     /// Measure the environment's speed against raw MuJoCo on the same scenes (efficiency),
     /// the reset, decoder-step and epsilon times, and the VecEnv's throughput.
     Bench(cmd_bench::BenchArgs),
+    /// The synergy-space ablation: action spaces x modes x policies x grasp types, seeded
+    /// episodes per cell; success, epsilon, return, force and human-likeness with 95 % intervals,
+    /// as CSV, JSON, markdown and PNG plots.
+    Ablate(cmd_ablate::AblateArgs),
 }
 
 fn main() -> ExitCode {
@@ -87,5 +95,6 @@ fn main() -> ExitCode {
         Cmd::TrainDynamic(args) => cmd_train_dynamic::run(&args),
         Cmd::Rollout(args) => cmd_rollout::run(&args),
         Cmd::Bench(args) => cmd_bench::run(&args),
+        Cmd::Ablate(args) => cmd_ablate::run_cmd(&args),
     }
 }

@@ -5,8 +5,10 @@
 //!   (the scripted demonstrator, raw space);
 //! - [`mlp`]: [`Mlp`], a stable-baselines3 actor exported to safetensors;
 //! - [`demonstrator`]: the scripted, human-like demonstrator that records the data set;
-//! - [`rollout`]: episodes of a policy and their figures.
+//! - [`rollout`]: episodes of a policy and their figures;
+//! - [`ablation`]: action spaces x modes x policies x grasp types, with confidence intervals.
 
+pub mod ablation;
 pub mod demonstrator;
 pub mod error;
 pub mod mlp;
