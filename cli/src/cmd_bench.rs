@@ -1,14 +1,13 @@
 //! `synergrasp bench`: the environment's speed against raw MuJoCo on the same scene, in one run.
 //!
-//! Raw physics is measured on a copy of each episode's model and start state, stepped with the
-//! controls and mount positions the environment applied (held over each control step), so it
-//! does the same contact work; the environment's own cost (decoder, force controller, epsilon at
-//! every step, observation) is what `efficiency` = env_steps_per_s * frame_skip /
-//! physics_steps_per_s leaves out of 1.
+//! Raw physics is `mj_step` itself, timed call by call inside the same episodes (the same scenes,
+//! the same states, the same contacts); the environment's own cost (decoder, force controller,
+//! epsilon at every step, observation, the lift) is what `efficiency` = env_steps_per_s *
+//! frame_skip / physics_steps_per_s leaves out of 1. (Replaying the episode's controls on a copy
+//! instead drifts to other states: the controller changes its controls at every physics step.)
 use std::process::ExitCode;
 use std::time::Instant;
 
-use mujoco_rs::prelude::*;
 use serde::Serialize;
 use synergrasp_env::quality::QualitySolver;
 use synergrasp_env::quality::mujoco::contacts;
@@ -41,7 +40,7 @@ pub struct BenchArgs {
 /// The figures.
 #[derive(Serialize, Debug)]
 pub struct BenchReport {
-    /// Raw `mj_step` per second on the same scenes and states.
+    /// Raw `mj_step` calls per second: the calls of the measured episodes, timed one by one.
     pub physics_steps_per_s: f64,
     /// `GraspEnv::step` per second (the policy's time excluded).
     pub env_steps_per_s: f64,
@@ -94,18 +93,15 @@ fn measure(args: &BenchArgs) -> Result<BenchReport, Box<dyn std::error::Error>> 
     let fs = env.frame_skip();
     let mut policy = HumanPrior;
     let mut action = vec![0.0f32; env.action_dim()];
-    let (mut env_time, mut raw_time, mut reset_time) = (0.0, 0.0, 0.0);
-    let (mut env_steps, mut raw_steps) = (0usize, 0usize);
+    let (mut env_time, mut reset_time) = (0.0, 0.0);
+    let mut env_steps = 0usize;
     let mut held_contacts = None;
+    env.set_physics_timing(true);
     for e in 0..args.episodes {
         let t = Instant::now();
         env.reset(Some(e as u64))?;
         reset_time += t.elapsed().as_secs_f64();
         policy.reset(&env)?;
-        // the raw copy: same model (with this episode's randomisation) and start state
-        let mut raw = MjData::new(std::sync::Arc::new(env.world().model().clone()));
-        copy_state(&env.world().data, &mut raw);
-        let mut controls: Vec<(Vec<f64>, [f64; 3])> = Vec::new();
         loop {
             let obs = env.observation().to_vec();
             policy.act(&env, &obs, &mut action)?;
@@ -113,26 +109,17 @@ fn measure(args: &BenchArgs) -> Result<BenchReport, Box<dyn std::error::Error>> 
             let s = env.step(&action)?;
             env_time += t.elapsed().as_secs_f64();
             env_steps += 1;
-            let d = &env.world().data;
-            controls.push((d.ctrl().to_vec(), d.mocap_pos()[0]));
             if s.terminated || s.truncated {
                 if env.info().is_success && held_contacts.is_none() {
-                    held_contacts = Some((contacts(d, env.world().ids.object_body, &env.world().ids.hand_bodies), env.world().quality_params()));
+                    let w = env.world();
+                    held_contacts = Some((contacts(&w.data, w.ids.object_body, &w.ids.hand_bodies), w.quality_params()));
                 }
                 break;
             }
         }
-        let t = Instant::now();
-        for (ctrl, mocap) in &controls {
-            raw.ctrl_mut().copy_from_slice(ctrl);
-            raw.mocap_pos_mut()[0] = *mocap;
-            for _ in 0..fs {
-                raw.step();
-            }
-        }
-        raw_time += t.elapsed().as_secs_f64();
-        raw_steps += controls.len() * fs;
     }
+    let (raw_time, raw_steps) = env.physics_timing();
+    let (raw_time, raw_steps) = (raw_time.as_secs_f64(), raw_steps as usize);
     // decoder step
     let models = synergrasp_env::models::shipped()?;
     let mut dec = models.dynamic.decoder();
@@ -186,14 +173,4 @@ fn measure(args: &BenchArgs) -> Result<BenchReport, Box<dyn std::error::Error>> 
         threads: rayon::current_num_threads(),
         action_type: args.action_type.to_string(),
     })
-}
-
-fn copy_state<A: mujoco_rs::wrappers::mj_model::traits::ModelType, B: mujoco_rs::wrappers::mj_model::traits::ModelType>(from: &MjData<A>, to: &mut MjData<B>) {
-    to.qpos_mut().copy_from_slice(from.qpos());
-    to.qvel_mut().copy_from_slice(from.qvel());
-    to.act_mut().copy_from_slice(from.act());
-    to.ctrl_mut().copy_from_slice(from.ctrl());
-    to.mocap_pos_mut().copy_from_slice(from.mocap_pos());
-    to.mocap_quat_mut().copy_from_slice(from.mocap_quat());
-    to.forward();
 }

@@ -42,6 +42,8 @@ pub struct GraspRun {
     reference: Option<[f64; 3]>,
     displacement: f64,
     current: f64,
+    /// When set: the time spent in `mj_step` and the number of calls (for benchmarks).
+    timing: Option<(std::time::Duration, u64)>,
 }
 
 impl GraspRun {
@@ -54,7 +56,7 @@ impl GraspRun {
     /// Starts an episode from the world's current state (after `mj_forward`).
     pub fn from_here(world: &World, protocol: Protocol) -> GraspRun {
         let ctl = ForceController::new(world.data.model(), world.control.clone());
-        let mut run = GraspRun { protocol, ctl, step: 0, mount_z0: 0.0, object_z0: 0.0, reference: None, displacement: 0.0, current: 0.0 };
+        let mut run = GraspRun { protocol, ctl, step: 0, mount_z0: 0.0, object_z0: 0.0, reference: None, displacement: 0.0, current: 0.0, timing: None };
         run.restart(world);
         run
     }
@@ -93,7 +95,15 @@ impl GraspRun {
                 world.data.mocap_pos_mut()[0][2] = self.mount_z0 + p.lift_height_m * s * s * (3.0 - 2.0 * s);
             }
             self.ctl.apply(&mut world.data, targets);
-            world.data.step();
+            match &mut self.timing {
+                None => world.data.step(),
+                Some((t, n)) => {
+                    let start = std::time::Instant::now();
+                    world.data.step();
+                    *t += start.elapsed();
+                    *n += 1;
+                }
+            }
         }
         self.step += 1;
         if self.step == p.lift_from_step {
@@ -112,6 +122,16 @@ impl GraspRun {
     pub fn held(&self, world: &World) -> bool {
         let lift = world.data.xipos()[world.ids.object_body][2] - self.object_z0;
         self.reference.is_some() && self.displacement < self.protocol.hold_tolerance_m && lift > 0.5 * self.protocol.lift_height_m * self.lift_fraction()
+    }
+
+    /// Starts (or stops, `false`) timing the `mj_step` calls, from zero.
+    pub fn set_timing(&mut self, on: bool) {
+        self.timing = on.then_some((std::time::Duration::ZERO, 0));
+    }
+
+    /// Time spent in `mj_step` and the number of calls since timing started.
+    pub fn timing(&self) -> Option<(std::time::Duration, u64)> {
+        self.timing
     }
 
     /// Whether the lift has started (the reference place in the palm is taken).

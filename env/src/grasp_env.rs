@@ -379,6 +379,19 @@ impl GraspEnv {
         self.worlds[self.scenarios[self.current].world].run.step_index()
     }
 
+    /// Starts (or stops) timing the physics: the time spent in `mj_step` itself, and its calls,
+    /// summed over all scenarios from now (for `synergrasp bench`).
+    pub fn set_physics_timing(&mut self, on: bool) {
+        for w in &mut self.worlds {
+            w.run.set_timing(on);
+        }
+    }
+
+    /// Time in `mj_step` and calls since [`Self::set_physics_timing`].
+    pub fn physics_timing(&self) -> (std::time::Duration, u64) {
+        self.worlds.iter().filter_map(|w| w.run.timing()).fold((std::time::Duration::ZERO, 0), |a, b| (a.0 + b.0, a.1 + b.1))
+    }
+
     /// The current observation.
     pub fn observation(&self) -> &[f32] {
         &self.obs
