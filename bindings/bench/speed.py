@@ -1,5 +1,8 @@
 """Speed of the Python bindings, side by side in one run (a benchmark, not a test).
 
+Each comparison is interleaved (episode by episode, or in chunks of 10 batch steps), so that both
+sides see the same load of a shared machine; the ratios are the figures to read.
+
 1. ``env.step`` from Python (``synergrasp.GraspEnv``, the GIL released inside) against raw
    ``mj_step`` of the same scenes in the ``mujoco`` Python package: each episode's scene is loaded
    from ``env.scene_xml()``, reset to keyframe 0 (the pre-shape) with the episode's start state,
@@ -17,7 +20,7 @@ The randomisation of mass and friction is off (scales 1), so that the scene of `
 the model the environment steps; the policy is the zero action (the centre of the human-like
 region of the space), the same in every measurement.
 
-    .venv/bin/python bindings/bench/speed.py [--action-type static] [--episodes 20] [--num-envs 8] [--ppo] [--json]
+    .venv/bin/python bindings/bench/speed.py [--action-type static] [--episodes 20] [--num-envs 8] [--ppo] [--rust] [--json]
 """
 
 from __future__ import annotations
@@ -29,6 +32,10 @@ import platform
 import time
 
 import numpy as np
+
+# no rendering here; and under MUJOCO_GL=osmesa, importing mujoco before torch imports triton
+# (as PPO does) crashes the process (two LLVMs; google-deepmind/mujoco issue 644)
+os.environ["MUJOCO_GL"] = "disable"
 
 
 def env_kwargs(action_type: str) -> dict:
@@ -44,42 +51,30 @@ def measure_env(action_type: str, episodes: int) -> dict:
     zero = np.zeros(env.action_space.shape, np.float32)
     fs = env.frame_skip
 
-    # 1a. env.step from Python, timed alone
-    steps, elapsed = 0, 0.0
-    for e in range(episodes):
-        env.reset(seed=e)
-        while True:
-            t0 = time.perf_counter()
-            _, _, term, trunc, _ = env.step(zero)
-            elapsed += time.perf_counter() - t0
-            steps += 1
-            if term or trunc:
-                break
-    env_steps_per_s = steps / elapsed
-
-    # 1b. record each episode's start state, controls and mount positions (untimed)
-    recorded = []
+    # per episode, paired so that both see the same machine load: (a) env.step from Python,
+    # timed alone, recording the start state and after each step the controls and mount
+    # positions (untimed); (b) at once, the same physics in the mujoco Python package
+    models: dict[str, tuple] = {}
+    steps, elapsed, physics_steps, physics_elapsed = 0, 0.0, 0, 0.0
     for e in range(episodes):
         env.reset(seed=e)
         start = (env.qpos(), env.qvel(), env.mocap_pos(), env.mocap_quat())
         controls = []
         while True:
+            t0 = time.perf_counter()
             _, _, term, trunc, _ = env.step(zero)
+            elapsed += time.perf_counter() - t0
+            steps += 1
             controls.append((env._native.ctrl(), env.mocap_pos()))
             if term or trunc:
                 break
-        recorded.append((env.scene_xml(), start, controls))
-
-    # 1c. the same physics in the mujoco Python package
-    models: dict[str, tuple] = {}
-    physics_steps, physics_elapsed = 0, 0.0
-    for xml, (qpos, qvel, mpos, mquat), controls in recorded:
+        xml = env.scene_xml()
         if xml not in models:
             m = mujoco.MjModel.from_xml_string(xml)
             models[xml] = (m, mujoco.MjData(m))
         m, d = models[xml]
         mujoco.mj_resetDataKeyframe(m, d, 0)
-        d.qpos[:], d.qvel[:], d.mocap_pos[:], d.mocap_quat[:] = qpos, qvel, mpos, mquat
+        d.qpos[:], d.qvel[:], d.mocap_pos[:], d.mocap_quat[:] = start
         mujoco.mj_forward(m, d)
         t0 = time.perf_counter()
         for ctrl, mocap in controls:
@@ -88,6 +83,7 @@ def measure_env(action_type: str, episodes: int) -> dict:
             mujoco.mj_step(m, d, nstep=fs)
         physics_elapsed += time.perf_counter() - t0
         physics_steps += fs * len(controls)
+    env_steps_per_s = steps / elapsed
     physics_steps_per_s = physics_steps / physics_elapsed
     return {
         "action_type": action_type,
@@ -106,20 +102,21 @@ def measure_vec(action_type: str, num_envs: int, batch_steps: int) -> dict:
     import synergrasp
 
     kw = env_kwargs(action_type)
-    zeros = None
-
-    def run(venv) -> float:
-        nonlocal zeros
-        venv.seed(0)
-        venv.reset()
-        zeros = np.zeros((num_envs,) + venv.action_space.shape, np.float32)
-        t0 = time.perf_counter()
-        for _ in range(batch_steps):
-            venv.step(zeros)
-        return num_envs * batch_steps / (time.perf_counter() - t0)
-
-    ours = run(synergrasp.make_vec(num_envs, **kw))
-    dummy = run(DummyVecEnv([lambda: synergrasp.GraspEnv(**kw) for _ in range(num_envs)]))
+    venvs = [synergrasp.make_vec(num_envs, **kw), DummyVecEnv([lambda: synergrasp.GraspEnv(**kw) for _ in range(num_envs)])]
+    elapsed = [0.0, 0.0]
+    zeros = np.zeros((num_envs,) + venvs[0].action_space.shape, np.float32)
+    for v in venvs:
+        v.seed(0)
+        v.reset()
+    # alternating chunks of 10 batch steps, so that both see the same machine load
+    for _ in range(max(1, batch_steps // 10)):
+        for k, v in enumerate(venvs):
+            t0 = time.perf_counter()
+            for _ in range(10):
+                v.step(zeros)
+            elapsed[k] += time.perf_counter() - t0
+    done = num_envs * 10 * max(1, batch_steps // 10)
+    ours, dummy = done / elapsed[0], done / elapsed[1]
     return {"num_envs": num_envs, "batch_steps": batch_steps, "vec_env_steps_per_s": ours, "dummy_vec_env_steps_per_s": dummy, "speedup": ours / dummy}
 
 
@@ -137,6 +134,18 @@ def measure_ppo(action_type: str, num_envs: int, timesteps: int) -> dict:
     return {"ppo_timesteps": model.num_timesteps, "ppo_timesteps_per_s": model.num_timesteps / (time.perf_counter() - t0), "ppo_num_envs": num_envs}
 
 
+def measure_rust(action_type: str) -> dict:
+    """`synergrasp bench --json` of the same action type (the Rust env without Python), for the
+    cost of the Python layer; run after the rest, so not interleaved."""
+    import pathlib
+    import subprocess
+
+    root = pathlib.Path(__file__).resolve().parents[2]
+    out = subprocess.run([root / "target" / "release" / "synergrasp", "bench", "--json", "--action-type", action_type], check=True, capture_output=True, text=True).stdout
+    r = json.loads(out)
+    return {"rust_env_steps_per_s": r["env_steps_per_s"], "rust_physics_steps_per_s": r["physics_steps_per_s"], "rust_efficiency": r["efficiency"], "rust_vec_env_steps_per_s": r["vec_env_steps_per_s"]}
+
+
 def main() -> None:
     p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     p.add_argument("--action-type", default="dynamic", choices=["dynamic", "static", "raw"])
@@ -145,22 +154,28 @@ def main() -> None:
     p.add_argument("--batch-steps", type=int, default=100, help="batch steps of the VecEnv measurements")
     p.add_argument("--ppo", action="store_true", help="also PPO timesteps/s")
     p.add_argument("--ppo-timesteps", type=int, default=8192)
+    p.add_argument("--rust", action="store_true", help="also `synergrasp bench` (target/release/synergrasp) for the Rust figures")
     p.add_argument("--json", action="store_true")
     a = p.parse_args()
-    report = {"machine": f"{platform.processor() or platform.machine()}, {os.cpu_count()} cores"}
+    report = {"machine": f"{platform.processor() or platform.machine()}, {os.cpu_count()} cores", "load_average_before": os.getloadavg()[0]}
     report.update(measure_env(a.action_type, a.episodes))
     report.update(measure_vec(a.action_type, a.num_envs, a.batch_steps))
     if a.ppo:
         report.update(measure_ppo(a.action_type, a.num_envs, a.ppo_timesteps))
+    if a.rust:
+        report.update(measure_rust(a.action_type))
+    report["load_average_after"] = os.getloadavg()[0]
     if a.json:
         print(json.dumps(report, indent=2))
         return
     r = report
-    print(f"action type {r['action_type']}, {r['episodes']} episodes ({r['env_steps']} env steps), frame_skip {r['frame_skip']}; {r['machine']}")
+    print(f"action type {r['action_type']}, {r['episodes']} episodes ({r['env_steps']} env steps), frame_skip {r['frame_skip']}; {r['machine']}, load {r['load_average_before']:.1f} -> {r['load_average_after']:.1f}")
     print(f"  mj_step (mujoco Python, same scenes)  {r['physics_steps_per_s']:>10.0f} physics steps/s")
     print(f"  env.step from Python                  {r['env_steps_per_s']:>10.1f} steps/s -> efficiency {r['efficiency']:.3f}")
     print(f"  make_vec({r['num_envs']})                          {r['vec_env_steps_per_s']:>10.1f} env steps/s")
     print(f"  DummyVecEnv({r['num_envs']})                       {r['dummy_vec_env_steps_per_s']:>10.1f} env steps/s -> x{r['speedup']:.2f}")
+    if "rust_env_steps_per_s" in r:
+        print(f"  Rust (synergrasp bench): env {r['rust_env_steps_per_s']:.1f} steps/s, efficiency {r['rust_efficiency']:.3f}, vec env {r['rust_vec_env_steps_per_s']:.1f} steps/s")
     if "ppo_timesteps_per_s" in r:
         print(f"  PPO on make_vec({r['ppo_num_envs']})                  {r['ppo_timesteps_per_s']:>10.1f} timesteps/s")
 
