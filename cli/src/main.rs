@@ -12,10 +12,12 @@ mod cmd_demos;
 mod cmd_evaluate;
 mod cmd_list;
 mod cmd_quality;
+mod cmd_reproduce;
 mod cmd_rollout;
 mod cmd_scene;
 mod cmd_train_dynamic;
 mod fonts;
+mod report;
 
 pub use fonts::plot_font;
 
@@ -79,6 +81,10 @@ enum Cmd {
     /// episodes per cell; success, epsilon, return, force and human-likeness with 95 % intervals,
     /// as CSV, JSON, markdown and PNG plots.
     Ablate(cmd_ablate::AblateArgs),
+    /// The main job: world check, demonstrations, static and dynamic synergies, their
+    /// evaluation, the ablation and the speed figures, then REPORT.md (stages whose inputs have
+    /// not changed are skipped).
+    Reproduce(cmd_reproduce::ReproduceArgs),
 }
 
 fn main() -> ExitCode {
@@ -96,5 +102,6 @@ fn main() -> ExitCode {
         Cmd::Rollout(args) => cmd_rollout::run(&args),
         Cmd::Bench(args) => cmd_bench::run(&args),
         Cmd::Ablate(args) => cmd_ablate::run_cmd(&args),
+        Cmd::Reproduce(args) => cmd_reproduce::run(&args),
     }
 }

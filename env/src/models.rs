@@ -21,7 +21,8 @@ pub struct SynergyModels {
     pub temporal: DynamicTemporal,
     /// The (object, grasp type) pairs the demonstrations behind the models hold (their pilot
     /// held at least once), when known: the shipped models know theirs
-    /// (`env/assets/models/demos_summary.json`), models loaded from files do not.
+    /// (`env/assets/models/demos_summary.json`); models loaded from files know them when a
+    /// `demos_summary.json` (of `synergrasp demos --summary`) lies next to the dynamic model.
     pub recorded_pairs: Option<Vec<(String, String)>>,
 }
 
@@ -48,7 +49,21 @@ impl SynergyModels {
             Some(p) => DynamicTemporal::load(p).map_err(|e| model_error("dynamic temporal model", e))?,
             None => ship.as_ref().expect("shipped loaded").temporal.clone(),
         };
-        Self::from_parts(static_model, dynamic, temporal)
+        let mut models = Self::from_parts(static_model, dynamic, temporal)?;
+        // the demonstrations' pilot table, next to the dynamic model when it comes from a file
+        let summary = match dynamic_path {
+            Some(p) => p.parent().map(|d| d.join("demos_summary.json")).filter(|s| s.exists()),
+            None => None,
+        };
+        let pairs = match summary {
+            Some(s) => {
+                let text = std::fs::read_to_string(&s).map_err(|e| model_error(&s.display().to_string(), e))?;
+                Some(recorded_pairs(&text).map_err(|e| model_error(&s.display().to_string(), e))?)
+            }
+            None => ship.as_ref().and_then(|m| m.recorded_pairs.clone()),
+        };
+        Arc::get_mut(&mut models).expect("just made").recorded_pairs = pairs;
+        Ok(models)
     }
 
     /// Checks that the parts belong together.

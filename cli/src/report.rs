@@ -1,0 +1,173 @@
+//! `REPORT.md` of `synergrasp reproduce`, written from the stages' JSON files (no figure is
+//! copied by hand, so the report cannot drift from the results).
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
+use serde_json::Value;
+
+fn load(path: &Path) -> Result<Value, String> {
+    let t = std::fs::read_to_string(path).map_err(|e| format!("cannot read {}: {e}", path.display()))?;
+    serde_json::from_str(&t).map_err(|e| format!("{}: {e}", path.display()))
+}
+
+fn f(v: &Value, key: &str) -> f64 {
+    v.get(key).and_then(Value::as_f64).unwrap_or(f64::NAN)
+}
+
+fn machine() -> String {
+    let cpu = std::fs::read_to_string("/proc/cpuinfo")
+        .ok()
+        .and_then(|t| t.lines().find(|l| l.starts_with("model name")).and_then(|l| l.split(':').nth(1)).map(|s| s.trim().to_string()))
+        .unwrap_or_else(|| "unknown CPU".into());
+    format!("{} x {cpu}", std::thread::available_parallelism().map_or(1, |n| n.get()))
+}
+
+/// Writes `out/REPORT.md`; returns its path.
+pub fn write(out: &Path, quick: bool, timings: &[(String, f64, bool)], wall_s: f64) -> Result<PathBuf, String> {
+    let ev = load(&out.join("evaluate.json"))?;
+    let world = load(&out.join("world_check.json"))?;
+    let cells = load(&out.join("ablation/ablation.json"))?;
+    let bench = load(&out.join("bench.json"))?;
+    let demos = load(&out.join("demos_summary.json"))?;
+    let (st, dy) = (&ev["static"], &ev["dynamic"]);
+    let mut r = String::new();
+    let w = &mut r;
+    writeln!(w, "# synergrasp: reproduction report\n").unwrap();
+    writeln!(
+        w,
+        "Written by `synergrasp reproduce{}` from the JSON files next to it; machine: {}. Wall time of this run: {wall_s:.0} s.\n",
+        if quick { " --quick" } else { "" },
+        machine()
+    )
+    .unwrap();
+    if quick {
+        writeln!(w, "**Quick mode**: 100 + 100 training epochs instead of the paper's 1500 + 1500, 5 episodes per ablation cell (20 by default); the figures below are not the reference ones.\n").unwrap();
+    }
+    writeln!(w, "| stage | seconds |\n|---|---|").unwrap();
+    for (name, s, skipped) in timings {
+        writeln!(w, "| {name} | {} |", if *skipped { "up to date".to_string() } else { format!("{s:.0}") }).unwrap();
+    }
+
+    // 1. the world
+    let pairs = world.as_array().cloned().unwrap_or_default();
+    let held: Vec<String> = pairs.iter().filter(|p| p["held"].as_bool() == Some(true)).map(|p| format!("{}/{}", p["object"].as_str().unwrap_or("?"), p["grasp"].as_str().unwrap_or("?"))).collect();
+    writeln!(w, "\n## 1. The world\n").unwrap();
+    writeln!(
+        w,
+        "`synergrasp check`: from each pre-shape the hand closes with 5 N on every channel the grasp type loads, lifts 10 cm and holds 2 s. **{} of {} (object, grasp type) pairs hold**: {}.\n",
+        held.len(),
+        pairs.len(),
+        held.join(", ")
+    )
+    .unwrap();
+    writeln!(
+        w,
+        "Demonstrations (`synergrasp demos`): {} grasps recorded, {} attempts dropped (the object fell), F_max = {:.2} N (the paper's glove data: 32.4 N).",
+        demos["grasps"], demos["dropped"], f(&demos, "max_force_n")
+    )
+    .unwrap();
+
+    // 2. the paper
+    writeln!(w, "\n## 2. Reproduction of the paper\n").unwrap();
+    writeln!(w, "| figure | paper | here |\n|---|---|---|").unwrap();
+    writeln!(w, "| static reproduction RMSE, k = 8, all grasps | 0.32 N (0.98 %) | {:.3} N ({:.2} %) |", f(st, "rmse_n"), f(st, "rmse_pct")).unwrap();
+    writeln!(w, "| dynamic reproduction RMSE, test split | 0.65 N (1.99 %) | {:.3} N ({:.2} %) |", f(dy, "rmse_n_test"), f(dy, "rmse_pct_test")).unwrap();
+    writeln!(w, "| dynamic reproduction RMSE, all grasps | 0.61 N (1.88 %) | {:.3} N ({:.2} %) |", f(dy, "rmse_n_all"), f(dy, "rmse_pct_all")).unwrap();
+    writeln!(w, "| PCA components for 95 % of the variance | 8 | {} |", st["components_95"]).unwrap();
+    writeln!(w, "| grasp-type separation (leave-one-out nearest centroid), static / dynamic | dynamic separates better | {:.3} / {:.3} |", f(st, "separation_accuracy"), f(dy, "separation_accuracy")).unwrap();
+    writeln!(w, "\nPer grasp type (the paper's Fig. 8), RMSE in % of F_max:\n\n| grasp type | grasps | static | dynamic |\n|---|---|---|---|").unwrap();
+    if let Some(types) = st["per_type"].as_object() {
+        for (g, v) in types {
+            let d = dy["per_type"].get(g).map_or(f64::NAN, |x| f(x, "rmse_pct"));
+            writeln!(w, "| {g} | {} | {:.2} | {d:.2} |", v["n"], f(v, "rmse_pct")).unwrap();
+        }
+    }
+    let (sep_s, sep_d) = (f(st, "separation_accuracy"), f(dy, "separation_accuracy"));
+    writeln!(
+        w,
+        "\nPercentages are of this data set's F_max. The demonstrations are simulated (a scripted, human-like strategy on this hand, recorded from its touch sensors), not the paper's glove recordings, and {} of the paper's 16 grasp types hold in this world; the errors are therefore not expected to match the paper's to the digit. {} components explain 95 % of the variance (the paper: 8), and the dynamic space separates the grasp types {} the static one ({sep_d:.3} vs {sep_s:.3}){}.\n",
+        st["per_type"].as_object().map_or(0, |m| m.len()),
+        st["components_95"],
+        if sep_d > sep_s { "better than" } else { "less well than" },
+        if quick { "; in quick mode the dynamic model is far from trained" } else { "" }
+    )
+    .unwrap();
+    for (file, caption) in [
+        ("plots/fig2_synergy_trajectories.png", "Fig. 2: grasps as trajectories in the first static synergies"),
+        ("plots/fig3_gmr_means.png", "Fig. 3: per-type GMR means E_g(t) with +-1 sd, static space"),
+        ("plots/fig6_dynamic_trajectories.png", "Fig. 6: grasps in the dynamic (LSTM latent) space"),
+        ("plots/fig7_dynamic_gmr_means.png", "Fig. 7: per-type GMR means in the dynamic space"),
+        ("plots/fig8_reproduction_error.png", "Fig. 8: static reproduction error per grasp type"),
+        ("plots/fig8b_reproduction_error_static_vs_dynamic.png", "Fig. 8b: static vs dynamic reproduction error per grasp type"),
+        ("plots/fig9a_palmar_pinch.png", "Fig. 9a: generated vs demonstrated patterns, static model"),
+        ("plots/fig9b_palmar_pinch_dynamic.png", "Fig. 9b: generated vs demonstrated patterns, dynamic model"),
+    ] {
+        if out.join(file).exists() {
+            writeln!(w, "![{caption}]({file})\n\n*{caption}.*\n").unwrap();
+        }
+    }
+
+    // 3. grasp quality and 4. ablation
+    let cells = cells.as_array().cloned().unwrap_or_default();
+    writeln!(w, "## 3. Grasp quality (epsilon)\n").unwrap();
+    writeln!(
+        w,
+        "Ferrari-Canny epsilon of the measured contact forces (normalised by F_max, torques about the object's centre scaled by 1 / its radius, 8-edge cones) at the last step of each episode, per action space, for the human prior and for replayed demonstrations (absolute mode):\n"
+    )
+    .unwrap();
+    writeln!(w, "| space | human prior | replayed demonstration | random |\n|---|---|---|---|").unwrap();
+    let mut spaces: Vec<String> = Vec::new();
+    for c in &cells {
+        let s = c["space"].as_str().unwrap_or("?").to_string();
+        if !spaces.contains(&s) {
+            spaces.push(s);
+        }
+    }
+    let pooled = |space: &str, mode: &str, policy: &str, key: &str| -> f64 {
+        let sel: Vec<f64> = cells.iter().filter(|c| c["space"] == space && c["mode"] == mode && c["policy"] == policy).map(|c| f(&c[key], "mean")).collect();
+        if sel.is_empty() { f64::NAN } else { sel.iter().sum::<f64>() / sel.len() as f64 }
+    };
+    for s in &spaces {
+        writeln!(w, "| {s} | {:.4} | {:.4} | {:.4} |", pooled(s, "absolute", "human-prior", "epsilon"), pooled(s, "absolute", "replay", "epsilon"), pooled(s, "absolute", "random", "epsilon")).unwrap();
+    }
+    writeln!(
+        w,
+        "\nThe paper's Fig. 11 (epsilon of demonstrated vs synergy-decoded forces on the same final contacts, Simox mode) is not reproduced: the data set keeps the final contacts but not which hand part made each, so decoded channel forces cannot be put on them. The environment's epsilon (`synergrasp quality`, `GraspEnv` info) has both the exact and the `simox` mode.\n"
+    )
+    .unwrap();
+    writeln!(w, "## 4. Ablation over the action spaces\n").unwrap();
+    let abl_md = std::fs::read_to_string(out.join("ablation/ablation.md")).unwrap_or_default();
+    writeln!(w, "`synergrasp ablate` (configuration `ablation.toml`), pooled over grasp types; per-cell figures with 95 % intervals in `ablation/ablation.csv`.\n").unwrap();
+    writeln!(w, "{}", abl_md.lines().skip_while(|l| !l.starts_with('|')).collect::<Vec<_>>().join("\n")).unwrap();
+    writeln!(w, "\n![success by action space](ablation/ablation_success.png)\n\n*Success rate by action space and policy, absolute and residual mode (95 % intervals).*\n").unwrap();
+    writeln!(w, "![success vs human-likeness](ablation/ablation_human_likeness.png)\n\n*Success against the RMSE of the produced force pattern to the nearest demonstration, one point per cell.*\n").unwrap();
+
+    // 5. speed
+    writeln!(w, "## 5. Speed\n").unwrap();
+    writeln!(w, "| figure | value |\n|---|---|").unwrap();
+    for (k, label) in [
+        ("physics_steps_per_s", "raw mj_step per s (the same episodes)"),
+        ("env_steps_per_s", "GraspEnv steps per s (epsilon at every step)"),
+        ("frame_skip", "frame_skip"),
+        ("efficiency", "efficiency = env x frame_skip / physics"),
+        ("reset_us", "reset (µs)"),
+        ("decoder_step_us", "dynamic decoder step (µs)"),
+        ("epsilon_us", "epsilon of a held grasp (µs)"),
+        ("vec_env_steps_per_s", "VecEnv steps per s"),
+        ("num_envs", "VecEnv environments"),
+        ("threads", "threads"),
+    ] {
+        writeln!(w, "| {label} | {} |", bench.get(k).map_or("-".into(), |v| v.as_f64().map_or(v.to_string(), |x| if x.fract() == 0.0 { format!("{x:.0}") } else { format!("{x:.3}") }))).unwrap();
+    }
+
+    // 6. RL
+    writeln!(w, "\n## 6. Reinforcement learning (Python)\n").unwrap();
+    let rl = out.join("rl/summary.md");
+    match std::fs::read_to_string(&rl) {
+        Ok(t) => writeln!(w, "{t}").unwrap(),
+        Err(_) => writeln!(w, "Not run here: `python -m synergrasp.experiments.ablate --timesteps N --seeds K --out {}/rl` trains PPO in each action space and writes `rl/summary.md`, which this report then includes.", out.display()).unwrap(),
+    }
+    let path = out.join("REPORT.md");
+    std::fs::write(&path, r).map_err(|e| format!("cannot write {}: {e}", path.display()))?;
+    Ok(path)
+}
