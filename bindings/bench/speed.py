@@ -5,10 +5,11 @@ sides see the same load of a shared machine; the ratios are the figures to read.
 
 1. ``env.step`` from Python (``synergrasp.GraspEnv``, the GIL released inside) against raw
    ``mj_step`` of the same scenes in the ``mujoco`` Python package: each episode's scene is loaded
-   from ``env.scene_xml()``, reset to keyframe 0 (the pre-shape) with the episode's start state,
-   and stepped with the controls and mount positions the environment applied, held over each
-   control step (``mj_step(m, d, nstep=frame_skip)``), so it does the same contact work, as
-   ``synergrasp bench`` does in Rust. efficiency = env_steps_per_s * frame_skip /
+   from ``env.scene_xml()``; each control step is stepped from the state the environment had
+   before it (qpos, qvel, the solver's warm start, mount pose) with the controls the environment
+   applied, held over the control step, and the mount moved along the same segment
+   (``mj_step(m, d, nstep=frame_skip)``, or step by step while it lifts), so it does the same
+   contact work without drifting to other states. efficiency = env_steps_per_s * frame_skip /
    physics_steps_per_s: the share of the time spent in physics; what is missing from 1 is the
    environment's own work (decoder, force controller, epsilon at every step, observation, info
    dict) and the Python call.
@@ -52,20 +53,23 @@ def measure_env(action_type: str, episodes: int) -> dict:
     fs = env.frame_skip
 
     # per episode, paired so that both see the same machine load: (a) env.step from Python,
-    # timed alone, recording the start state and after each step the controls and mount
-    # positions (untimed); (b) at once, the same physics in the mujoco Python package
+    # timed alone, recording (untimed) the physics state before each control step and the
+    # controls and mount position after it; (b) at once, the same physics in the mujoco Python
+    # package: each control step from the recorded state (so the copy cannot drift to other
+    # contacts), frame_skip mj_steps with those controls and mount position held
     models: dict[str, tuple] = {}
     steps, elapsed, physics_steps, physics_elapsed = 0, 0.0, 0, 0.0
+    native = env._native
     for e in range(episodes):
         env.reset(seed=e)
-        start = (env.qpos(), env.qvel(), env.mocap_pos(), env.mocap_quat())
-        controls = []
+        record = []
         while True:
+            before = (native.qpos(), native.qvel(), native.qacc_warmstart(), native.mocap_quat(), native.mocap_pos())
             t0 = time.perf_counter()
             _, _, term, trunc, _ = env.step(zero)
             elapsed += time.perf_counter() - t0
             steps += 1
-            controls.append((env._native.ctrl(), env.mocap_pos()))
+            record.append(before + (native.ctrl(), native.mocap_pos()))
             if term or trunc:
                 break
         xml = env.scene_xml()
@@ -74,15 +78,21 @@ def measure_env(action_type: str, episodes: int) -> dict:
             models[xml] = (m, mujoco.MjData(m))
         m, d = models[xml]
         mujoco.mj_resetDataKeyframe(m, d, 0)
-        d.qpos[:], d.qvel[:], d.mocap_pos[:], d.mocap_quat[:] = start
-        mujoco.mj_forward(m, d)
-        t0 = time.perf_counter()
-        for ctrl, mocap in controls:
+        for qpos, qvel, warm, mquat, mpos0, ctrl, mpos1 in record:
+            d.qpos[:], d.qvel[:], d.qacc_warmstart[:], d.mocap_quat[:] = qpos, qvel, warm, mquat
             d.ctrl[:] = ctrl
-            d.mocap_pos[:] = mocap
-            mujoco.mj_step(m, d, nstep=fs)
-        physics_elapsed += time.perf_counter() - t0
-        physics_steps += fs * len(controls)
+            # the mount moves during the lift: along the control step's segment, physics step by
+            # physics step (held at its end it would jump and load the contacts differently)
+            path = [mpos0 + (mpos1 - mpos0) * (k + 1) / fs for k in range(fs)] if not np.array_equal(mpos0, mpos1) else None
+            t0 = time.perf_counter()
+            if path is None:
+                mujoco.mj_step(m, d, nstep=fs)
+            else:
+                for p in path:
+                    d.mocap_pos[:] = p
+                    mujoco.mj_step(m, d)
+            physics_elapsed += time.perf_counter() - t0
+        physics_steps += fs * len(record)
     env_steps_per_s = steps / elapsed
     physics_steps_per_s = physics_steps / physics_elapsed
     return {

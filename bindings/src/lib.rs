@@ -280,6 +280,11 @@ impl Env {
         PyArray1::from_slice(py, self.inner.world().data.qvel())
     }
 
+    /// The current scenario world's `qacc_warmstart` (a copy; the solver's warm start).
+    fn qacc_warmstart<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        PyArray1::from_slice(py, self.inner.world().data.qacc_warmstart())
+    }
+
     /// The current scenario world's actuator controls as last applied (a copy).
     fn ctrl<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
         PyArray1::from_slice(py, self.inner.world().data.ctrl())
