@@ -184,7 +184,11 @@ pub fn run(args: &RolloutArgs) -> ExitCode {
         if let Err(e) = std::fs::write(path, text) {
             return fail(&format!("cannot write {}: {e}", path.display()));
         }
-        bar.set_position(0);
+        // the report from the same episodes: a fresh policy, as the recorded one started
+        let mut policy = match make_policy(&args.policy, args.seed, &args.data) {
+            Ok(p) => p,
+            Err(e) => return fail(&e),
+        };
         synergrasp_policies::rollout(&mut env, policy.as_mut(), args.episodes, args.seed, |_| {})
     } else {
         synergrasp_policies::rollout(&mut env, policy.as_mut(), args.episodes, args.seed, |n| bar.set_position(n as u64))
