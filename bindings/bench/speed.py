@@ -1,16 +1,18 @@
 """Speed of the Python bindings, side by side in one run (a benchmark, not a test).
 
-Each comparison is interleaved (episode by episode, or in chunks of 10 batch steps), so that both
-sides see the same load of a shared machine; the ratios are the figures to read.
+Each comparison is interleaved (control step by control step, or in chunks of 10 batch steps),
+so that both sides see the same load of a shared machine; the ratios are the figures to read.
 
 1. ``env.step`` from Python (``synergrasp.GraspEnv``, the GIL released inside) against raw
    ``mj_step`` of the same scenes in the ``mujoco`` Python package: each episode's scene is loaded
-   from ``env.scene_xml()``; each control step is stepped from the state the environment had
-   before it (qpos, qvel, the solver's warm start, mount pose) with the controls the environment
-   applied, held over the control step, and the mount moved along the same segment
-   (``mj_step(m, d, nstep=frame_skip)``, or step by step while it lifts), so it does the same
-   contact work without drifting to other states. efficiency = env_steps_per_s * frame_skip /
-   physics_steps_per_s: the share of the time spent in physics; what is missing from 1 is the
+   from ``env.scene_xml()``; right after each env step, its physics is stepped again from the
+   state the environment had before it (qpos, qvel, the solver's warm start, mount pose) with the
+   controls the environment applied, held over the control step, and the mount moved along the
+   same segment (``mj_step(m, d, nstep=frame_skip)``, or step by step while it lifts), so it does
+   the same contact work without drifting to other states. efficiency = env_steps_per_s * frame_skip /
+   physics_steps_per_s (ratio of the totals), and ``efficiency_median_of_pairs``, the median over
+   control steps of physics time / env.step time, which the scheduler's pauses on a loaded
+   machine do not sway: the share of the time spent in physics; what is missing from 1 is the
    environment's own work (decoder, force controller, epsilon at every step, observation, info
    dict) and the Python call.
 2. The batched ``synergrasp.make_vec(n)`` (one call into Rust per batch, rayon) against
@@ -52,38 +54,31 @@ def measure_env(action_type: str, episodes: int) -> dict:
     zero = np.zeros(env.action_space.shape, np.float32)
     fs = env.frame_skip
 
-    # per episode, paired so that both see the same machine load: (a) env.step from Python,
-    # timed alone, recording (untimed) the physics state before each control step and the
-    # controls and mount position after it; (b) at once, the same physics in the mujoco Python
-    # package: each control step from the recorded state (so the copy cannot drift to other
-    # contacts), frame_skip mj_steps with those controls and mount position held
+    # control step by control step, paired so that both see the same machine load: (a) one
+    # env.step from Python, timed alone; (b) at once, the same physics in the mujoco Python
+    # package, from the state the environment had before that step (so the copy cannot drift to
+    # other contacts), with the controls it applied held and the mount moved along the same
+    # segment (mj_step(m, d, nstep=frame_skip), or step by step while it lifts)
     models: dict[str, tuple] = {}
-    steps, elapsed, physics_steps, physics_elapsed = 0, 0.0, 0, 0.0
+    env_times, physics_times = [], []
     native = env._native
     for e in range(episodes):
         env.reset(seed=e)
-        record = []
-        while True:
-            before = (native.qpos(), native.qvel(), native.qacc_warmstart(), native.mocap_quat(), native.mocap_pos())
-            t0 = time.perf_counter()
-            _, _, term, trunc, _ = env.step(zero)
-            elapsed += time.perf_counter() - t0
-            steps += 1
-            record.append(before + (native.ctrl(), native.mocap_pos()))
-            if term or trunc:
-                break
         xml = env.scene_xml()
         if xml not in models:
             m = mujoco.MjModel.from_xml_string(xml)
             models[xml] = (m, mujoco.MjData(m))
         m, d = models[xml]
-        mujoco.mj_resetDataKeyframe(m, d, 0)
-        for qpos, qvel, warm, mquat, mpos0, ctrl, mpos1 in record:
-            d.qpos[:], d.qvel[:], d.qacc_warmstart[:], d.mocap_quat[:] = qpos, qvel, warm, mquat
-            d.ctrl[:] = ctrl
-            # the mount moves during the lift: along the control step's segment, physics step by
-            # physics step (held at its end it would jump and load the contacts differently)
-            path = [mpos0 + (mpos1 - mpos0) * (k + 1) / fs for k in range(fs)] if not np.array_equal(mpos0, mpos1) else None
+        while True:
+            qpos, qvel, warm, mquat, mpos0 = native.qpos(), native.qvel(), native.qacc_warmstart(), native.mocap_quat(), native.mocap_pos()
+            t0 = time.perf_counter()
+            _, _, term, trunc, _ = env.step(zero)
+            env_times.append(time.perf_counter() - t0)
+            ctrl, mpos1 = native.ctrl(), native.mocap_pos()
+            d.qpos[:], d.qvel[:], d.qacc_warmstart[:], d.mocap_quat[:], d.ctrl[:] = qpos, qvel, warm, mquat, ctrl
+            moving = not np.array_equal(mpos0, mpos1)
+            path = [mpos0 + (mpos1 - mpos0) * (k + 1) / fs for k in range(fs)] if moving else None
+            d.mocap_pos[:] = mpos1
             t0 = time.perf_counter()
             if path is None:
                 mujoco.mj_step(m, d, nstep=fs)
@@ -91,8 +86,12 @@ def measure_env(action_type: str, episodes: int) -> dict:
                 for p in path:
                     d.mocap_pos[:] = p
                     mujoco.mj_step(m, d)
-            physics_elapsed += time.perf_counter() - t0
-        physics_steps += fs * len(record)
+            physics_times.append(time.perf_counter() - t0)
+            if term or trunc:
+                break
+    te, tp = np.array(env_times), np.array(physics_times)
+    steps, elapsed = len(te), float(te.sum())
+    physics_steps, physics_elapsed = fs * len(tp), float(tp.sum())
     env_steps_per_s = steps / elapsed
     physics_steps_per_s = physics_steps / physics_elapsed
     return {
@@ -103,6 +102,7 @@ def measure_env(action_type: str, episodes: int) -> dict:
         "env_steps_per_s": env_steps_per_s,
         "physics_steps_per_s": physics_steps_per_s,
         "efficiency": env_steps_per_s * fs / physics_steps_per_s,
+        "efficiency_median_of_pairs": float(np.median(tp / te)),
     }
 
 
@@ -181,7 +181,7 @@ def main() -> None:
     r = report
     print(f"action type {r['action_type']}, {r['episodes']} episodes ({r['env_steps']} env steps), frame_skip {r['frame_skip']}; {r['machine']}, load {r['load_average_before']:.1f} -> {r['load_average_after']:.1f}")
     print(f"  mj_step (mujoco Python, same scenes)  {r['physics_steps_per_s']:>10.0f} physics steps/s")
-    print(f"  env.step from Python                  {r['env_steps_per_s']:>10.1f} steps/s -> efficiency {r['efficiency']:.3f}")
+    print(f"  env.step from Python                  {r['env_steps_per_s']:>10.1f} steps/s -> efficiency {r['efficiency']:.3f} (median of pairs {r['efficiency_median_of_pairs']:.3f})")
     print(f"  make_vec({r['num_envs']})                          {r['vec_env_steps_per_s']:>10.1f} env steps/s")
     print(f"  DummyVecEnv({r['num_envs']})                       {r['dummy_vec_env_steps_per_s']:>10.1f} env steps/s -> x{r['speedup']:.2f}")
     if "rust_env_steps_per_s" in r:
