@@ -1,0 +1,9 @@
+"""Experiments built on :mod:`synergrasp.train`.
+
+- :mod:`synergrasp.experiments.ablate`: ``python -m synergrasp.experiments.ablate``, the RL
+  ablation over the action spaces (raw forces, static synergies k in {2, 4, 8}, dynamic
+  synergies): PPO with the same budget and seeds in each, learning curves with confidence bands,
+  and a summary table that ``synergrasp reproduce`` merges into its report (``results/rl``).
+"""
+
+__all__ = ["ablate"]
