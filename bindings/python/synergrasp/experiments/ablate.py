@@ -94,7 +94,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--timesteps", type=train_mod._int, required=True, help="environment steps per run (all environments together; 20k and 2e4 work)")
     p.add_argument("--seeds", type=int, required=True, help="runs per space: seeds first-seed .. first-seed + seeds - 1, the same in every space")
     p.add_argument("--first-seed", type=int, default=0, help="the first seed")
-    p.add_argument("--spaces", type=_spaces, default=_spaces(DEFAULT_SPACES), help="comma-separated action spaces: raw (18 forces), static-K (K static synergies), dynamic (8 dynamic synergies)")
+    p.add_argument("--spaces", type=_spaces, default=DEFAULT_SPACES, help="comma-separated action spaces: raw (18 forces), static-K (K static synergies), dynamic (8 dynamic synergies)")
     p.add_argument("--action-mode", choices=("absolute", "residual"), default=None, help="absolute synergy coordinates or offsets around the grasp type's human-like mean (unset: the environment's default, absolute)")
     p.add_argument("--grasp-type", default=None, help="train and evaluate on this grasp type only (e.g. tripod; unset: all analysed types)")
     p.add_argument("--num-envs", type=int, default=4, help="environments per run, stepped together in one call into Rust")
@@ -104,7 +104,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--n-epochs", type=int, default=10, help="PPO: passes over each rollout")
     p.add_argument(
         "--train-args",
-        default="",
+        default=None,
         metavar="ARGS",
         help="further options of python -m synergrasp.train for every run, as one string (e.g. '--learning-rate 1e-3 --normalize'); the options above override them",
     )
@@ -355,7 +355,7 @@ def run_ablation(args: argparse.Namespace) -> dict[str, Any]:
             "curves": {"timestep": c["timestep"], "per_seed": per_seed},
         }
 
-    command = "python -m synergrasp.experiments.ablate " + " ".join(shlex.quote(a) for a in (args.argv if args.argv is not None else sys.argv[1:]))
+    command = "python -m synergrasp.experiments.ablate " + " ".join(shlex.quote(a) for a in (getattr(args, "argv", None) or sys.argv[1:]))
     summary = {
         "command": command,
         "algo": "PPO",
@@ -369,7 +369,7 @@ def run_ablation(args: argparse.Namespace) -> dict[str, Any]:
         "eval_seed": args.eval_seed,
         "n_steps": args.n_steps,
         "n_epochs": args.n_epochs,
-        "train_args": args.train_args,
+        "train_args": args.train_args or "",
         "ci": "1.96 * sd / sqrt(seeds) over seeds (null with one seed); curve bands: that with >= 3 seeds, min-max with fewer",
         "wall_seconds": time.perf_counter() - t_start,
         "spaces": spaces,
