@@ -63,11 +63,14 @@ fn steps_allocate_nothing() {
             assert!(steps > 10);
         }
     }
-    // a reset allocates nothing either (the VecEnv resets finished environments inside step)
+    // a reset allocates nothing either (the VecEnv resets finished environments inside step),
+    // once the epsilon buffers have seen its contact set: the same reset twice, the second counted
     let mut env = GraspEnv::new(EnvConfig::default()).unwrap();
-    env.reset(Some(0)).unwrap();
-    let (_, n) = counted(|| env.reset(Some(1)).map(|_| ()).unwrap());
-    assert_eq!(n, 0, "reset: {n} allocations");
+    for seed in 0..6 {
+        env.reset(Some(seed)).unwrap();
+        let (_, n) = counted(|| env.reset(Some(seed)).map(|_| ()).unwrap());
+        assert_eq!(n, 0, "reset {seed}: {n} allocations");
+    }
     // VecEnv: the same 630 batch steps (about 27 auto-resets) twice from the same seed; the
     // first run grows the buffers (contacts, the epsilon search's polytope) to their high-water
     // mark, the second must allocate nothing. Stepped from inside a rayon pool: called from
