@@ -109,11 +109,13 @@ mod plots {
                 .caption(format!("success rate, {mode}"), ("sans-serif", 18))
                 .x_label_area_size(35)
                 .y_label_area_size(45)
-                .build_cartesian_2d(0.0..spaces.len() as f64, 0.0..1.05)
+                // headroom above 1 for the legend
+                .build_cartesian_2d(0.0..spaces.len() as f64, 0.0..1.35)
                 .map_err(err)?;
             let sp = spaces.clone();
             c.configure_mesh()
                 .disable_x_mesh()
+                .y_max_light_lines(1)
                 .x_labels(spaces.len() * 2 + 1)
                 .x_label_formatter(&move |x| {
                     let i = x.floor() as usize;
@@ -142,7 +144,7 @@ mod plots {
                 c.draw_series(bars).map_err(err)?.label(p.clone()).legend(move |(x, y)| Rectangle::new([(x, y - 5), (x + 12, y + 5)], color.filled()));
                 c.draw_series(whiskers).map_err(err)?;
             }
-            c.configure_series_labels().background_style(WHITE.mix(0.8)).border_style(BLACK).label_font(("sans-serif", 12)).position(SeriesLabelPosition::UpperLeft).draw().map_err(err)?;
+            c.configure_series_labels().background_style(WHITE.mix(0.8)).border_style(BLACK).label_font(("sans-serif", 12)).position(SeriesLabelPosition::UpperMiddle).draw().map_err(err)?;
         }
         root.present().map_err(err)
     }
