@@ -4,19 +4,8 @@ use std::process::Command;
 
 use synergrasp_synergies::{Dataset, NUM_CHANNELS, NUM_STEPS, StaticModel};
 
-fn synergrasp(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_synergrasp")).args(args).output().unwrap()
-}
-
-fn temp_dir(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("synergrasp-cli-{name}-{}", std::process::id()));
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
-
-fn s(p: &Path) -> &str {
-    p.to_str().unwrap()
-}
+mod common;
+use common::{s, synergrasp, temp_dir};
 
 fn python() -> PathBuf {
     let p = Path::new(env!("CARGO_MANIFEST_DIR")).join("../.venv/bin/python");

@@ -1,20 +1,7 @@
 //! `synergrasp rollout`, `ablate` and `bench` end to end, with the shipped models.
-use std::path::{Path, PathBuf};
-use std::process::Command;
 
-fn synergrasp(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_synergrasp")).args(args).output().unwrap()
-}
-
-fn temp_dir(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("synergrasp-cli-{name}-{}", std::process::id()));
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
-
-fn s(p: &Path) -> &str {
-    p.to_str().unwrap()
-}
+mod common;
+use common::{s, synergrasp, temp_dir};
 
 fn json(o: &std::process::Output) -> serde_json::Value {
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
