@@ -106,6 +106,15 @@ impl Mlp {
                 meta.get(k).and_then(|v| v.parse().ok()).ok_or_else(|| bad(origin, format!("metadata `{k}` (a number) is missing")))
             };
             let (clip, eps) = (num("obs_clip")?, num("obs_epsilon")?);
+            if !(clip.is_finite() && clip > 0.0) {
+                return Err(bad(origin, format!("metadata `obs_clip` is {clip}; it must be a finite number > 0")));
+            }
+            if !(eps.is_finite() && eps >= 0.0) {
+                return Err(bad(origin, format!("metadata `obs_epsilon` is {eps}; it must be a finite number >= 0")));
+            }
+            if let Some(i) = var.iter().position(|&v| v < 0.0 || v + eps <= 0.0) {
+                return Err(bad(origin, format!("obs_rms.var[{i}] is {}; variances must be >= 0 (and var + obs_epsilon > 0)", var[i])));
+            }
             if mean.len() != width || var.len() != width {
                 return Err(bad(origin, format!("obs_rms has {} / {} values for {width} inputs", mean.len(), var.len())));
             }
@@ -173,5 +182,25 @@ impl Policy for Mlp {
     }
     fn act(&mut self, _env: &GraspEnv, obs: &[f32], action: &mut [f32]) -> Result<()> {
         self.predict(obs, action)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The fuzzer's findings (fuzz/findings/mlp/): bad normalisation metadata was accepted.
+    #[test]
+    fn bad_normalisation_metadata_is_refused_naming_the_field() {
+        let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../fuzz/findings/mlp");
+        let mut seen = 0;
+        for entry in std::fs::read_dir(&dir).unwrap() {
+            let p = entry.unwrap().path();
+            let e = Mlp::load(&p).expect_err(&format!("{} was accepted", p.display())).to_string();
+            let field = if e.contains("obs_clip") { "obs_clip" } else if e.contains("obs_epsilon") { "obs_epsilon" } else { "obs_rms.var" };
+            assert!(e.contains(field), "{}: {e}", p.display());
+            seen += 1;
+        }
+        assert!(seen >= 6);
     }
 }
