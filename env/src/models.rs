@@ -49,7 +49,13 @@ impl SynergyModels {
             Some(p) => DynamicTemporal::load(p).map_err(|e| model_error("dynamic temporal model", e))?,
             None => ship.as_ref().expect("shipped loaded").temporal.clone(),
         };
-        let mut models = Self::from_parts(static_model, dynamic, temporal)?;
+        let name = |p: Option<&Path>| p.map_or("the shipped one".to_string(), |p| p.display().to_string());
+        let mut models = Self::from_parts(static_model, dynamic, temporal).map_err(|e| {
+            model_error(
+                &format!("static model {}, dynamic model {}, dynamic temporal model {}", name(static_path), name(dynamic_path), name(temporal_path)),
+                e,
+            )
+        })?;
         // the demonstrations' pilot table, next to the dynamic model when it comes from a file
         let summary = match dynamic_path {
             Some(p) => p.parent().map(|d| d.join("demos_summary.json")).filter(|s| s.exists()),

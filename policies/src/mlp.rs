@@ -189,10 +189,10 @@ impl Policy for Mlp {
 mod tests {
     use super::*;
 
-    /// The fuzzer's findings (fuzz/findings/mlp/): bad normalisation metadata was accepted.
+    /// The fuzzer's findings (fuzz/regressions/mlp/): bad normalisation metadata was accepted.
     #[test]
     fn bad_normalisation_metadata_is_refused_naming_the_field() {
-        let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../fuzz/findings/mlp");
+        let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../fuzz/regressions/mlp");
         let mut seen = 0;
         for entry in std::fs::read_dir(&dir).unwrap() {
             let p = entry.unwrap().path();

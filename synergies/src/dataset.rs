@@ -511,8 +511,10 @@ impl<R: Read + Seek> Reader<'_, R> {
         let path: PathBuf = self.path.to_path_buf();
         let aerr = |m: String| SynergiesError::Array { path: path.clone(), array: name.to_string(), message: m };
         let mut entry = self.zip.by_name(&format!("{name}.npy")).map_err(|e| aerr(format!("cannot open the entry: {e}")))?;
-        // Read the whole entry: the zip reader checks the CRC only at the entry's end.
-        let mut bytes = Vec::with_capacity(entry.size() as usize);
+        // Read the whole entry: the zip reader checks the CRC only at the entry's end. The declared
+        // size is only a hint (a corrupt or hostile archive can claim gigabytes): reserve at most
+        // 64 MiB up front and let the vector grow with what the entry really holds.
+        let mut bytes = Vec::with_capacity((entry.size() as usize).min(64 << 20));
         entry
             .read_to_end(&mut bytes)
             .map_err(|e| aerr(format!("cannot read the entry (truncated or corrupt archive): {e}")))?;

@@ -92,7 +92,6 @@ fn a_model_with_a_non_finite_weight_is_refused_naming_file_and_tensor() {
 /// Models that each load alone but do not belong together: the temporal model was fitted in
 /// another dynamic model's latent space, or the static model to data of another F_max.
 #[test]
-#[ignore = "needs the fix in env/src/models.rs (SynergyModels::load): name the files in the pairing errors; see docs/robustness.md"]
 fn models_that_do_not_belong_together_are_an_error_naming_the_files() {
     let dir = scratch("pairing");
     let shipped_static = StaticModel::load(models_dir().join("static.safetensors")).unwrap();
@@ -298,7 +297,6 @@ fn passes_under_memory_limit(name: &str, mb: u64) -> bool {
 /// An 8 kB archive whose zip directory claims a 2 GB `forces.npy` (found by fuzzing): an error
 /// naming the file, not an abort on the allocation, under a 1.5 GB memory limit.
 #[test]
-#[ignore = "needs the fix in synergies/src/dataset.rs (Reader::read): do not pre-allocate the entry's declared size; see docs/robustness.md"]
 fn a_data_set_that_lies_about_its_size_does_not_abort_the_process() {
     assert!(passes_under_memory_limit("load_the_lying_data_set", 1536), "the child aborted (see its output above)");
 }
@@ -491,7 +489,6 @@ fn a_valid_mlp_file_loads_and_a_broken_one_is_an_error_naming_it() {
 /// Observation-normalisation values that make `predict` panic (f32::clamp with min > max or NaN)
 /// or give NaN actions must be refused when the file is loaded.
 #[test]
-#[ignore = "needs the fix in policies/src/mlp.rs (Mlp::from_bytes): check obs_clip > 0, obs_epsilon >= 0 and var + eps > 0; see docs/robustness.md"]
 fn mlp_normalisation_values_that_break_predict_are_refused_at_load() {
     use synergrasp_policies::Mlp;
     for (var, clip, eps) in [(1.0, "-1", "1e-8"), (1.0, "NaN", "1e-8"), (-2.0, "10", "1e-8"), (1.0, "10", "NaN"), (0.0, "10", "0"), (1.0, "10", "-1")] {
@@ -532,7 +529,7 @@ fn fuzz_regressions_replay_clean() {
 /// is in; then move it to `fuzz/regressions/`. (The quality one allocates gigabytes and aborts
 /// the process without the fix.)
 #[test]
-#[ignore = "open fuzz findings awaiting fixes in env/src/quality/epa.rs and policies/src/mlp.rs; see docs/robustness.md"]
+#[ignore = "open fuzz findings awaiting a fix in env/src/quality (epsilon_cone runs out of memory on extreme force ratios); see docs/robustness.md"]
 fn fuzz_findings_replay_clean() {
     eprintln!("{} fuzz findings replayed", replay("findings"));
 }
