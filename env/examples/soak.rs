@@ -362,7 +362,8 @@ fn main() {
     let rss_max_after = samples.iter().filter(|s| s.0 >= warm_steps).map(|s| s.2).chain([rss_end]).max().unwrap_or(rss_end);
     let growth_mb = (rss_end as f64 - rss_warm as f64) / 1024.0;
     let max_growth_seen = (rss_max_after as f64 - rss_warm as f64) / 1024.0;
-    let rss_ok = growth_mb < max_growth_mb && baseline.is_some();
+    // the largest RSS after the warm-up counts (at the end, finished workers have freed their envs)
+    let rss_ok = max_growth_seen < max_growth_mb && growth_mb < max_growth_mb && baseline.is_some();
     let complete = t.steps >= steps;
     let texts = WARNING_TEXTS.lock().unwrap_or_else(|e| e.into_inner()).clone();
     let ok = t.failures() == 0 && rss_ok;

@@ -112,7 +112,24 @@ fn check_quality(solver: &mut QualitySolver, contacts: &[Contact], p: &QualityPa
         eprintln!("{what}: {p:?}\n{}", contacts.iter().map(|c| format!("  {c:?}")).collect::<Vec<_>>().join("\n"));
     }
     let t0 = std::time::Instant::now();
-    let r = solver.evaluate(contacts, p);
+    // The open epsilon_cone finding (docs/robustness.md: unbounded facets, gigabytes, an abort)
+    // shows on badly conditioned cones: torque arms far beyond the object (lambda |p - c| > 20),
+    // absurd friction, or forces over more than 3 decades. With SYNERGRASP_FUZZ_SKIP_KNOWN=1
+    // epsilon_cone is left out there, so that the fuzzer looks further.
+    let loaded = contacts.iter().filter(|c| c.force > 0.0).map(|c| c.force);
+    let (fmin, fmax) = loaded.fold((f64::INFINITY, 0.0f64), |(a, b), f| (a.min(f), b.max(f)));
+    let known = p.friction > 100.0
+        || fmax > 1e3 * fmin
+        || contacts.iter().any(|c| (0..3).any(|k| ((c.position[k] - p.center[k]) * p.torque_scale).abs() > 20.0));
+    let cone_ok = !(known && std::env::var_os("SYNERGRASP_FUZZ_SKIP_KNOWN").is_some());
+    let r = if cone_ok {
+        solver.evaluate(contacts, p)
+    } else {
+        solver.epsilon(contacts, p).and_then(|epsilon| {
+            let epsilon_unit = solver.epsilon_unit(contacts, p)?;
+            Ok(synergrasp_env::quality::GraspQuality { epsilon, epsilon_unit, epsilon_cone: epsilon, force_closure: epsilon_unit > 0.0 })
+        })
+    };
     if print_inputs() {
         eprintln!("-> {r:?} in {:?}", t0.elapsed());
     }
@@ -304,9 +321,33 @@ pub fn dynamic_temporal(data: &[u8]) {
     }
 }
 
+/// Whether the file has one of the open MLP findings (docs/robustness.md): `obs_clip` not > 0,
+/// `obs_epsilon` not >= 0, or an `obs_rms.var` value with var + eps <= 0. With
+/// `SYNERGRASP_FUZZ_SKIP_KNOWN=1` the target skips such files, to look for other bugs.
+fn mlp_known_bug(data: &[u8]) -> bool {
+    let Some(n) = data.get(..8).map(|b| u64::from_le_bytes(b.try_into().unwrap()) as usize) else { return false };
+    let Some(Ok(h)) = data.get(8..8usize.saturating_add(n)).map(serde_json::from_slice::<serde_json::Value>) else { return false };
+    let meta = |k: &str| h["__metadata__"][k].as_str().and_then(|v| v.trim().parse::<f32>().ok());
+    if h.get("obs_rms.mean").is_none() {
+        return false;
+    }
+    let (clip, eps) = (meta("obs_clip"), meta("obs_epsilon"));
+    if clip.is_some_and(|c| !(c > 0.0)) || eps.is_some_and(|e| !(e >= 0.0) || !e.is_finite()) {
+        return true;
+    }
+    let t = &h["obs_rms.var"];
+    let (Some(a), Some(b)) = (t["data_offsets"][0].as_u64(), t["data_offsets"][1].as_u64()) else { return false };
+    let body = &data[(8 + n).min(data.len())..];
+    let Some(bytes) = body.get(a as usize..b as usize) else { return false };
+    bytes.chunks_exact(4).any(|c| !(f32::from_le_bytes(c.try_into().unwrap()) + eps.unwrap_or(0.0) > 0.0))
+}
+
 /// `Mlp::from_bytes` (the SB3 export): a network that loads maps a finite observation to a
 /// finite action in [-1, 1] without panicking.
 pub fn mlp(data: &[u8]) {
+    if std::env::var_os("SYNERGRASP_FUZZ_SKIP_KNOWN").is_some() && mlp_known_bug(data) {
+        return;
+    }
     let Ok(mut m) = Mlp::from_bytes(data, "<fuzz>") else { return };
     let (n_in, n_out) = m.dims();
     let mut a = vec![0.0f32; n_out];
