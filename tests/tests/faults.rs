@@ -435,6 +435,33 @@ fn a_tiny_light_object_under_full_force_never_leaks_nan() {
 }
 
 // ---------------------------------------------------------------------------------------------
+// grasp quality
+
+/// A contact normal need not be unit length; one of length 1e300 (finite) must mean the same
+/// direction, not the zero vector its overflowing length gives today.
+#[test]
+#[ignore = "needs the fix in env/src/quality/wrench.rs (prepare): normalise the normal with a scale; see docs/robustness.md"]
+fn a_long_normal_means_the_same_direction() {
+    use synergrasp_env::quality::{Contact, QualityParams, QualitySolver};
+    let faces: Vec<Contact> = (0..6)
+        .map(|i| {
+            let mut p = [0.0; 3];
+            p[i / 2] = if i % 2 == 0 { 0.03 } else { -0.03 };
+            Contact { position: p, normal: [-p[0], -p[1], -p[2]], force: 1.0 }
+        })
+        .collect();
+    let params = QualityParams { torque_scale: 33.0, ..QualityParams::default() };
+    let mut s = QualitySolver::new();
+    let want = s.evaluate(&faces, &params).unwrap();
+    for k in [1e10, 1e200, 1e300] {
+        let long: Vec<Contact> = faces.iter().map(|c| Contact { normal: c.normal.map(|x| x * k), ..*c }).collect();
+        let got = s.evaluate(&long, &params).unwrap();
+        assert!((got.epsilon - want.epsilon).abs() <= 1e-9 * want.epsilon, "normals x {k:e}: {got:?} vs {want:?}");
+        assert!((got.epsilon_cone - want.epsilon_cone).abs() <= 1e-6 * want.epsilon_cone, "normals x {k:e}: {got:?} vs {want:?}");
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
 // policies: the SB3 export
 
 /// A safetensors file written by hand: f32 tensors and string metadata.
