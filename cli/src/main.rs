@@ -88,6 +88,13 @@ enum Cmd {
 }
 
 fn main() -> ExitCode {
+    // Rust ignores SIGPIPE, so `synergrasp rollout | head` would panic in println! once `head`
+    // has closed the pipe; with the default action restored the command ends quietly, as Unix
+    // tools do.
+    // SAFETY: called first, before any other thread exists; SIG_DFL is a valid disposition.
+    unsafe {
+        libc::signal(libc::SIGPIPE, libc::SIG_DFL);
+    }
     let cli = Cli::parse();
     match cli.cmd {
         Cmd::List { what, json } => cmd_list::run(what, json),
