@@ -31,6 +31,12 @@ pub struct TrainDynamicArgs {
     /// Seed of the stratified 80/10/10 split.
     #[arg(long, default_value_t = DynamicConfig::default().split_seed)]
     pub split_seed: u64,
+    /// Grasps per batch (the paper does not give it).
+    #[arg(long, default_value_t = DynamicConfig::default().batch_size)]
+    pub batch_size: usize,
+    /// Adam's learning rate (the paper: 1e-3).
+    #[arg(long, default_value_t = DynamicConfig::default().learning_rate)]
+    pub learning_rate: f64,
     /// Stop when the validation RMSE has not improved for this many evaluations (off by
     /// default: the paper's schedule runs to the end).
     #[arg(long)]
@@ -62,6 +68,8 @@ pub fn run(args: &TrainDynamicArgs) -> ExitCode {
         seed: args.seed,
         split_seed: args.split_seed,
         early_stopping_patience: args.early_stopping,
+        batch_size: args.batch_size,
+        learning_rate: args.learning_rate,
         ..DynamicConfig::default()
     };
     let bar = ProgressBar::new((cfg.epochs_pretrain + cfg.epochs_full) as u64);

@@ -141,6 +141,9 @@ impl Trainer {
         if cfg.batch_size == 0 || cfg.batch_chunks == 0 {
             return Err(SynergiesError::invalid("batch_size / batch_chunks", "must be at least 1"));
         }
+        if !(cfg.learning_rate.is_finite() && cfg.learning_rate > 0.0) {
+            return Err(SynergiesError::invalid("learning_rate", format!("is {}; valid: a finite number > 0", cfg.learning_rate)));
+        }
         let split = Split::stratified(ds, cfg.train_fraction, cfg.val_fraction, cfg.split_seed)?;
         if split.train.is_empty() {
             return Err(SynergiesError::invalid("data set", "no grasp for training"));
