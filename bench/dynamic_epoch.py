@@ -4,7 +4,7 @@
 
 Without DATA.npz, a synthetic data set of the paper's size (469 grasps, 7 types) is written to a
 temporary file by the Rust example. Both sides run full-loss epochs (reconstruction + both latent
-terms) over the same training grasps (the Rust split's), batch 32, with Adam (lr 1e-3) and global
+terms) over the same training grasps (the Rust split's), the Rust default batch size, with Adam (lr 1e-3) and global
 gradient-norm clipping 0.5; PyTorch with torch.set_num_threads(1) and (2). The figure is the median
 seconds per epoch after one warm-up epoch.
 """

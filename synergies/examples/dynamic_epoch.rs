@@ -4,7 +4,7 @@
 //!
 //! With `--synthetic`, first writes a synthetic data set of the paper's size (7 grasp types x 67
 //! smooth rising patterns = 469 grasps) to DATA.npz. Then, for batch pieces 1 and 2 and rayon pools
-//! of 1 and 2 threads, runs one warm-up and EPOCHS timed full-loss epochs (batch 32, the default
+//! of 1 and 2 threads, runs one warm-up and EPOCHS timed full-loss epochs (the default batch size and
 //! split) and prints one JSON line: the seconds per epoch (median) of each setting and the training
 //! indices, so that the PyTorch side runs on the same grasps.
 

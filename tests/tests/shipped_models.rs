@@ -97,10 +97,8 @@ fn shipped_models_are_recreated_from_the_default_demonstrations() {
     assert_eq!(temporal, s.temporal);
     assert_eq!(temporal.to_bytes().unwrap(), std::fs::read(models_dir().join("dynamic_temporal.safetensors")).unwrap());
     // the dynamic model reproduces the demonstrations (a grasp's RMSE over its 46 x 18 values,
-    // averaged over grasps, as `synergrasp evaluate` reports it). The bar is 2.0 % of the
-    // max force on the test split (the paper: 1.99 %); the shipped model reaches about 2.3 %
-    // (env/assets/models/README.md), so this bound only guards against a worse model being
-    // shipped (an untrained one is near 9 %), it does not show the bar.
+    // averaged over grasps, as `synergrasp evaluate` reports it) within the bar: 2.0 % of
+    // the max force on the test split (the paper: 1.99 %); an untrained model is near 9 %.
     let per_grasp = |idx: &[usize]| {
         let pats: Vec<_> = idx.iter().map(|&i| ds.forces[i]).collect();
         let rec = s.dynamic.reconstruct(&pats);
@@ -109,6 +107,6 @@ fn shipped_models_are_recreated_from_the_default_demonstrations() {
     let all: Vec<usize> = (0..ds.len()).collect();
     let (rmse_test, rmse_all) = (per_grasp(&s.dynamic.split.test), per_grasp(&all));
     eprintln!("dynamic reconstruction RMSE (mean over grasps): test {:.3} %, all {:.3} % of the max force", 100.0 * rmse_test, 100.0 * rmse_all);
-    assert!(rmse_test <= 0.025, "test split RMSE {:.3} % of the max force", 100.0 * rmse_test);
-    assert!(rmse_all <= 0.025, "all grasps RMSE {:.3} % of the max force", 100.0 * rmse_all);
+    assert!(rmse_test <= 0.020, "test split RMSE {:.3} % of the max force", 100.0 * rmse_test);
+    assert!(rmse_all <= 0.020, "all grasps RMSE {:.3} % of the max force", 100.0 * rmse_all);
 }
