@@ -174,6 +174,15 @@ class GraspEnv(gymnasium.Env[np.ndarray, np.ndarray]):
         self.scenarios: list[tuple[str, str]] = list(self._native.scenarios)
         self.metadata = dict(self.metadata, render_fps=int(round(1.0 / self.dt)))
 
+    def __reduce__(self) -> tuple[Any, ...]:
+        """Pickling (``pickle``, ``copy.deepcopy``, multiprocessing) re-creates the environment
+        from its configuration and render arguments, as Gymnasium's MuJoCo environments do
+        (``EzPickle``): the copy is a new environment that needs ``reset()``; the episode in
+        progress and the generator's state are not carried over."""
+        width, height, camera = self._render_args
+        kwargs = dict(self.config, render_mode=self.render_mode, width=width, height=height, camera=camera)
+        return (_rebuild, (type(self), kwargs))
+
     @property
     def config(self) -> dict[str, Any]:
         """Every ``EnvConfig`` field of this environment (the defaults filled in)."""
@@ -266,3 +275,8 @@ class GraspEnv(gymnasium.Env[np.ndarray, np.ndarray]):
     def step_index(self) -> int:
         """Control steps done in this episode."""
         return self._native.step_index
+
+
+def _rebuild(cls: type, kwargs: dict[str, Any]) -> Any:
+    """Unpickles an environment: a new one built with the pickled keyword arguments."""
+    return cls(**kwargs)

@@ -5,6 +5,7 @@ Importing this module imports stable-baselines3 (and so torch); ``import synergr
 
 from __future__ import annotations
 
+import json
 from collections.abc import Sequence
 from typing import Any
 
@@ -65,12 +66,21 @@ class SynergraspVecEnv(VecEnv):
     ) -> None:
         check_render_mode(render_mode)
         self._native = native_batch(num_envs, config, "make_vec")
+        self._render_args = (render_mode, width, height, camera)
         self._views = [EnvView(self._native, i, render_mode, (width, height, camera)) for i in range(int(num_envs))]
         observation_space, action_space = single_spaces(self._native)
         self._actions: np.ndarray | None = None
         super().__init__(int(num_envs), observation_space, action_space)
         if seed is not None:
             self.seed(seed)
+
+    def __reduce__(self) -> tuple[Any, ...]:
+        """Pickling re-creates the environments from their configuration (see
+        :meth:`synergrasp.GraspEnv.__reduce__`): new environments that need ``reset()``; the
+        episodes in progress, the pending seeds and the generators' states are not carried over."""
+        render_mode, width, height, camera = self._render_args
+        kwargs = dict(json.loads(self._native.config_json), render_mode=render_mode, width=width, height=height, camera=camera)
+        return (_rebuild, (type(self), self.num_envs, kwargs))
 
     def reset(self) -> VecEnvObs:
         """Resets every environment with the seeds set by ``seed()`` (then forgotten)."""
@@ -149,3 +159,8 @@ def make_vec(num_envs: int, seed: int | None = None, **kwargs: Any) -> Synergras
         >>> PPO("MlpPolicy", venv).learn(20_000)
     """
     return SynergraspVecEnv(num_envs, seed=seed, **kwargs)
+
+
+def _rebuild(cls: type, num_envs: int, kwargs: dict[str, Any]) -> Any:
+    """Unpickles a vectorised environment: a new one built with the pickled arguments."""
+    return cls(num_envs, **kwargs)

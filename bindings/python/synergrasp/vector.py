@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import json
 from typing import Any
 
 import numpy as np
@@ -51,6 +52,7 @@ class GraspVectorEnv(VectorEnv):
     ) -> None:
         check_render_mode(render_mode)
         self._native = native_batch(num_envs, config, type(self).__name__)
+        self._render_args = (render_mode, width, height, camera)
         self.num_envs = int(num_envs)
         self.single_observation_space, self.single_action_space = single_spaces(self._native)
         self.observation_space = batch_space(self.single_observation_space, self.num_envs)
@@ -58,6 +60,14 @@ class GraspVectorEnv(VectorEnv):
         self.render_mode = render_mode
         self._views = [EnvView(self._native, i, render_mode, (width, height, camera)) for i in range(self.num_envs)]
         self.metadata = dict(self._views[0].metadata, autoreset_mode=AutoresetMode.SAME_STEP)
+
+    def __reduce__(self) -> tuple[Any, ...]:
+        """Pickling re-creates the environments from their configuration (see
+        :meth:`synergrasp.GraspEnv.__reduce__`): new environments that need ``reset()``; the
+        episodes in progress and the generators' states are not carried over."""
+        render_mode, width, height, camera = self._render_args
+        kwargs = dict(json.loads(self._native.config_json), render_mode=render_mode, width=width, height=height, camera=camera)
+        return (_rebuild, (type(self), self.num_envs, kwargs))
 
     def reset(self, *, seed: int | list[int | None] | None = None, options: dict[str, Any] | None = None) -> tuple[np.ndarray, dict[str, Any]]:
         """Resets every environment (seed: None, an int s for s + i, or one per environment)."""
@@ -111,3 +121,8 @@ class GraspVectorEnv(VectorEnv):
         """Frees the renderers."""
         for v in self._views:
             v.close()
+
+
+def _rebuild(cls: type, num_envs: int, kwargs: dict[str, Any]) -> Any:
+    """Unpickles a vectorised environment: a new one built with the pickled arguments."""
+    return cls(num_envs, **kwargs)
