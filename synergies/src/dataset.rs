@@ -11,6 +11,11 @@
 //! | `joint_angles` | float32 | `[N, 46, J]` | optional: hand joint angles in radians over the same 46 steps |
 //! | `final_contact_count` | int64 | `[N]` | optional, with `final_contacts`: number of valid rows per grasp |
 //! | `final_contacts` | float32 | `[N, C, 8]` | optional: the final contact set, rows (px, py, pz, nx, ny, nz, force_n, friction) in the object frame, metres, inward unit normal; rows past the count are zero |
+//! | `final_contact_channel` | int64 | `[N, C]` | optional, only with `final_contacts` (same C): the force channel (0..18, order of [`crate::channels`]) whose touch sensor counts each final contact, -1 for a contact outside every sensor zone; rows past the count are -1 when written and ignored on load |
+//!
+//! `final_contact_channel` may be missing from a file with `final_contacts` (files written before it
+//! existed load as before, with [`Dataset::final_contact_channel`] `None`); without `final_contacts`
+//! it is an error, since its rows belong to theirs.
 //!
 //! Arrays with other names are ignored on load (numpy does the same), so a file can carry more.
 //! The archive is written uncompressed, like `numpy.savez`, with fixed entry times, so that the same
@@ -101,6 +106,9 @@ pub struct Dataset {
     pub joint_angles: Option<JointAngles>,
     /// Final contact set of each grasp.
     pub final_contacts: Option<Vec<Vec<Contact>>>,
+    /// Per grasp and final contact (same lengths as `final_contacts`, which it needs): the force
+    /// channel whose touch sensor counts the contact, `None` outside every sensor zone.
+    pub final_contact_channel: Option<Vec<Vec<Option<u8>>>>,
 }
 
 /// The required arrays.
@@ -134,6 +142,7 @@ impl Dataset {
             duration_s: None,
             joint_angles: None,
             final_contacts: None,
+            final_contact_channel: None,
         }
     }
 
@@ -242,6 +251,22 @@ impl Dataset {
                 }
             }
         }
+        if let Some(ch) = &self.final_contact_channel {
+            let Some(cs) = &self.final_contacts else {
+                return err("final_contact_channel", "present without `final_contacts`: its rows are the channels of those contacts".into());
+            };
+            if ch.len() != n {
+                return err("final_contact_channel", format!("{} channel lists for {n} grasps", ch.len()));
+            }
+            for (i, (row, set)) in ch.iter().zip(cs).enumerate() {
+                if row.len() != set.len() {
+                    return err("final_contact_channel", format!("grasp {i}: {} channels for its {} final contacts", row.len(), set.len()));
+                }
+                if let Some((j, c)) = row.iter().enumerate().find_map(|(j, c)| c.filter(|&c| c as usize >= NUM_CHANNELS).map(|c| (j, c))) {
+                    return err("final_contact_channel", format!("element [{i}, {j}] = {c}; valid: -1 (no sensor zone) or a channel 0..{NUM_CHANNELS}"));
+                }
+            }
+        }
         Ok(())
     }
 
@@ -289,6 +314,15 @@ impl Dataset {
                 shape: vec![n, c_max as u64, CONTACT_COLUMNS as u64],
                 data: Data::F32(flat),
             });
+            if let Some(ch) = &self.final_contact_channel {
+                let mut flat = vec![-1i64; cs.len() * c_max];
+                for (i, row) in ch.iter().enumerate() {
+                    for (j, c) in row.iter().enumerate() {
+                        flat[i * c_max + j] = c.map_or(-1, |c| c as i64);
+                    }
+                }
+                out.push(Array { name: "final_contact_channel", shape: vec![n, c_max as u64], data: Data::I64(flat) });
+            }
         }
         out
     }
@@ -393,6 +427,9 @@ impl Dataset {
             None
         };
         let final_contacts = match (names.contains("final_contacts"), names.contains("final_contact_count")) {
+            (false, false) if names.contains("final_contact_channel") => {
+                return Err(r.array_err("final_contact_channel", "present without `final_contacts` and `final_contact_count`: its rows are the channels of those contacts".into()));
+            }
             (false, false) => None,
             (true, true) => {
                 let (s, rows) = r.f32("final_contacts", &[Some(n), None, Some(CONTACT_COLUMNS)], "(N, C, 8)")?;
@@ -403,7 +440,7 @@ impl Dataset {
                     if k < 0 || k as usize > c_max {
                         return Err(r.array_err("final_contact_count", format!("element {i} = {k}; valid: 0..={c_max} (the C of final_contacts)")));
                     }
-                    let set = (0..k as usize)
+                    let set: Vec<Contact> = (0..k as usize)
                         .map(|j| {
                             let at = (i * c_max + j) * CONTACT_COLUMNS;
                             let v = &rows[at..at + CONTACT_COLUMNS];
@@ -417,7 +454,31 @@ impl Dataset {
                         .collect();
                     sets.push(set);
                 }
-                Some(sets)
+                let channels = if names.contains("final_contact_channel") {
+                    let (_, ch) = r.i64("final_contact_channel", &[Some(n), Some(c_max)], &format!("(N, C) = ({n}, {c_max}), the N and C of final_contacts"))?;
+                    let mut rows = Vec::with_capacity(n);
+                    for (i, set) in sets.iter().enumerate() {
+                        let mut row = Vec::with_capacity(set.len());
+                        for j in 0..set.len() {
+                            let c = ch[i * c_max + j];
+                            match c {
+                                -1 => row.push(None),
+                                c if (0..NUM_CHANNELS as i64).contains(&c) => row.push(Some(c as u8)),
+                                _ => {
+                                    return Err(r.array_err(
+                                        "final_contact_channel",
+                                        format!("element [{i}, {j}] = {c}; valid: -1 (no sensor zone) or a channel 0..{NUM_CHANNELS}"),
+                                    ));
+                                }
+                            }
+                        }
+                        rows.push(row);
+                    }
+                    Some(rows)
+                } else {
+                    None
+                };
+                Some((sets, channels))
             }
             (c, _) => {
                 let (has, lacks) = if c { ("final_contacts", "final_contact_count") } else { ("final_contact_count", "final_contacts") };
@@ -449,6 +510,10 @@ impl Dataset {
                 f.copy_from_slice(&forces[at..at + NUM_CHANNELS]);
             }
         }
+        let (final_contacts, final_contact_channel) = match final_contacts {
+            Some((s, c)) => (Some(s), c),
+            None => (None, None),
+        };
         let ds = Dataset {
             forces: patterns,
             grasp_type: gt,
@@ -458,6 +523,7 @@ impl Dataset {
             duration_s,
             joint_angles,
             final_contacts,
+            final_contact_channel,
         };
         ds.check().map_err(|(array, message)| r.array_err(&array, message))?;
         Ok(ds)

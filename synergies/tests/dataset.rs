@@ -44,6 +44,8 @@ fn random_dataset(n: usize, seed: u64, extras: bool) -> Dataset {
                 })
                 .collect(),
         );
+        // channels of the contacts: -1 (None) and the ends of 0..18 among them
+        ds.final_contact_channel = Some((0..n).map(|i| (0..i % 4).map(|j| [None, Some(0), Some(17), Some(((i + j) % 18) as u8)][j]).collect()).collect());
     }
     ds
 }
@@ -76,7 +78,11 @@ fn content_hash_sees_every_value() {
     c.max_force_n = 32.5;
     let mut d = ds.clone();
     d.seed = None;
-    for other in [a, b, c, d] {
+    let mut e = ds.clone();
+    e.final_contact_channel.as_mut().unwrap()[3][1] = Some(5);
+    let mut g = ds.clone();
+    g.final_contact_channel = None;
+    for other in [a, b, c, d, e, g] {
         assert_ne!(other.content_hash(), h);
     }
 }
@@ -103,7 +109,8 @@ f = d["forces"].astype(np.float64)
 print(json.dumps({"sum": float(f.sum()), "probe": float(f[16, 45, 17]), "probe2": float(f[3, 7, 11]),
   "gt": d["grasp_type"].tolist(), "obj": d["object_id"].tolist(), "max": float(d["max_force_n"]),
   "seed": d["seed"].tolist(), "count": d["final_contact_count"].tolist(),
-  "c": float(d["final_contacts"][3, 2, 6]), "ja": float(d["joint_angles"][2, 5, 1])}))
+  "c": float(d["final_contacts"][3, 2, 6]), "ja": float(d["joint_angles"][2, 5, 1]),
+  "ch": d["final_contact_channel"].tolist()}))
 "#,
         &[p.to_str().unwrap()],
     );
@@ -121,6 +128,7 @@ print(json.dumps({"sum": float(f.sum()), "probe": float(f[16, 45, 17]), "probe2"
         "joint_angles": ["float32", [n, 46, 3]],
         "final_contact_count": ["int64", [n]],
         "final_contacts": ["float32", [n, 3, 8]],
+        "final_contact_channel": ["int64", [n, 3]],
     });
     assert_eq!(meta, expect);
     let sum: f64 = ds.frames().flat_map(|f| f.iter()).map(|&x| x as f64).sum();
@@ -138,6 +146,41 @@ print(json.dumps({"sum": float(f.sum()), "probe": float(f[16, 45, 17]), "probe2"
     assert_eq!(count, ds.final_contacts.as_ref().unwrap().iter().map(Vec::len).collect::<Vec<_>>());
     assert_eq!(v["c"].as_f64().unwrap(), ds.final_contacts.as_ref().unwrap()[3][2].force_n as f64);
     assert_eq!(v["ja"].as_f64().unwrap(), ds.joint_angles.as_ref().unwrap().values[(2 * 46 + 5) * 3 + 1] as f64);
+    // channels: -1 for "no zone" and for the padding rows past each grasp's count
+    let ch: Vec<Vec<i64>> = serde_json::from_value(v["ch"].clone()).unwrap();
+    for (i, row) in ch.iter().enumerate() {
+        let want = &ds.final_contact_channel.as_ref().unwrap()[i];
+        for (j, &c) in row.iter().enumerate() {
+            let expect = want.get(j).copied().flatten().map_or(-1, |c| c as i64);
+            assert_eq!(c, expect, "final_contact_channel[{i}, {j}]");
+        }
+    }
+}
+
+#[test]
+fn contact_channels_are_optional_and_old_files_without_them_load() {
+    // numpy writes contacts without channels (a file from before the array existed): it loads, None
+    let contacts = "a['final_contact_count'] = np.array([0, 1, 2, 2, 0], np.int64); a['final_contacts'] = np.ones((5, 2, 8), np.float32)";
+    let ds = Dataset::load(numpy_file("old.npz", contacts, false)).unwrap();
+    assert_eq!(ds.final_contacts.as_ref().unwrap().iter().map(Vec::len).collect::<Vec<_>>(), vec![0, 1, 2, 2, 0]);
+    assert_eq!(ds.final_contact_channel, None);
+    // with channels: padding rows past the count may hold anything (numpy users write 0)
+    let with = format!("{contacts}; a['final_contact_channel'] = np.array([[0, 0], [-1, 0], [3, 17], [0, -1], [0, 0]], np.int64)");
+    let ds = Dataset::load(numpy_file("chan.npz", &with, true)).unwrap();
+    assert_eq!(ds.final_contact_channel.unwrap(), vec![vec![], vec![None], vec![Some(3), Some(17)], vec![Some(0), None], vec![]]);
+    // a data set whose channels do not fit its contacts is refused on save, naming the array
+    let mut bad = random_dataset(6, 5, true);
+    bad.final_contact_channel.as_mut().unwrap()[3].push(Some(1));
+    let e = bad.save(temp_path("bad-save.npz")).unwrap_err().to_string();
+    assert!(e.contains("final_contact_channel") && e.contains("grasp 3") && e.contains("4 channels for its 3 final contacts"), "{e}");
+    let mut bad = random_dataset(6, 5, true);
+    bad.final_contact_channel.as_mut().unwrap()[2][1] = Some(18);
+    let e = bad.validate().unwrap_err().to_string();
+    assert!(e.contains("final_contact_channel") && e.contains("[2, 1] = 18") && e.contains("0..18"), "{e}");
+    let mut bad = random_dataset(6, 5, true);
+    bad.final_contacts = None;
+    let e = bad.validate().unwrap_err().to_string();
+    assert!(e.contains("final_contact_channel") && e.contains("without `final_contacts`"), "{e}");
 }
 
 /// A numpy snippet that writes a valid data set of 5 grasps with known values, then applies `edit`.
@@ -216,6 +259,22 @@ fn bad_arrays_give_errors_that_name_file_array_and_rule() {
         ("a['max_force_n'] = np.float64(-1)", "max_force_n", &["-1", "positive"]),
         ("a['duration_s'] = np.array([1, 2, np.inf, 4, 5.0])", "duration_s", &["element 2 = inf"]),
         ("a['final_contacts'] = np.zeros((5, 2, 8), np.float32)", "final_contact_count", &["missing"]),
+        ("a['final_contact_channel'] = np.zeros((5, 2), np.int64)", "final_contact_channel", &["without `final_contacts`"]),
+        (
+            "a['final_contact_count'] = np.array([0, 1, 2, 2, 0], np.int64); a['final_contacts'] = np.ones((5, 2, 8), np.float32); a['final_contact_channel'] = np.zeros((5, 3), np.int64)",
+            "final_contact_channel",
+            &["(5, 3)", "(N, C) = (5, 2)"],
+        ),
+        (
+            "a['final_contact_count'] = np.array([0, 1, 2, 2, 0], np.int64); a['final_contacts'] = np.ones((5, 2, 8), np.float32); a['final_contact_channel'] = np.full((5, 2), 18, np.int64)",
+            "final_contact_channel",
+            &["element [1, 0] = 18", "-1 (no sensor zone) or a channel 0..18"],
+        ),
+        (
+            "a['final_contact_count'] = np.array([0, 1, 2, 2, 0], np.int64); a['final_contacts'] = np.ones((5, 2, 8), np.float32); a['final_contact_channel'] = np.zeros((5, 2), np.int32)",
+            "final_contact_channel",
+            &["<i4", "int64"],
+        ),
     ];
     for (edit, array, needles) in cases {
         let p = numpy_file("bad.npz", edit, false);
