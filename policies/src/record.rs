@@ -27,8 +27,10 @@
 //! first control step after the pre-shape, not a detected first contact: the pre-shapes place
 //! the pads a few millimetres from the object, so contact comes within the first steps), with
 //! the touch readings averaged over each step ([`DemoConfig::record_step_mean`]).
-//! Besides the required arrays the data set carries `seed`, `duration_s` (1.84 s) and the final
-//! contact set in the object frame (`final_contacts`, with the demonstration's friction).
+//! Besides the required arrays the data set carries `seed`, `duration_s` (1.84 s), the final
+//! contact set in the object frame (`final_contacts`, with the demonstration's friction) and the
+//! channel of each final contact (`final_contact_channel`: the channel whose touch sensor counts
+//! it, by MuJoCo's rule, [`crate::demonstrator::touch_channels`]; -1 for none).
 
 use std::collections::HashMap;
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -381,6 +383,7 @@ pub fn record_dataset(cfg: &RecordConfig, progress: &dyn RecordProgress) -> Resu
     let mut seeds = Vec::new();
     let mut durations = Vec::new();
     let mut contacts = Vec::new();
+    let mut channels = Vec::new();
     for d in &all {
         let mut p = [[0.0f32; NUM_CHANNELS]; NUM_STEPS];
         for (i, row) in d.forces_n.iter().enumerate() {
@@ -404,10 +407,12 @@ pub fn record_dataset(cfg: &RecordConfig, progress: &dyn RecordProgress) -> Resu
                 })
                 .collect(),
         );
+        channels.push(d.final_contact_channels.clone());
     }
     ds.seed = Some(seeds);
     ds.duration_s = Some(durations);
     ds.final_contacts = Some(contacts);
+    ds.final_contact_channel = Some(channels);
 
     // 4. the summary
     let types = quota

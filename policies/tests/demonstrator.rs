@@ -117,3 +117,47 @@ fn bad_config_and_unafforded_grasp_are_errors() {
     let e = demonstrate(&mut w, "power_disk", 0, &DemoConfig::default()).unwrap_err();
     assert!(e.to_string().contains("lateral"), "{e}");
 }
+
+/// The channel of each final contact follows the touch sensors: on held grasps, the normal forces
+/// of the contacts given channel c sum to c's touch reading in that state (MuJoCo's own sum,
+/// which also holds contacts with other things than the object: none after the lift), every
+/// contact given c is on a geom of c's phalanx or pad (by geom name, an independent reference),
+/// and every reading above noise has its contacts.
+#[test]
+fn final_contact_channels_sum_to_the_touch_readings() {
+    use mujoco_rs::wrappers::mj_model::MjtObjBase as MjtObj;
+    use synergrasp_env::quality::mujoco::object_contacts;
+    use synergrasp_policies::demonstrator::touch_channels;
+    use synergrasp_synergies::CHANNELS;
+    let cfg = DemoConfig::default();
+    let mut checked = 0;
+    for (object, grasp, seed) in [("box", "palmar_pinch", 3), ("marker", "small_diameter", 1), ("can", "prismatic_3_finger", 2), ("box", "prismatic_4_finger", 4), ("wood_block", "tripod", 5)] {
+        let mut w = world(object);
+        let Ok(d) = demonstrate(&mut w, grasp, seed, &cfg) else { continue };
+        if !d.held {
+            continue;
+        }
+        checked += 1;
+        let mut contacts = Vec::new();
+        object_contacts(&w.data, w.ids.object_body, &w.ids.hand_bodies, &mut contacts);
+        let channels = touch_channels(&w, &contacts);
+        assert_eq!(channels, d.final_contact_channels, "{object}/{grasp}: recorded channels are those of the final state");
+        assert_eq!(channels.len(), d.final_contacts.len());
+        let mut sum = [0.0f64; NUM_CHANNELS];
+        for (h, ch) in contacts.iter().zip(&channels) {
+            if let Some(c) = ch {
+                sum[*c as usize] += h.contact.force;
+                let name = w.model().id_to_name(MjtObj::mjOBJ_GEOM, h.hand_geom).unwrap_or("");
+                let part = name.strip_prefix("rh_").unwrap_or(name).trim_end_matches("_pad");
+                assert_eq!(part, CHANNELS[*c as usize].name, "{object}/{grasp}: a contact of geom {name} given channel {}", CHANNELS[*c as usize].name);
+            }
+        }
+        let touch = w.touch();
+        let loaded = touch.iter().filter(|&&t| t > 0.05).count();
+        assert!(loaded >= 2, "{object}/{grasp}: a held grasp loads at least two channels: {touch:?}");
+        for c in 0..NUM_CHANNELS {
+            assert!((sum[c] - touch[c]).abs() <= 1e-9 * touch[c].max(1.0), "{object}/{grasp} {}: contacts {} N, touch {} N", CHANNELS[c].name, sum[c], touch[c]);
+        }
+    }
+    assert!(checked >= 4, "only {checked} of the grasps held");
+}
