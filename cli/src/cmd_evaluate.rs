@@ -9,7 +9,12 @@
 //! "dynamic": {"latent", "epochs_trained", "rmse_n_test", "rmse_pct_test", "rmse_n_all",
 //! "rmse_pct_all", "rmse_pct_test_pooled", "rmse_pct_all_pooled", "num_test", "num_grasps",
 //! "max_force_n", "separation_accuracy", "dataset_hash", "tensors_sha256", "per_type": {..}}}`
-//! (`dynamic` only with `--dynamic`).
+//! (`dynamic` only with `--dynamic`), and `"grasp_quality"`: the paper's Fig. 11, epsilon of the
+//! demonstrated vs the static- (and with `--dynamic`, dynamic-) decoded forces on the same final
+//! contacts, exact and Simox mode, per type and overall (`{"num_grasps", "skipped", "variants",
+//! "paper_simox", "simox_params", "simox_samples_per_part", "overall": {"n", "exact": {"<variant>":
+//! {"mean", "lo", "hi", "force_closure"}}, "simox": {..}}, "per_type": {"<name>": {..}}}`; see
+//! [`crate::grasp_quality`]; only for a data set with `final_contacts` and `final_contact_channel`).
 //!
 //! A grasp's RMSE is taken over its 46 x 18 values in N (static: reproduction through the k
 //! synergies; dynamic: reconstruction from the latent means, no noise; neither clipped); `rmse_n*`
@@ -18,6 +23,8 @@
 //! split at once, the figure `synergrasp train-dynamic` prints: the root of the mean of the
 //! grasps' squared RMSEs, so never below the mean over grasps. `per_type` is over all grasps of
 //! each type.
+//!
+//! Plots of Fig. 11: `fig11_grasp_quality_simox.png` and `fig11b_grasp_quality_exact.png`.
 //!
 //! `separation_accuracy`: leave-one-out nearest-centroid accuracy of the grasp type from the
 //! final state ([`separation_accuracy`]): static, the final frame's k synergies; dynamic, the
@@ -34,6 +41,8 @@ use synergrasp_synergies::metrics::separation_accuracy;
 use synergrasp_synergies::pca::pattern_rmse;
 use synergrasp_synergies::taxonomy::grasp_by_feix_id;
 use synergrasp_synergies::{Dataset, NUM_CHANNELS, NUM_STEPS, Pattern, StaticConfig, StaticModel};
+
+use crate::grasp_quality::GraspQualityReport;
 
 /// Arguments of `synergrasp evaluate`.
 #[derive(clap::Args, Debug)]
@@ -149,6 +158,8 @@ struct Report {
     static_: StaticReport,
     #[serde(skip_serializing_if = "Option::is_none")]
     dynamic: Option<DynamicReport>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    grasp_quality: Option<GraspQualityReport>,
 }
 
 /// Runs the subcommand.
@@ -300,7 +311,22 @@ fn evaluate(args: &EvaluateArgs) -> Result<(), String> {
         }
         None => None,
     };
-    let json = serde_json::to_string_pretty(&Report { static_: report.clone(), dynamic: dyn_report.clone() }).expect("plain values");
+    // Fig. 11: the same final contacts with the demonstrated and the decoded forces
+    let static_decoded: Vec<Pattern> = ds.forces.iter().map(|p| model.reproduce(p)).collect();
+    let dynamic_decoded: Option<Vec<Pattern>> = dynamic.as_ref().map(|(m, _)| m.reconstruct(&ds.forces));
+    let mut decoded: Vec<(&str, &[Pattern])> = vec![("static", &static_decoded)];
+    if let Some(d) = &dynamic_decoded {
+        decoded.push(("dynamic", d));
+    }
+    let quality = crate::grasp_quality::evaluate(&ds, &decoded)?;
+    match &quality {
+        Some(q) => crate::grasp_quality::print(q),
+        None => println!(
+            "grasp quality (Fig. 11) left out: {} has no final contacts with their channels (`final_contacts` and `final_contact_channel`; `synergrasp demos` records both)",
+            args.data.display()
+        ),
+    }
+    let json = serde_json::to_string_pretty(&Report { static_: report.clone(), dynamic: dyn_report.clone(), grasp_quality: quality.clone() }).expect("plain values");
     std::fs::write(&args.json, json).map_err(|e| format!("cannot write {}: {e}", args.json.display()))?;
     if let Some(p) = &args.model {
         model.save(p).map_err(|e| e.to_string())?;
@@ -310,6 +336,9 @@ fn evaluate(args: &EvaluateArgs) -> Result<(), String> {
         plots::all(dir, &ds, &model, &report, args.seed)?;
         if let (Some((m, t)), Some(d)) = (&dynamic, &dyn_report) {
             plots::dynamic(dir, &ds, m, t, &report, d, args.seed)?;
+        }
+        if let Some(q) = &quality {
+            plots::fig11(dir, q)?;
         }
     }
     Ok(())
@@ -567,7 +596,7 @@ mod plots {
 
     /// A bar chart on a segmented axis: per name one bar per series (side by side), and a
     /// horizontal line per series at its overall value.
-    fn bars(path: &Path, caption: &str, names: &[&String], series: &[(&str, RGBColor, Vec<f64>, f64)], text: bool) -> Res {
+    fn bars(path: &Path, caption: &str, y_desc: &str, names: &[&String], series: &[(&str, RGBColor, Vec<f64>, f64)], text: bool) -> Res {
         let width = 140 * names.len().max(8) as u32;
         let root = BitMapBackend::new(path, (width, 420)).into_drawing_area();
         root.fill(&WHITE).map_err(err)?;
@@ -590,7 +619,7 @@ mod plots {
             m.x_labels(n)
                 .x_label_formatter(&lbl)
                 .x_label_style(("sans-serif", 10))
-                .y_desc("RMSE, % of max force")
+                .y_desc(y_desc)
                 .label_style(("sans-serif", 11));
             m.draw().map_err(err)?;
         } else {
@@ -628,7 +657,7 @@ mod plots {
         let names: Vec<&String> = report.per_type.keys().collect();
         let caption = format!("static k={} reproduction error: {:.3} % of {:.1} N (all grasps)", report.k, report.rmse_pct, report.max_force_n);
         let values: Vec<f64> = report.per_type.values().map(|t| t.rmse_pct).collect();
-        bars(path, &caption, &names, &[("static", STATIC_COLOR, values, report.rmse_pct)], text)
+        bars(path, &caption, "RMSE, % of max force", &names, &[("static", STATIC_COLOR, values, report.rmse_pct)], text)
     }
 
     /// Fig. 8b: reproduction error per grasp type, static and dynamic side by side (all grasps),
@@ -641,7 +670,34 @@ mod plots {
         );
         let s: Vec<f64> = names.iter().map(|n| st.per_type[*n].rmse_pct).collect();
         let d: Vec<f64> = names.iter().map(|n| dy.per_type[*n].rmse_pct).collect();
-        bars(path, &caption, &names, &[("static", STATIC_COLOR, s, st.rmse_pct), ("dynamic", DYNAMIC_COLOR, d, dy.rmse_pct_all)], text)
+        bars(path, &caption, "RMSE, % of max force", &names, &[("static", STATIC_COLOR, s, st.rmse_pct), ("dynamic", DYNAMIC_COLOR, d, dy.rmse_pct_all)], text)
+    }
+
+    /// Fig. 11: epsilon of the demonstrated, static- and dynamic-decoded forces on the same final
+    /// contacts per grasp type (bars) and over all grasps (lines), Simox mode
+    /// (`fig11_grasp_quality_simox.png`, with the paper's values in the caption) and exact mode
+    /// (`fig11b_grasp_quality_exact.png`).
+    pub fn fig11(dir: &Path, q: &GraspQualityReport) -> Res {
+        let text = font();
+        let names: Vec<&String> = q.per_type.keys().collect();
+        let colors = [("demonstrated", RGBColor(90, 90, 90)), ("static", STATIC_COLOR), ("dynamic", DYNAMIC_COLOR)];
+        for (file, simox) in [("fig11_grasp_quality_simox.png", true), ("fig11b_grasp_quality_exact.png", false)] {
+            let pick = |g: &crate::grasp_quality::Group| if simox { g.simox.clone() } else { g.exact.clone() };
+            let overall = pick(&q.overall);
+            let series: Vec<(&str, RGBColor, Vec<f64>, f64)> = colors
+                .iter()
+                .filter(|(v, _)| overall.contains_key(*v))
+                .map(|&(v, color)| (v, color, q.per_type.values().map(|g| pick(g)[v].mean).collect(), overall[v].mean))
+                .collect();
+            let means: Vec<String> = series.iter().map(|s| format!("{} {:.3}", s.0, s.3)).collect();
+            let caption = if simox {
+                format!("Fig. 11, Simox epsilon ({} grasps): {} (paper: demonstrated {:.3}, synergy {:.3})", q.num_grasps, means.join(", "), crate::grasp_quality::PAPER_DEMONSTRATED, crate::grasp_quality::PAPER_SYNERGY)
+            } else {
+                format!("Fig. 11, exact force-weighted epsilon ({} grasps, forces / F_max): {}", q.num_grasps, means.join(", "))
+            };
+            bars(&dir.join(file), &caption, if simox { "epsilon (Simox)" } else { "epsilon (exact, forces / F_max)" }, &names, &series, text)?;
+        }
+        Ok(())
     }
 
     /// The type of Fig. 9: palmar pinch (Feix 9), or the first type of `present` without one.

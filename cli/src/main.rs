@@ -17,6 +17,7 @@ mod cmd_rollout;
 mod cmd_scene;
 mod cmd_train_dynamic;
 mod fonts;
+mod grasp_quality;
 mod report;
 
 pub use fonts::plot_font;

@@ -67,7 +67,41 @@ fn short_demos_run_is_a_valid_data_set_deterministic_across_threads_and_evaluate
     assert_eq!(m.k(), 8);
     let recomputed: f64 = ds.forces.iter().map(|p| m.reproduction_rmse_n(p)).sum::<f64>() / 24.0;
     assert!((recomputed - rmse_n).abs() < 1e-9);
-    for f in ["fig2_synergy_trajectories.png", "fig3_gmr_means.png", "fig8_reproduction_error.png", "fig9a_palmar_pinch.png"] {
+    // Fig. 11: grasp quality of demonstrated vs decoded forces on the recorded final contacts
+    let chans = ds.final_contact_channel.as_ref().expect("demos record the contacts' channels");
+    assert!(chans.iter().flatten().any(Option::is_some), "some final contact is on a touch sensor");
+    let q = &v["grasp_quality"];
+    let with_contacts = ds.final_contacts.as_ref().unwrap().iter().filter(|c| !c.is_empty()).count() as u64;
+    assert_eq!(q["num_grasps"].as_u64().unwrap(), with_contacts);
+    assert_eq!(q["skipped"].as_u64().unwrap(), 24 - with_contacts);
+    assert_eq!(q["paper_simox"]["demonstrated"], 0.338);
+    assert_eq!(q["paper_simox"]["synergy"], 0.337);
+    assert_eq!(q["variants"], serde_json::json!(["demonstrated", "measured", "static"]), "no dynamic model given");
+    let gq_types = q["per_type"].as_object().unwrap();
+    assert_eq!(gq_types.values().map(|g| g["n"].as_u64().unwrap()).sum::<u64>(), with_contacts);
+    for mode in ["exact", "simox"] {
+        for variant in ["demonstrated", "measured", "static"] {
+            let o = &q["overall"][mode][variant];
+            let (mean, lo, hi, fc) = (o["mean"].as_f64().unwrap(), o["lo"].as_f64().unwrap(), o["hi"].as_f64().unwrap(), o["force_closure"].as_f64().unwrap());
+            assert!(lo <= mean && mean <= hi && mean >= 0.0 && (0.0..=1.0).contains(&fc), "{mode} {variant}: {o}");
+            // the overall mean is the n-weighted mean of the per-type means
+            let weighted: f64 = gq_types.values().map(|g| g["n"].as_f64().unwrap() * g[mode][variant]["mean"].as_f64().unwrap()).sum::<f64>() / with_contacts as f64;
+            assert!((weighted - mean).abs() < 1e-12, "{mode} {variant}: {weighted} vs {mean}");
+        }
+    }
+    assert!(q["overall"]["exact"]["demonstrated"]["mean"].as_f64().unwrap() > 0.0, "some demonstrated grasp is in force closure");
+    // the final contacts are in the object frame the quality's centre is taken in: on the surface
+    let specs = synergrasp_env::objects::objects();
+    for (i, cs) in ds.final_contacts.as_ref().unwrap().iter().enumerate() {
+        let spec = specs.iter().find(|o| o.index == ds.object_id[i]).unwrap();
+        for c in cs {
+            let p = c.position.map(f64::from);
+            let (q, _) = spec.nearest_surface_point(p);
+            let d = ((p[0] - q[0]).powi(2) + (p[1] - q[1]).powi(2) + (p[2] - q[2]).powi(2)).sqrt();
+            assert!(d < 0.003, "grasp {i} on {}: a contact {d} m from the surface", spec.name);
+        }
+    }
+    for f in ["fig2_synergy_trajectories.png", "fig3_gmr_means.png", "fig8_reproduction_error.png", "fig9a_palmar_pinch.png", "fig11_grasp_quality_simox.png", "fig11b_grasp_quality_exact.png"] {
         let b = std::fs::read(plots.join(f)).unwrap_or_else(|e| panic!("{f}: {e}"));
         assert!(b.len() > 1000 && b.starts_with(b"\x89PNG\r\n\x1a\n"), "{f} is not a PNG");
     }
