@@ -689,7 +689,7 @@ mod plots {
                 .filter(|(v, _)| overall.contains_key(*v))
                 .map(|&(v, color)| (v, color, q.per_type.values().map(|g| pick(g)[v].mean).collect(), overall[v].mean))
                 .collect();
-            let means: Vec<String> = series.iter().map(|s| format!("{} {:.3}", s.0, s.3)).collect();
+            let means: Vec<String> = series.iter().map(|s| if simox { format!("{} {:.3}", s.0, s.3) } else { format!("{} {:.4}", s.0, s.3) }).collect();
             let caption = if simox {
                 format!("Fig. 11, Simox epsilon ({} grasps): {} (paper: demonstrated {:.3}, synergy {:.3})", q.num_grasps, means.join(", "), crate::grasp_quality::PAPER_DEMONSTRATED, crate::grasp_quality::PAPER_SYNERGY)
             } else {

@@ -104,6 +104,11 @@ pub struct GraspQualityReport {
     pub simox_params: SimoxParams,
     /// Surface samples per part of Simox's object wrench space.
     pub simox_samples_per_part: usize,
+    /// Per decoded variant: grasps in which it changes which contacts carry force (against
+    /// `demonstrated`; the only change Simox's epsilon sees).
+    pub contact_set_changed: BTreeMap<String, usize>,
+    /// Per variant: the mean over grasps of |exact epsilon - the demonstrated one|.
+    pub exact_mean_abs_diff: BTreeMap<String, f64>,
     /// Over all grasps.
     pub overall: Group,
     /// Per grasp type, keyed by taxonomy name.
@@ -214,8 +219,9 @@ pub fn evaluate(ds: &Dataset, decoded: &[(&str, &[Pattern])]) -> Result<Option<G
     let last = NUM_STEPS - 1;
     let frame_n = |p: &Pattern| -> [f64; NUM_CHANNELS] { std::array::from_fn(|c| p[last][c] as f64 * f_max) };
     let idx: Vec<usize> = (0..ds.len()).filter(|&i| !contacts[i].is_empty()).collect();
-    // per grasp: per variant ((exact, fc), (simox, fc))
-    type Scores = Vec<(Score, Score)>;
+    // per grasp: per variant ((exact, fc), (simox, fc)), and whether its contact set differs
+    // from the demonstrated one
+    type Scores = (Vec<(Score, Score)>, Vec<bool>);
     let scores: Vec<Scores> = idx
         .par_iter()
         .map_init(QualitySolver::new, |solver, &i| -> Result<Scores, String> {
@@ -225,9 +231,10 @@ pub fn evaluate(ds: &Dataset, decoded: &[(&str, &[Pattern])]) -> Result<Option<G
             forces.extend(decoded.iter().map(|(_, p)| distribute(cs, ch, &frame_n(&p[i]))));
             // Simox sees only which contacts carry force: variants with the same mask share its
             // value (one LP per wrench point), the exact epsilon is computed for each
-            let mut out: Scores = Vec::with_capacity(forces.len());
+            let mask = |f: &[f64]| f.iter().map(|&x| x > 0.0).collect::<Vec<_>>();
+            let changed: Vec<bool> = forces.iter().map(|f| mask(f) != mask(&forces[0])).collect();
+            let mut out: Vec<(Score, Score)> = Vec::with_capacity(forces.len());
             for (v, f) in forces.iter().enumerate() {
-                let mask = |f: &[f64]| f.iter().map(|&x| x > 0.0).collect::<Vec<_>>();
                 let exact = score_exact(o, solver, cs, f, f_max).map_err(|e| format!("grasp {i}: {e}"))?;
                 let simox = match (0..v).find(|&u| mask(&forces[u]) == mask(f)) {
                     Some(u) => out[u].1,
@@ -235,15 +242,15 @@ pub fn evaluate(ds: &Dataset, decoded: &[(&str, &[Pattern])]) -> Result<Option<G
                 };
                 out.push((exact, simox));
             }
-            Ok(out)
+            Ok((out, changed))
         })
         .collect::<Result<_, String>>()?;
     let group = |members: &[usize]| -> Group {
         let mut exact = BTreeMap::new();
         let mut simox = BTreeMap::new();
         for (v, name) in variants.iter().enumerate() {
-            let e: Vec<(f64, bool)> = members.iter().map(|&k| scores[k][v].0).collect();
-            let s: Vec<(f64, bool)> = members.iter().map(|&k| scores[k][v].1).collect();
+            let e: Vec<Score> = members.iter().map(|&k| scores[k].0[v].0).collect();
+            let s: Vec<Score> = members.iter().map(|&k| scores[k].0[v].1).collect();
             exact.insert(name.clone(), Summary::of(&e));
             simox.insert(name.clone(), Summary::of(&s));
         }
@@ -259,6 +266,10 @@ pub fn evaluate(ds: &Dataset, decoded: &[(&str, &[Pattern])]) -> Result<Option<G
         }
     }
     let overall = group(&all);
+    let n = idx.len().max(1) as f64;
+    let contact_set_changed = variants.iter().enumerate().skip(1).map(|(v, name)| (name.clone(), scores.iter().filter(|s| s.1[v]).count())).collect();
+    let exact_mean_abs_diff =
+        variants.iter().enumerate().skip(1).map(|(v, name)| (name.clone(), scores.iter().map(|s| (s.0[v].0.0 - s.0[0].0.0).abs()).sum::<f64>() / n)).collect();
     Ok(Some(GraspQualityReport {
         num_grasps: idx.len(),
         skipped: ds.len() - idx.len(),
@@ -266,6 +277,8 @@ pub fn evaluate(ds: &Dataset, decoded: &[(&str, &[Pattern])]) -> Result<Option<G
         paper_simox: BTreeMap::from([("demonstrated".to_string(), PAPER_DEMONSTRATED), ("synergy".to_string(), PAPER_SYNERGY)]),
         simox_params: SimoxParams::default(),
         simox_samples_per_part: SIMOX_SAMPLES_PER_PART,
+        contact_set_changed,
+        exact_mean_abs_diff,
         overall,
         per_type,
     }))
@@ -293,6 +306,9 @@ pub fn print(r: &GraspQualityReport) {
             row(name, g);
         }
         row("all", &r.overall);
+    }
+    for (v, k) in &r.contact_set_changed {
+        println!("{v}: changes which contacts carry force in {k} of {} grasps; mean |exact epsilon - demonstrated| {:.5}", r.num_grasps, r.exact_mean_abs_diff[v]);
     }
 }
 
@@ -434,6 +450,8 @@ mod tests {
         names.sort();
         assert_eq!(r.per_type.keys().cloned().collect::<Vec<_>>(), names);
         assert!(r.per_type.values().all(|g| g.n == 2), "the grasp without contacts is left out");
+        assert_eq!(r.contact_set_changed, BTreeMap::from([("measured".into(), 0), ("identity".into(), 0), ("half".into(), 0), ("off".into(), 4)]));
+        assert_eq!(r.exact_mean_abs_diff["identity"], 0.0);
         // the halved forces, computed directly
         let spec = object_by_name("can").unwrap();
         let mut solver = QualitySolver::new();

@@ -22,6 +22,81 @@ fn machine() -> String {
     format!("{} x {cpu}", std::thread::available_parallelism().map_or(1, |n| n.get()))
 }
 
+/// The paper's Fig. 11 in section 3: epsilon of the demonstrated vs the synergy-decoded forces
+/// on the same final contacts (`evaluate.json`'s `grasp_quality`), with a short discussion.
+fn fig11(w: &mut String, q: &Value, out: &Path) {
+    writeln!(w, "### The paper's Fig. 11: demonstrated vs synergy-decoded forces on the same contacts\n").unwrap();
+    if q.is_null() {
+        writeln!(w, "Not in `evaluate.json`: the data set has no final contacts with their touch-sensor channels (`final_contact_channel`; `synergrasp demos` records it).\n").unwrap();
+        return;
+    }
+    let s = |mode: &str, v: &str| -> String {
+        let x = &q["overall"][mode][v];
+        if x.is_null() {
+            return "-".into();
+        }
+        format!("{:.3} [{:.3}, {:.3}], {:.0} % f.c.", f(x, "mean"), f(x, "lo"), f(x, "hi"), 100.0 * f(x, "force_closure"))
+    };
+    let exact = |v: &str| -> String {
+        let x = &q["overall"]["exact"][v];
+        if x.is_null() { "-".into() } else { format!("{:.4} [{:.4}, {:.4}], {:.0} % f.c.", f(x, "mean"), f(x, "lo"), f(x, "hi"), 100.0 * f(x, "force_closure")) }
+    };
+    let (pd, ps) = (f(&q["paper_simox"], "demonstrated"), f(&q["paper_simox"], "synergy"));
+    writeln!(
+        w,
+        "Every grasp's final contacts (object frame) carry, per force channel, the demonstration's final force (the last of the 46 recorded frames x F_max) or the static (k = 8) or dynamic model's reconstruction of it, shared among that channel's contacts in proportion to their measured forces; contacts outside every touch-sensor zone keep their measured force. {} grasps with final contacts ({} without left out); mean [95 % interval] and the fraction in force closure (f.c.):\n",
+        q["num_grasps"], q["skipped"]
+    )
+    .unwrap();
+    writeln!(w, "| forces | Simox mode: paper | Simox mode: here | exact mode (forces / F_max): here |\n|---|---|---|---|").unwrap();
+    writeln!(w, "| demonstrated | {pd:.3} | {} | {} |", s("simox", "demonstrated"), exact("demonstrated")).unwrap();
+    writeln!(w, "| static-decoded (k = 8) | {ps:.3} (synergy) | {} | {} |", s("simox", "static"), exact("static")).unwrap();
+    writeln!(w, "| dynamic-decoded | {ps:.3} (synergy) | {} | {} |", s("simox", "dynamic"), exact("dynamic")).unwrap();
+    writeln!(w, "| measured contact forces (the final instant) | - | {} | {} |", s("simox", "measured"), exact("measured")).unwrap();
+    writeln!(w, "\nPer grasp type, mean epsilon (Simox; exact in brackets):\n\n| grasp type | grasps | demonstrated | static | dynamic |\n|---|---|---|---|---|").unwrap();
+    if let Some(types) = q["per_type"].as_object() {
+        for (g, v) in types {
+            let cell = |var: &str| -> String {
+                if v["simox"][var].is_null() { "-".into() } else { format!("{:.3} ({:.4})", f(&v["simox"][var], "mean"), f(&v["exact"][var], "mean")) }
+            };
+            writeln!(w, "| {g} | {} | {} | {} | {} |", v["n"], cell("demonstrated"), cell("static"), cell("dynamic")).unwrap();
+        }
+    }
+    let n = q["num_grasps"].as_u64().unwrap_or(0);
+    let changed = |v: &str| q["contact_set_changed"][v].as_u64().unwrap_or(0);
+    let (sd, ss, sy) = (f(&q["overall"]["simox"]["demonstrated"], "mean"), f(&q["overall"]["simox"]["static"], "mean"), f(&q["overall"]["simox"]["dynamic"], "mean"));
+    let (ed, es, ey) = (f(&q["overall"]["exact"]["demonstrated"], "mean"), f(&q["overall"]["exact"]["static"], "mean"), f(&q["overall"]["exact"]["dynamic"], "mean"));
+    let pct = |a: f64, b: f64| 100.0 * (a - b) / b;
+    let close = |a: f64| (a - sd).abs() <= 0.01 * sd;
+    let verdict = match (close(ss), close(sy)) {
+        (true, true) => "holds here (both within 1 %)",
+        (true, false) => "holds here for the static model (within 1 %), not for the dynamic one",
+        (false, true) => "holds here for the dynamic model (within 1 %), not for the static one",
+        (false, false) => "does not hold here to within 1 %",
+    };
+    writeln!(
+        w,
+        "\nThe paper's finding, that synergy forces grasp as well as the demonstrated ones (Simox epsilon 0.337 vs 0.338), {verdict}: Simox mode {sd:.3} demonstrated vs {ss:.3} static and {sy:.3} dynamic. Simox's epsilon uses unit forces, so it sees only which contacts carry force; decoding changes that only where a channel's reconstructed final force is <= 0, which happens in {} (static) and {} (dynamic) of {n} grasps, so the values are (nearly) identical by construction, and the paper's 0.001 difference is of the same kind. The exact, force-weighted epsilon does see the reconstruction error: {es:.4} static ({:+.1} %) and {ey:.4} dynamic ({:+.1} %) against {ed:.4} demonstrated, mean |difference| per grasp {:.4} and {:.4}. The absolute Simox values are not the paper's hand, objects or contacts (simulated demonstrations on this hand, {} of 16 grasp types), and the object wrench space is built from {} surface samples per object part rather than Simox's random mesh triangles, so only the comparison between the rows, not the level, carries over. \"measured\" puts MuJoCo's contact forces of the final instant on the contacts instead of the recorded step mean: the small gap to \"demonstrated\" is the recording's averaging over the last control step.\n",
+        changed("static"),
+        changed("dynamic"),
+        pct(es, ed),
+        pct(ey, ed),
+        f(&q["exact_mean_abs_diff"], "static"),
+        f(&q["exact_mean_abs_diff"], "dynamic"),
+        q["per_type"].as_object().map_or(0, |m| m.len()),
+        q["simox_samples_per_part"]
+    )
+    .unwrap();
+    for (file, caption) in [
+        ("plots/fig11_grasp_quality_simox.png", "Fig. 11: Simox epsilon of demonstrated, static- and dynamic-decoded forces per grasp type (lines: all grasps)"),
+        ("plots/fig11b_grasp_quality_exact.png", "Fig. 11b: the same in the exact, force-weighted mode"),
+    ] {
+        if out.join(file).exists() {
+            writeln!(w, "![{caption}]({file})\n\n*{caption}.*\n").unwrap();
+        }
+    }
+}
+
 /// Writes `out/REPORT.md`; returns its path.
 pub fn write(out: &Path, quick: bool, timings: &[(String, f64, bool)], wall_s: f64) -> Result<PathBuf, String> {
     let ev = load(&out.join("evaluate.json"))?;
@@ -130,11 +205,8 @@ pub fn write(out: &Path, quick: bool, timings: &[(String, f64, bool)], wall_s: f
     for s in &spaces {
         writeln!(w, "| {s} | {:.4} | {:.4} | {:.4} |", pooled(s, "absolute", "human-prior", "epsilon"), pooled(s, "absolute", "replay", "epsilon"), pooled(s, "absolute", "random", "epsilon")).unwrap();
     }
-    writeln!(
-        w,
-        "\nThe paper's Fig. 11 (epsilon of demonstrated vs synergy-decoded forces on the same final contacts, Simox mode) is not reproduced: the data set keeps the final contacts but not which hand part made each, so decoded channel forces cannot be put on them. The environment's epsilon (`synergrasp quality`, `GraspEnv` info) has both the exact and the `simox` mode.\n"
-    )
-    .unwrap();
+    writeln!(w, "\nThe environment's epsilon (`synergrasp quality`, `GraspEnv` info) has both the exact and the `simox` mode.\n").unwrap();
+    fig11(w, &ev["grasp_quality"], out);
     writeln!(w, "## 4. Ablation over the action spaces\n").unwrap();
     let abl_md = std::fs::read_to_string(out.join("ablation/ablation.md")).unwrap_or_default();
     writeln!(w, "`synergrasp ablate` (configuration `ablation.toml`), pooled over grasp types; per-cell figures with 95 % intervals in `ablation/ablation.csv`.\n").unwrap();
@@ -170,4 +242,44 @@ pub fn write(out: &Path, quick: bool, timings: &[(String, f64, bool)], wall_s: f
     let path = out.join("REPORT.md");
     std::fs::write(&path, r).map_err(|e| format!("cannot write {}: {e}", path.display()))?;
     Ok(path)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn summary(mean: f64) -> Value {
+        serde_json::json!({"mean": mean, "lo": mean - 0.01, "hi": mean + 0.01, "force_closure": 0.75})
+    }
+
+    /// Section 3's Fig. 11: the table beside the paper's numbers, per type, the discussion with
+    /// its verdict from the figures, the figure links only for files that exist.
+    #[test]
+    fn fig11_table_discussion_and_figures() {
+        let group = |d: f64, s: f64, y: f64| {
+            serde_json::json!({"n": 4,
+                "simox": {"demonstrated": summary(d), "measured": summary(d), "static": summary(s), "dynamic": summary(y)},
+                "exact": {"demonstrated": summary(d / 10.0), "measured": summary(d / 10.0), "static": summary(s / 10.0), "dynamic": summary(y / 10.0)}})
+        };
+        let q = serde_json::json!({"num_grasps": 8, "skipped": 1, "paper_simox": {"demonstrated": 0.338, "synergy": 0.337},
+            "simox_samples_per_part": 16, "contact_set_changed": {"measured": 0, "static": 1, "dynamic": 2},
+            "exact_mean_abs_diff": {"measured": 0.0, "static": 0.001, "dynamic": 0.002},
+            "overall": group(0.3, 0.302, 0.25), "per_type": {"tripod": group(0.2, 0.2, 0.2), "lateral": group(0.4, 0.401, 0.3)}});
+        let dir = std::env::temp_dir().join(format!("synergrasp-report-{}", std::process::id()));
+        std::fs::create_dir_all(dir.join("plots")).unwrap();
+        std::fs::write(dir.join("plots/fig11_grasp_quality_simox.png"), b"png").unwrap();
+        let mut w = String::new();
+        fig11(&mut w, &q, &dir);
+        assert!(w.contains("| demonstrated | 0.338 | 0.300 [0.290, 0.310], 75 % f.c. |"), "{w}");
+        assert!(w.contains("| static-decoded (k = 8) | 0.337 (synergy) | 0.302 [0.292, 0.312]"), "{w}");
+        assert!(w.contains("| lateral | 4 | 0.400 (0.0400) | 0.401 (0.0401) | 0.300 (0.0300) |"), "{w}");
+        assert!(w.contains("holds here for the static model (within 1 %), not for the dynamic one"), "{w}");
+        assert!(w.contains("1 (static) and 2 (dynamic) of 8 grasps"), "{w}");
+        assert!(w.contains("(plots/fig11_grasp_quality_simox.png)") && !w.contains("fig11b"), "{w}");
+        assert!(!w.contains("not reproduced"));
+        let mut w = String::new();
+        fig11(&mut w, &Value::Null, &dir);
+        assert!(w.contains("final_contact_channel"), "{w}");
+        std::fs::remove_dir_all(&dir).ok();
+    }
 }
