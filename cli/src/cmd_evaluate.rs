@@ -12,7 +12,8 @@
 //! (`dynamic` only with `--dynamic`), and `"grasp_quality"`: the paper's Fig. 11, epsilon of the
 //! demonstrated vs the static- (and with `--dynamic`, dynamic-) decoded forces on the same final
 //! contacts, exact and Simox mode, per type and overall (`{"num_grasps", "skipped", "variants",
-//! "paper_simox", "simox_params", "simox_samples_per_part", "overall": {"n", "exact": {"<variant>":
+//! "paper_simox", "simox_params", "simox_samples_per_part", "contact_set_changed",
+//! "exact_mean_abs_diff", "overall": {"n", "exact": {"<variant>":
 //! {"mean", "lo", "hi", "force_closure"}}, "simox": {..}}, "per_type": {"<name>": {..}}}`; see
 //! [`crate::grasp_quality`]; only for a data set with `final_contacts` and `final_contact_channel`).
 //!

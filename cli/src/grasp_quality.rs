@@ -25,14 +25,17 @@
 //! * `exact`: the force-weighted Ferrari-Canny epsilon of `synergrasp_env::quality` with the
 //!   environment's conventions (`World::quality_params`, `GraspEnv`): forces divided by F_max,
 //!   torques about the object's centre of mass scaled by 1 / its characteristic radius, the
-//!   contacts' friction, 8 cone edges. Force closure: epsilon > 0.
+//!   contacts' friction (the recorder writes the demonstration's one friction on every row; a
+//!   set whose rows differ uses their mean), 8 cone edges. Force closure: epsilon > 0.
 //! * `simox`: Simox's epsilon (`quality::simox`, the paper's simulator; 45 degree cones, unit
 //!   forces, normalised by the object wrench space built from [`SIMOX_SAMPLES_PER_PART`]
 //!   surface samples per part). It sees only which contacts carry force. Force closure: the
 //!   origin strictly inside the grasp wrench space.
 //!
 //! Per grasp type and over all grasps: the mean with its 95 % interval (mean +- 1.96 standard
-//! errors) and the fraction in force closure.
+//! errors) and the fraction in force closure. Besides, per variant: in how many grasps it changes
+//! which contacts carry force (`contact_set_changed`, the only change the Simox mode sees) and
+//! the mean over grasps of |exact epsilon - the demonstrated one| (`exact_mean_abs_diff`).
 use std::collections::BTreeMap;
 
 use rayon::prelude::*;

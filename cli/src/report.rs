@@ -24,7 +24,7 @@ fn machine() -> String {
 
 /// The paper's Fig. 11 in section 3: epsilon of the demonstrated vs the synergy-decoded forces
 /// on the same final contacts (`evaluate.json`'s `grasp_quality`), with a short discussion.
-fn fig11(w: &mut String, q: &Value, out: &Path) {
+fn fig11(w: &mut String, q: &Value, out: &Path, quick: bool) {
     writeln!(w, "### The paper's Fig. 11: demonstrated vs synergy-decoded forces on the same contacts\n").unwrap();
     if q.is_null() {
         writeln!(w, "Not in `evaluate.json`: the data set has no final contacts with their touch-sensor channels (`final_contact_channel`; `synergrasp demos` records it).\n").unwrap();
@@ -76,13 +76,14 @@ fn fig11(w: &mut String, q: &Value, out: &Path) {
     };
     writeln!(
         w,
-        "\nThe paper's finding, that synergy forces grasp as well as the demonstrated ones (Simox epsilon 0.337 vs 0.338), {verdict}: Simox mode {sd:.3} demonstrated vs {ss:.3} static and {sy:.3} dynamic. Simox's epsilon uses unit forces, so it sees only which contacts carry force; decoding changes that only where a channel's reconstructed final force is <= 0, which happens in {} (static) and {} (dynamic) of {n} grasps, so the values are (nearly) identical by construction, and the paper's 0.001 difference is of the same kind. The exact, force-weighted epsilon does see the reconstruction error: {es:.4} static ({:+.1} %) and {ey:.4} dynamic ({:+.1} %) against {ed:.4} demonstrated, mean |difference| per grasp {:.4} and {:.4}. The absolute Simox values are not the paper's hand, objects or contacts (simulated demonstrations on this hand, {} of 16 grasp types), and the object wrench space is built from {} surface samples per object part rather than Simox's random mesh triangles, so only the comparison between the rows, not the level, carries over. \"measured\" puts MuJoCo's contact forces of the final instant on the contacts instead of the recorded step mean: the small gap to \"demonstrated\" is the recording's averaging over the last control step.\n",
+        "\nThe paper's finding, that synergy forces grasp as well as the demonstrated ones (Simox epsilon 0.337 vs 0.338), {verdict}: Simox mode {sd:.3} demonstrated vs {ss:.3} static and {sy:.3} dynamic. Simox's epsilon uses unit forces, so it sees only which contacts carry force; decoding changes that only where a channel's reconstructed final force is <= 0, which happens in {} (static) and {} (dynamic) of {n} grasps, so the values are (nearly) identical by construction; the paper's 0.001 difference, with Simox's unit forces too, can only have the same origin. The exact, force-weighted epsilon does see the reconstruction error: {es:.4} static ({:+.1} %) and {ey:.4} dynamic ({:+.1} %) against {ed:.4} demonstrated, mean |difference| per grasp {:.4} and {:.4}{}. The absolute Simox values are not the paper's hand, objects or contacts (simulated demonstrations on this hand, {} of 16 grasp types), and the object wrench space is built from {} surface samples per object part rather than Simox's random mesh triangles, so only the comparison between the rows carries over: that the level here is close to the paper's is a coincidence, not a reproduction. \"measured\" puts MuJoCo's contact forces of the final instant on the contacts instead of the recorded step mean: the small gap to \"demonstrated\" is the recording's averaging over the last control step.\n",
         changed("static"),
         changed("dynamic"),
         pct(es, ed),
         pct(ey, ed),
         f(&q["exact_mean_abs_diff"], "static"),
         f(&q["exact_mean_abs_diff"], "dynamic"),
+        if quick { " (quick mode: the dynamic model is far from trained)" } else { "" },
         q["per_type"].as_object().map_or(0, |m| m.len()),
         q["simox_samples_per_part"]
     )
@@ -206,7 +207,7 @@ pub fn write(out: &Path, quick: bool, timings: &[(String, f64, bool)], wall_s: f
         writeln!(w, "| {s} | {:.4} | {:.4} | {:.4} |", pooled(s, "absolute", "human-prior", "epsilon"), pooled(s, "absolute", "replay", "epsilon"), pooled(s, "absolute", "random", "epsilon")).unwrap();
     }
     writeln!(w, "\nThe environment's epsilon (`synergrasp quality`, `GraspEnv` info) has both the exact and the `simox` mode.\n").unwrap();
-    fig11(w, &ev["grasp_quality"], out);
+    fig11(w, &ev["grasp_quality"], out, quick);
     writeln!(w, "## 4. Ablation over the action spaces\n").unwrap();
     let abl_md = std::fs::read_to_string(out.join("ablation/ablation.md")).unwrap_or_default();
     writeln!(w, "`synergrasp ablate` (configuration `ablation.toml`), pooled over grasp types; per-cell figures with 95 % intervals in `ablation/ablation.csv`.\n").unwrap();
@@ -269,16 +270,17 @@ mod tests {
         std::fs::create_dir_all(dir.join("plots")).unwrap();
         std::fs::write(dir.join("plots/fig11_grasp_quality_simox.png"), b"png").unwrap();
         let mut w = String::new();
-        fig11(&mut w, &q, &dir);
+        fig11(&mut w, &q, &dir, true);
         assert!(w.contains("| demonstrated | 0.338 | 0.300 [0.290, 0.310], 75 % f.c. |"), "{w}");
         assert!(w.contains("| static-decoded (k = 8) | 0.337 (synergy) | 0.302 [0.292, 0.312]"), "{w}");
         assert!(w.contains("| lateral | 4 | 0.400 (0.0400) | 0.401 (0.0401) | 0.300 (0.0300) |"), "{w}");
         assert!(w.contains("holds here for the static model (within 1 %), not for the dynamic one"), "{w}");
         assert!(w.contains("1 (static) and 2 (dynamic) of 8 grasps"), "{w}");
+        assert!(w.contains("0.0302 static (+0.7 %) and 0.0250 dynamic (-16.7 %) against 0.0300 demonstrated") && w.contains("quick mode"), "{w}");
         assert!(w.contains("(plots/fig11_grasp_quality_simox.png)") && !w.contains("fig11b"), "{w}");
         assert!(!w.contains("not reproduced"));
         let mut w = String::new();
-        fig11(&mut w, &Value::Null, &dir);
+        fig11(&mut w, &Value::Null, &dir, false);
         assert!(w.contains("final_contact_channel"), "{w}");
         std::fs::remove_dir_all(&dir).ok();
     }
