@@ -167,6 +167,12 @@ fn bad_input_is_an_error_naming_the_field() {
     assert_eq!(field(s.epsilon_cone(&with(1, &|c| c.force = f64::NAN), &p)), "contacts[1].force");
     assert_eq!(field(s.epsilon(&good, &QualityParams { cone_edges: 2, ..p })), "cone_edges");
     assert_eq!(field(s.epsilon(&good, &QualityParams { friction: -0.1, ..p })), "friction");
+    // Bounded (docs/robustness.md, finding 1): 100 is accepted, anything above is not.
+    assert!(s.epsilon(&good, &QualityParams { friction: 100.0, ..p }).is_ok());
+    assert_eq!(field(s.epsilon_cone(&good, &QualityParams { friction: 100.5, ..p })), "friction");
+    // A position whose torque could overflow (finding 5), also when only p - c is huge.
+    assert_eq!(field(s.epsilon(&with(4, &|c| c.position[2] = 1e200), &p)), "contacts[4].position");
+    assert_eq!(field(s.epsilon(&with(0, &|c| c.position[0] = 1.7e308), &QualityParams { center: [-1.7e308, 0.0, 0.0], ..p })), "contacts[0].position");
     assert_eq!(field(s.epsilon(&good, &QualityParams { torque_scale: 0.0, ..p })), "torque_scale");
     assert_eq!(field(s.epsilon_unit(&good, &QualityParams { center: [0.0, f64::NAN, 0.0], ..p })), "center");
     assert_eq!(field(s.hull_epsilon(&[[0.0, 0.0, 0.0, 0.0, 0.0, f64::NAN]])), "points[0]");

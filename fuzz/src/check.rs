@@ -91,12 +91,15 @@ fn valid_quality_input(contacts: &[Contact], p: &QualityParams) -> bool {
     let f3 = |v: &[f64; 3]| v.iter().all(|x| x.is_finite());
     p.friction.is_finite()
         && p.friction >= 0.0
+        && p.friction <= 100.0
         && p.cone_edges >= 3
         && f3(&p.center)
         && p.torque_scale.is_finite()
         && p.torque_scale > 0.0
         && contacts.iter().all(|c| {
-            f3(&c.position) && f3(&c.normal) && (c.normal.iter().map(|x| x * x).sum::<f64>()).sqrt() > 1e-12 && c.force.is_finite() && c.force >= 0.0
+            f3(&c.position)
+                && (0..3).all(|k| (c.position[k] - p.center[k]).abs() <= 1e150)
+                && f3(&c.normal) && (c.normal.iter().map(|x| x * x).sum::<f64>()).sqrt() > 1e-12 && c.force.is_finite() && c.force >= 0.0
         })
 }
 

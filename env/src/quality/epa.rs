@@ -87,8 +87,11 @@ pub(crate) enum Stop {
     Exact { rel: f64 },
     /// Smooth set: stop when the best upper bound (the smallest support value seen) and the lower
     /// bound (the smallest facet offset of the inner polytope) are within `rel` of each other,
-    /// or after `max_vertices` vertices (then `Outcome::gap` says how far it got).
-    Gap { rel: f64, max_vertices: usize },
+    /// or after `max_vertices` vertices or `max_facets` facets created (then the answer is the
+    /// upper bound and `EpaStats::gap` says how far it got). The facet budget bounds the memory:
+    /// in 6-D the facets can grow far faster than the vertices (badly conditioned cones reached
+    /// gigabytes before 4,096 vertices), and every facet ever created is kept within a call.
+    Gap { rel: f64, max_vertices: usize, max_facets: usize },
 }
 
 /// What a search found.
@@ -337,14 +340,14 @@ impl Epa {
                         return Ok(if h > noise { h } else { 0.0 });
                     }
                 }
-                Stop::Gap { rel, max_vertices } => {
+                Stop::Gap { rel, max_vertices, max_facets } => {
                     let lower = f.h;
                     let gap = upper - lower;
                     if gap <= rel * upper + noise {
                         self.stats.gap = if upper > 0.0 { gap.max(0.0) / upper } else { 0.0 };
                         return Ok(if upper > noise { upper } else { 0.0 });
                     }
-                    if self.verts.len() >= max_vertices {
+                    if self.verts.len() >= max_vertices || self.planes.len() >= max_facets {
                         self.stats.gap = gap / upper;
                         return Ok(upper);
                     }

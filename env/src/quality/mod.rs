@@ -82,8 +82,8 @@
 //! smooth, the search cannot end on a true facet, and it keeps two bounds instead: the smallest
 //! support value seen, an upper bound U (every h(u) >= the distance), and the offset L of the
 //! nearest facet of the inner polytope, a lower bound. It stops when U - L <= 1e-8 U and reports
-//! U, within a certified relative 1e-8 of the exact value (or after 4096 vertices, with the gap
-//! reached in [`QualitySolver::last_stats`]). It starts from the m-edge pyramid points.
+//! U, within a certified relative 1e-8 of the exact value (or after 4096 vertices or 2^19 facets
+//! created, whichever comes first, with the gap reached in [`QualitySolver::last_stats`]). It starts from the m-edge pyramid points.
 //!
 //! All buffers belong to a [`QualitySolver`]; after warm-up a call allocates nothing.
 //!
@@ -120,7 +120,8 @@ use wrench::{Prepared, W6};
 /// One contact of the hand on the object.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Contact {
-    /// Contact point (m), in the frame of `QualityParams::center`.
+    /// Contact point (m), in the frame of `QualityParams::center`; within 1e150 of the centre in
+    /// every coordinate.
     pub position: [f64; 3],
     /// Inward normal: the direction in which the hand pushes on the object. Need not be unit
     /// length (it is normalised), but must not be zero.
@@ -133,7 +134,7 @@ pub struct Contact {
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default)]
 pub struct QualityParams {
-    /// Coulomb friction coefficient mu >= 0. Default 0.5, a typical value for skin or a rubber
+    /// Coulomb friction coefficient mu in [0, 100]. Default 0.5, a typical value for skin or a rubber
     /// pad on wood, plastic or metal (MuJoCo's own default, 1, is rather high for those).
     pub friction: f64,
     /// Number m >= 3 of edges of each linearised friction cone. Default 8.
@@ -198,6 +199,11 @@ const EXACT_REL: f64 = 1e-11;
 pub const CONE_GAP: f64 = 1e-8;
 /// Vertex cap of the exact-cone search.
 const CONE_MAX_VERTICES: usize = 4096;
+/// Facet budget of the exact-cone search: about 220 bytes per facet created (both facet cache
+/// lines, the horizon buffer, the heap), so some 100-120 MB at most. Without it badly
+/// conditioned cones (long torque arms, forces over several decades) grew to gigabytes before
+/// the vertex cap and aborted (docs/robustness.md, finding 1).
+const CONE_MAX_FACETS: usize = 1 << 19;
 
 /// Reusable buffers for the epsilon computations: create one per thread and reuse it; after the
 /// first calls (warm-up) a call allocates nothing.
@@ -250,6 +256,13 @@ impl QualitySolver {
     }
 
     /// `epsilon_cone`: the exact Coulomb cones, to a certified relative gap of [`CONE_GAP`].
+    ///
+    /// On badly conditioned problems (torque arms far beyond the object, forces over several
+    /// decades, very high friction) the search may reach its vertex cap (4,096) or its facet
+    /// budget (2^19 facets, about 100 MB) first; it then stops and returns the best upper bound
+    /// found (the smallest support value seen: never below the exact value), with the certified
+    /// relative gap (upper - lower) / upper reached in [`QualitySolver::last_stats`]`().gap`
+    /// (larger than [`CONE_GAP`] exactly when a cap was hit).
     pub fn epsilon_cone(&mut self, contacts: &[Contact], params: &QualityParams) -> Result<f64> {
         wrench::validate_params(params)?;
         wrench::prepare(contacts, &params.center, false, &mut self.prepared)?;
@@ -257,7 +270,7 @@ impl QualitySolver {
         let points = std::mem::take(&mut self.points);
         let prepared = std::mem::take(&mut self.prepared);
         let cones = cone::Cones { contacts: &prepared, mu: params.friction, lambda: params.torque_scale };
-        let e = self.epa.run(&points, &cones, epa::Stop::Gap { rel: CONE_GAP, max_vertices: CONE_MAX_VERTICES });
+        let e = self.epa.run(&points, &cones, epa::Stop::Gap { rel: CONE_GAP, max_vertices: CONE_MAX_VERTICES, max_facets: CONE_MAX_FACETS });
         self.points = points;
         self.prepared = prepared;
         Ok(e)

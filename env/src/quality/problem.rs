@@ -20,7 +20,7 @@ use super::{Contact, GraspQuality, QualityError, QualityParams, QualitySolver, R
 pub struct QualityProblem {
     /// The contacts.
     pub contacts: Vec<Contact>,
-    /// Coulomb friction coefficient mu >= 0.
+    /// Coulomb friction coefficient mu in [0, 100].
     pub friction: f64,
     /// Edges per linearised cone, >= 3.
     pub cone_edges: usize,

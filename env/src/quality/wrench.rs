@@ -58,10 +58,23 @@ fn finite3(v: &[f64; 3]) -> bool {
     v.iter().all(|x| x.is_finite())
 }
 
+/// The largest friction coefficient accepted.
+pub(crate) const MAX_FRICTION: f64 = 100.0;
+/// The largest distance |p - c| of a contact from the centre accepted: far beyond any object,
+/// and far enough below the square root of f64::MAX that the torques r x F cannot overflow for
+/// any force whose own wrench is finite.
+pub(crate) const MAX_ARM: f64 = 1e150;
+
 /// Checks the parameters; the error names the field.
 pub(crate) fn validate_params(params: &QualityParams) -> Result<(), QualityError> {
-    if !params.friction.is_finite() || params.friction < 0.0 {
-        return Err(QualityError::invalid("friction", format!("must be a finite number >= 0, got {}", params.friction)));
+    // Above 100 (no material pair comes near: rubber on rubber is about 1-2) the cones are
+    // all but half-spaces, which only makes the exact-cone search badly conditioned (a friction
+    // of 1e119 took 37 s; docs/robustness.md, finding 1).
+    if !(params.friction >= 0.0 && params.friction <= MAX_FRICTION) {
+        return Err(QualityError::invalid(
+            "friction",
+            format!("must be a number in [0, {MAX_FRICTION}], got {}", params.friction),
+        ));
     }
     if params.cone_edges < 3 {
         return Err(QualityError::invalid("cone_edges", format!("must be at least 3, got {}", params.cone_edges)));
@@ -91,12 +104,27 @@ pub(crate) fn prepare(
         if !finite3(&c.position) {
             return Err(QualityError::invalid(format!("contacts[{i}].position"), "must be three finite numbers"));
         }
+        let r = [c.position[0] - center[0], c.position[1] - center[1], c.position[2] - center[2]];
+        // The torque lambda r x F must not overflow (r itself may: two finite values 1e308 apart).
+        let arm = r.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+        if !(arm <= MAX_ARM) {
+            return Err(QualityError::invalid(
+                format!("contacts[{i}].position"),
+                format!("its distance from center must be at most {MAX_ARM:e} in every coordinate, got {arm:e}"),
+            ));
+        }
         if !finite3(&c.normal) {
             return Err(QualityError::invalid(format!("contacts[{i}].normal"), "must be three finite numbers"));
         }
-        let l = norm3(&c.normal);
+        // Normalised with a scale: the length of a normal with a component beyond ~1e154
+        // overflows (and one below ~1e-154 underflows), so divide by the largest |component|
+        // first; any finite non-zero normal then keeps its direction.
+        let s = c.normal.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+        let u = if s > 0.0 { c.normal.map(|x| x / s) } else { c.normal };
+        let lu = norm3(&u);
         // A normal this short carries no direction (it is also what a zeroed MuJoCo frame gives).
-        if !(l > 1e-12) {
+        // (s lu is its length, to rounding; inf for a huge one, which passes.)
+        if !(s * lu > 1e-12) {
             return Err(QualityError::invalid(format!("contacts[{i}].normal"), "must not be the zero vector"));
         }
         if !c.force.is_finite() || c.force < 0.0 {
@@ -108,9 +136,8 @@ pub(crate) fn prepare(
         if c.force == 0.0 {
             continue;
         }
-        let n = [c.normal[0] / l, c.normal[1] / l, c.normal[2] / l];
+        let n = [u[0] / lu, u[1] / lu, u[2] / lu];
         let (t1, t2) = tangent_basis(&n);
-        let r = [c.position[0] - center[0], c.position[1] - center[1], c.position[2] - center[2]];
         out.push(Prepared { r, n, t1, t2, f: if unit { 1.0 } else { c.force } });
     }
     Ok(())
