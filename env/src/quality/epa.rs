@@ -12,6 +12,7 @@
 
 use std::cmp::Ordering;
 use std::collections::BinaryHeap;
+use std::hint::select_unpredictable;
 
 use super::wrench::W6;
 
@@ -131,7 +132,9 @@ struct Plane {
 struct Topo {
     /// Vertex ids, increasing.
     v: [u32; D],
-    /// `nb[k]` is the neighbour across the ridge without `v[k]`.
+    /// `nb[k]` is the neighbour across the ridge without `v[k]`, as `id << 3 | j` with `j` the
+    /// index of the neighbour's slot that names this facet back (so that replacing a facet in
+    /// its neighbour's list needs no search: that search was ~2% of a call's instructions).
     nb: [u32; D],
     /// A bound on max |a . v - h| over the facet's vertices, divided by the data's scale: how
     /// far rounding may have moved the plane (see [`Epa::insert`]).
@@ -211,7 +214,7 @@ pub(crate) struct Epa {
     seed_vertex: Vec<bool>,
     resid: Vec<W6>,
     visible: Vec<u32>,
-    /// (visible facet, index of the ridge, facet beyond it).
+    /// (visible facet, index of the ridge, the facet beyond it as in `Topo::nb`).
     horizon: Vec<(u32, u8, u32)>,
     /// The length in use of `horizon` (`visible` and `horizon` are buffers kept long enough for
     /// the worst case of an insertion).
@@ -299,7 +302,8 @@ impl Epa {
             for u in 0..=D {
                 if u != k {
                     v[s] = u as u32;
-                    nb[s] = u as u32;
+                    // Facet u names facet k in the slot of vertex k among its own.
+                    nb[s] = (u as u32) << 3 | (if k < u { k } else { k - 1 }) as u32;
                     s += 1;
                 }
             }
@@ -550,14 +554,20 @@ impl Epa {
     /// facets (pointer chasing: 250 us), direct links between the new facets of one removed
     /// facet (branches: +15%), reusing dead facet slots through a free list (no gain), 2-wide
     /// SSE2 dot products (~1% faster, but the changed rounding breaks the bitwise permutation
-    /// invariance that `quality_properties` checks on a symmetric grasp), unchecked indexing in
-    /// `link_new_facets` (+18%, codegen), a table at load 1/16 (no clear gain).
+    /// invariance that `quality_properties` checks on a symmetric grasp). Unchecked indexing in
+    /// `link_new_facets` was first measured +18% slower: without the bounds checks the compiler
+    /// turned the selects on `second` into branches (cachegrind: 2,300 -> 5,700 mispredicted
+    /// branches per call); with `select_unpredictable` it is 4% fewer instructions per call.
+    /// Starting from the simplex plus the support points of the 12 +-axis directions created
+    /// 35% more facets (2,094 per call) and a simplex of the support points of the 7 vertex
+    /// directions of a regular simplex 7% more (1,663): the greedy maximum-spread simplex
+    /// stays.
     fn insert(&mut self, f0: u32, p: u32, scale: f64) -> Result<(), Inconsistent> {
         self.find_visible(f0, p, scale);
         let first_new = self.planes.len() as u32;
         for hi in 0..self.n_horizon {
-            let (f, k, g) = self.horizon[hi];
-            let (fu, gu, k) = (f as usize, g as usize, k as usize);
+            let (f, k, gl) = self.horizon[hi];
+            let (fu, gu, k) = (f as usize, (gl >> 3) as usize, k as usize);
             // The new facet's vertices: the ridge (f's without the k-th, still increasing) and
             // then p, the largest id so far. Its neighbour across the ridge (opposite p) is g.
             let (tf, tg) = (&self.topo[fu], &self.topo[gu]);
@@ -592,19 +602,13 @@ impl Epa {
                 }
             }
             let mut nb = [NONE; D];
-            nb[D - 1] = g;
+            nb[D - 1] = gl;
             let id = self.push_facet(v, nb, a, h, e);
-            // g's slot that named f now names the new facet. (A select, not `position`, whose
-            // exit is a misprediction half the time.)
+            // g's slot that named f (index `gl & 7`) now names the new facet, whose slot of g
+            // is its last.
             let gn = &mut self.topo[gu].nb;
-            let mut j = D;
-            for t in 0..D {
-                j = if gn[t] == f { t } else { j };
-            }
-            if j == D {
-                return Err(Inconsistent);
-            }
-            gn[j] = id;
+            debug_assert_eq!(gn[(gl & 7) as usize] >> 3, f);
+            gn[(gl & 7) as usize] = id << 3 | (D - 1) as u32;
         }
         self.link_new_facets(first_new)
     }
@@ -645,7 +649,8 @@ impl Epa {
             let f = visible[i];
             i += 1;
             let nb = topo[f as usize].nb;
-            for (k, &g) in nb.iter().enumerate() {
+            for (k, &gl) in nb.iter().enumerate() {
+                let g = gl >> 3;
                 let g_ = g as usize;
                 debug_assert!(g_ < cap && nv <= cap && nh < D * cap);
                 // SAFETY: the neighbour links of live facets name facets (`link_new_facets`
@@ -663,7 +668,7 @@ impl Epa {
                     *visible.get_unchecked_mut(nv) = g;
                     nv += (sees & !seen) as usize;
                     t.mark = if sees | seen { vis } else { 0 };
-                    *horizon.get_unchecked_mut(nh) = (f, k as u8, g);
+                    *horizon.get_unchecked_mut(nh) = (f, k as u8, gl);
                     nh += !(sees | seen) as usize;
                 }
             }
@@ -687,9 +692,12 @@ impl Epa {
         let n_new = self.planes.len() - first as usize;
         // At most 5 n / 2 faces are ever in the table (a face leaves it when met the second
         // time). Linear probing clusters on these keys: a load of at most 1/8 measured 10%
-        // faster per call than 1/4, and 1/4 than 1/2. Only that prefix of the table is used, so
-        // a large insertion once does not slow the later ones (16 KB for a typical insertion).
-        let size = (n_new * 5).next_power_of_two() * 4;
+        // faster per call than 1/4, and 1/4 than 1/2; at most 1/16 (now) takes the mispredicted
+        // probe-loop exits from ~1,200 to ~800 per call (cachegrind's branch model) for ~400
+        // more L1 misses (the table is touched at one line per face, not in full). Only that
+        // prefix of the table is used, so a large insertion once does not slow the later ones
+        // (64 KB for a typical insertion).
+        let size = (n_new * 5).next_power_of_two() * 8;
         if self.table.len() < size {
             self.table.clear();
             self.table.resize(size, Slot::default());
@@ -703,9 +711,11 @@ impl Epa {
         let stamp = self.table_stamp << (4 * ID_BITS);
         let mask = size - 1;
         let shift = 64 - mask.count_ones();
-        let mut matched = 0;
-        for id in first..self.planes.len() as u32 {
-            let v = self.topo[id as usize].v;
+        let (mut matched, mut third) = (0, false);
+        let n = self.planes.len();
+        let (table, topo) = (&mut self.table[..size], &mut self.topo[..n]);
+        for id in first..n as u32 {
+            let v = topo[id as usize].v;
             for i in 0..D - 1 {
                 let mut key = 0u64;
                 for (t, &u) in v[..D - 1].iter().enumerate() {
@@ -719,28 +729,43 @@ impl Epa {
                 // Step over the slots of other faces of this insertion: x = 0 is this face, x
                 // with bits above KEY_MASK an empty slot (an older stamp), so one compare. It
                 // is rarely true at this load, hence well predicted.
-                while (self.table[s].word ^ word).wrapping_sub(1) < KEY_MASK {
-                    s = (s + 1) & mask;
+                // SAFETY (all the unchecked indexing below): `s` is masked to `size` =
+                // `table.len()`; `id` < n = `topo.len()` and i < 5; `other` is read only from a
+                // slot whose word holds this insertion's stamp, written below in this call with
+                // a facet id in first..n and a slot index < 5, and (of, ok) is either that or
+                // (id, i). Measured: the bounds checks were ~25% of this function's instructions
+                // (cachegrind).
+                unsafe {
+                    while (table.get_unchecked(s).word ^ word).wrapping_sub(1) < KEY_MASK {
+                        s = (s + 1) & mask;
+                    }
+                    // Either the face's first facet (the slot is empty: claim it) or its second
+                    // (link both ways, close the slot); when first, the "other" side written is
+                    // this facet's own slot, with NONE.
+                    let slot = table.get_unchecked_mut(s);
+                    let second = slot.word == word;
+                    let other = slot.facet_slot;
+                    // A third facet on the face (the slot was closed): noted, and it links
+                    // nothing; the call fails after the loop. (Not an early return: the
+                    // compiler then branched on `second`, a coin toss.)
+                    third |= second & (other == NONE);
+                    let pair = second & (other != NONE);
+                    let me = id << 3 | i as u32;
+                    // `select_unpredictable`: without it the selects became branches on
+                    // `second` once the bounds checks were gone (15% slower).
+                    *slot = Slot { word, facet_slot: select_unpredictable(second, NONE, me) };
+                    let of = select_unpredictable(pair, other >> 3, id);
+                    let ok = select_unpredictable(pair, other & 7, i as u32);
+                    debug_assert!((of as usize) < n && ok < 5);
+                    // Links with back indices (see `Topo::nb`): `other` is (of, ok) packed so.
+                    *topo.get_unchecked_mut(id as usize).nb.get_unchecked_mut(i) = select_unpredictable(pair, other, NONE);
+                    *topo.get_unchecked_mut(of as usize).nb.get_unchecked_mut(ok as usize) = select_unpredictable(pair, me, NONE);
+                    matched += pair as usize;
                 }
-                // Either the face's first facet (the slot is empty: claim it) or its second
-                // (link both ways, close the slot); when first, the "other" side written is this
-                // facet's own slot, with NONE.
-                let slot = self.table[s];
-                let second = slot.word == word;
-                let other = slot.facet_slot;
-                if second & (other == NONE) {
-                    return Err(Inconsistent); // a third facet on the face
-                }
-                let me = id << 3 | i as u32;
-                self.table[s] = Slot { word, facet_slot: if second { NONE } else { me } };
-                let (of, ok) = if second { (other >> 3, other & 7) } else { (id, i as u32) };
-                self.topo[id as usize].nb[i] = if second { of } else { NONE };
-                self.topo[of as usize].nb[ok as usize] = if second { id } else { NONE };
-                matched += second as usize;
             }
         }
-        if 2 * matched != 5 * n_new {
-            return Err(Inconsistent); // a face met once only
+        if third || 2 * matched != 5 * n_new {
+            return Err(Inconsistent); // a face met three times, or once only
         }
         Ok(())
     }
