@@ -715,7 +715,11 @@ impl Epa {
         let n = self.planes.len();
         let (table, topo) = (&mut self.table[..size], &mut self.topo[..n]);
         for id in first..n as u32 {
-            let v = topo[id as usize].v;
+            // SAFETY: id < n = topo.len().
+            let v = unsafe { topo.get_unchecked(id as usize).v };
+            // This facet's own links, written once after its faces (a face met the first time
+            // leaves NONE; `of` below is never this facet when `pair`: it met the face before).
+            let mut own = [NONE; D - 1];
             for i in 0..D - 1 {
                 let mut key = 0u64;
                 for (t, &u) in v[..D - 1].iter().enumerate() {
@@ -758,11 +762,13 @@ impl Epa {
                     let ok = select_unpredictable(pair, other & 7, i as u32);
                     debug_assert!((of as usize) < n && ok < 5);
                     // Links with back indices (see `Topo::nb`): `other` is (of, ok) packed so.
-                    *topo.get_unchecked_mut(id as usize).nb.get_unchecked_mut(i) = select_unpredictable(pair, other, NONE);
+                    own[i] = select_unpredictable(pair, other, NONE);
                     *topo.get_unchecked_mut(of as usize).nb.get_unchecked_mut(ok as usize) = select_unpredictable(pair, me, NONE);
                     matched += pair as usize;
                 }
             }
+            // SAFETY: as above.
+            unsafe { topo.get_unchecked_mut(id as usize).nb[..D - 1].copy_from_slice(&own) };
         }
         if third || 2 * matched != 5 * n_new {
             return Err(Inconsistent); // a face met three times, or once only
