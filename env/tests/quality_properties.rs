@@ -82,10 +82,15 @@ fn symmetric_cube_grasp_is_in_force_closure_and_symmetric() {
     let p = QualityParams { friction: 0.5, cone_edges: 8, center: [0.0; 3], torque_scale: 1.0 };
     let e = s.evaluate(&cube_faces(1.0, 1.0), &p).unwrap();
     assert!(e.force_closure && e.epsilon > 0.0 && e.epsilon_cone >= e.epsilon);
-    // Permuting the contacts changes nothing.
+    // Permuting the contacts changes nothing but rounding: the vertex ids, and so the order in
+    // which the final facet's plane is recomputed from its vertices, follow the input order.
+    // (Bitwise equality held with the sequential 6-term dot product only by luck of this grasp;
+    // the even/odd-paired one, 4% fewer instructions per call, gives 0.4082482904638631 vs
+    // 0.40824829046386296 here: 1 ulp. Hence a tight relative tolerance, not equality.)
     let mut rev = cube_faces(1.0, 1.0);
     rev.reverse();
-    assert_eq!(s.epsilon(&rev, &p).unwrap(), e.epsilon);
+    let er = s.epsilon(&rev, &p).unwrap();
+    assert!(rel(er, e.epsilon) <= 1e-12, "{er} vs {}", e.epsilon);
     // Frictionless point contacts through the centre exert no torque: the wrench space is 3-D.
     let p0 = QualityParams { friction: 0.0, ..p };
     assert_eq!(s.epsilon(&cube_faces(1.0, 1.0), &p0).unwrap(), 0.0);

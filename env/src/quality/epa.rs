@@ -27,12 +27,14 @@ const DEAD: u32 = u32::MAX;
 const ERR_MAX: f64 = 1e-12;
 
 /// `(a0 b0 + a2 b2 + a4 b4) + (a1 b1 + a3 b3 + a5 b5)`: the even and the odd terms summed apart,
-/// as three 2-wide products on x86-64 (SSE2 is part of its baseline). The compiler does not
-/// vectorise the scalar form by itself, and the dot products are about a sixth of a call's
-/// instructions (cachegrind: ~20 instructions each scalar, 8 here).
+/// which the compiler turns into three 2-wide products and two 2-wide sums on x86-64 (SSE2 is
+/// part of its baseline); the sequential sum it cannot reorder (5 scalar adds in a chain). The
+/// dot products are about a sixth of a call's instructions: this order takes a benchmark call
+/// from 1.248M to 1.202M instructions (cachegrind). It rounds differently from the sequential
+/// sum, which made `quality_properties`' permutation check fail by 1 ulp (see there).
 #[inline]
 fn dot(a: &W6, b: &W6) -> f64 {
-    a[0] * b[0] + a[1] * b[1] + a[2] * b[2] + a[3] * b[3] + a[4] * b[4] + a[5] * b[5]
+    (a[0] * b[0] + a[2] * b[2] + a[4] * b[4]) + (a[1] * b[1] + a[3] * b[3] + a[5] * b[5])
 }
 
 #[inline]
@@ -552,9 +554,9 @@ impl Epa {
     /// pushes, heap) 30%, the visibility search 15%, heap pops 4%, the first simplex 4%.
     /// Tried and measured slower: linking by rotation about the faces through the removed
     /// facets (pointer chasing: 250 us), direct links between the new facets of one removed
-    /// facet (branches: +15%), reusing dead facet slots through a free list (no gain), 2-wide
-    /// SSE2 dot products (~1% faster, but the changed rounding breaks the bitwise permutation
-    /// invariance that `quality_properties` checks on a symmetric grasp). Unchecked indexing in
+    /// facet (branches: +15%), reusing dead facet slots through a free list (no gain), the
+    /// visibility marks in an array of their own (one cache line a neighbour instead of two, in
+    /// principle: cachegrind counted 3% more L1 misses). Unchecked indexing in
     /// `link_new_facets` was first measured +18% slower: without the bounds checks the compiler
     /// turned the selects on `second` into branches (cachegrind: 2,300 -> 5,700 mispredicted
     /// branches per call); with `select_unpredictable` it is 4% fewer instructions per call.
