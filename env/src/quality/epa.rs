@@ -276,7 +276,9 @@ impl Epa {
         }
         // The scale of the data: tolerances below are multiples of the rounding error of
         // quantities of this size.
-        let scale = seeds.iter().map(norm).fold(0.0, f64::max);
+        // (One square root: sqrt is monotone and correctly rounded, so this is exactly the
+        // largest norm.)
+        let scale = seeds.iter().map(|p| dot(p, p)).fold(0.0, f64::max).sqrt();
         if !(scale > 0.0) || !scale.is_finite() {
             return Ok(0.0);
         }
@@ -395,8 +397,13 @@ impl Epa {
         let mut mean = [0.0; D];
         for p in pts {
             for k in 0..D {
-                mean[k] += p[k] / n as f64;
+                mean[k] += p[k];
             }
+        }
+        // Summed, then one division per coordinate (not one per point: 864 divisions were ~1%
+        // of a benchmark call's time).
+        for k in 0..D {
+            mean[k] /= n as f64;
         }
         let far = |from: &W6| {
             let mut best = -1.0;
@@ -417,28 +424,31 @@ impl Epa {
         chosen[0] = far(&mean);
         let o = pts[chosen[0]];
         self.resid.clear();
-        for p in pts {
+        // The squared residual norms and their argmax are computed in the same pass as the
+        // residuals (and, below, as each projection): one pass over the points a step instead
+        // of two, and no projection after the last choice (same arithmetic, same choices).
+        let (mut best, mut arg) = (-1.0, 0);
+        for (i, p) in pts.iter().enumerate() {
             let mut r = [0.0; D];
             for k in 0..D {
                 r[k] = p[k] - o[k];
+            }
+            let d = dot(&r, &r);
+            if d > best {
+                best = d;
+                arg = i;
             }
             self.resid.push(r);
         }
         let tol = 1e-11 * scale;
         for step in 1..=D {
-            let mut best = -1.0;
-            let mut arg = 0;
-            for (i, r) in self.resid.iter().enumerate() {
-                let d = dot(r, r);
-                if d > best {
-                    best = d;
-                    arg = i;
-                }
-            }
             if !(best.sqrt() > tol) {
                 return None;
             }
             chosen[step] = arg;
+            if step == D {
+                break;
+            }
             let mut q = self.resid[arg];
             let l = norm(&q);
             for k in 0..D {
@@ -447,10 +457,16 @@ impl Epa {
             // Project the new direction out of every residual (Gram-Schmidt on the fly); the
             // residuals stay orthogonal to the chosen flat to rounding, which is all the
             // greedy choice needs.
-            for r in self.resid.iter_mut() {
+            (best, arg) = (-1.0, 0);
+            for (i, r) in self.resid.iter_mut().enumerate() {
                 let c = dot(r, &q);
                 for k in 0..D {
                     r[k] -= c * q[k];
+                }
+                let d = dot(r, r);
+                if d > best {
+                    best = d;
+                    arg = i;
                 }
             }
         }
