@@ -389,6 +389,32 @@ impl Epa {
         id
     }
 
+    /// `push_facet` without the capacity checks of the two facet vectors: without a possible
+    /// reallocation call between, the compiler stores the facet straight from registers
+    /// instead of building it on the stack and copying it (cachegrind: 1.155M -> 1.135M
+    /// instructions per benchmark call).
+    ///
+    /// # Safety
+    /// `planes` and `topo` (always of equal length) must have room for one more element.
+    #[inline]
+    unsafe fn push_facet_reserved(&mut self, v: [u32; D], nb: [u32; D], a: W6, h: f64, err: f64) -> u32 {
+        let n = self.planes.len();
+        debug_assert!(self.topo.len() == n && n < self.planes.capacity() && n < self.topo.capacity());
+        // SAFETY: the caller reserved the room; the elements are written before the lengths
+        // grow over them.
+        unsafe {
+            self.planes.as_mut_ptr().add(n).write(Plane { a, h, d: 0.0 });
+            self.planes.set_len(n + 1);
+            self.topo.as_mut_ptr().add(n).write(Topo { v, nb, err, mark: 0 });
+            self.topo.set_len(n + 1);
+        }
+        if h <= self.cutoff {
+            self.heap.push(Entry::new(h, n as u32));
+        }
+        self.stats.facets_created += 1;
+        n as u32
+    }
+
     /// Greedy maximum-spread simplex: the point farthest from the mean, the point farthest from
     /// it, then repeatedly the point farthest from the affine hull of those chosen. None when
     /// the points do not span 6-D (the farthest residual is rounding noise).
@@ -583,14 +609,23 @@ impl Epa {
     fn insert(&mut self, f0: u32, p: u32, scale: f64) -> Result<(), Inconsistent> {
         self.find_visible(f0, p, scale);
         let first_new = self.planes.len() as u32;
+        self.planes.reserve(self.n_horizon);
+        self.topo.reserve(self.n_horizon);
         for hi in 0..self.n_horizon {
-            let (f, k, gl) = self.horizon[hi];
+            // SAFETY (the unchecked reads here and the write to g's links below): hi <
+            // n_horizon <= horizon.len(); f (a visible facet) and g (a neighbour of one, named
+            // by a link of a live facet) are ids of existing facets, and facets are never
+            // removed within a call; `gl & 7` is a back index, < 6 (see `Topo::nb`). The
+            // bounds checks were ~20 instructions per new facet (cachegrind: 1.188M -> 1.155M
+            // instructions per benchmark call).
+            let (f, k, gl) = unsafe { *self.horizon.get_unchecked(hi) };
             let (fu, gu, k) = (f as usize, (gl >> 3) as usize, k as usize);
+            debug_assert!(fu < self.topo.len() && gu < self.topo.len() && (gl & 7) < D as u32);
             // The new facet's vertices: the ridge (f's without the k-th, still increasing) and
             // then p, the largest id so far. Its neighbour across the ridge (opposite p) is g.
-            let (tf, tg) = (&self.topo[fu], &self.topo[gu]);
+            let (tf, tg) = unsafe { (self.topo.get_unchecked(fu), self.topo.get_unchecked(gu)) };
             let v = cone_ridge(&tf.v, k, p);
-            let (pf, pg) = (&self.planes[fu], &self.planes[gu]);
+            let (pf, pg) = unsafe { (self.planes.get_unchecked(fu), self.planes.get_unchecked(gu)) };
             // The new facet's hyperplane is in the pencil of the two planes through its ridge:
             // a = d_f a_g - d_g a_f, h = d_f h_g - d_g h_f (d the signed distances of p, d_f > 0
             // and d_g <= the visibility tolerance) vanishes at p and on the ridge, with no
@@ -621,12 +656,14 @@ impl Epa {
             }
             let mut nb = [NONE; D];
             nb[D - 1] = gl;
-            let id = self.push_facet(v, nb, a, h, e);
+            // SAFETY: room for n_horizon facets is reserved before the loop.
+            let id = unsafe { self.push_facet_reserved(v, nb, a, h, e) };
             // g's slot that named f (index `gl & 7`) now names the new facet, whose slot of g
             // is its last.
-            let gn = &mut self.topo[gu].nb;
-            debug_assert_eq!(gn[(gl & 7) as usize] >> 3, f);
-            gn[(gl & 7) as usize] = id << 3 | (D - 1) as u32;
+            // SAFETY: as above.
+            let slot = unsafe { self.topo.get_unchecked_mut(gu).nb.get_unchecked_mut((gl & 7) as usize) };
+            debug_assert_eq!(*slot >> 3, f);
+            *slot = id << 3 | (D - 1) as u32;
         }
         self.link_new_facets(first_new)
     }
