@@ -766,7 +766,7 @@ impl Epa {
         let stamp = self.table_stamp << (4 * ID_BITS);
         let mask = size - 1;
         let shift = 64 - mask.count_ones();
-        let (mut matched, mut third) = (0, false);
+        let mut matched = 0;
         let n = self.planes.len();
         let (table, topo) = (&mut self.table[..size], &mut self.topo[..n]);
         for id in first..n as u32 {
@@ -804,10 +804,10 @@ impl Epa {
                     let slot = table.get_unchecked_mut(s);
                     let second = slot.word == word;
                     let other = slot.facet_slot;
-                    // A third facet on the face (the slot was closed): noted, and it links
-                    // nothing; the call fails after the loop. (Not an early return: the
-                    // compiler then branched on `second`, a coin toss.)
-                    third |= second & (other == NONE);
+                    // A third (fourth...) facet on the face finds the slot closed: it links
+                    // nothing and leaves it closed, so it is not counted in `matched` and the
+                    // count check after the loop fails. (Not an early return: the compiler then
+                    // branched on `second`, a coin toss.)
                     let pair = second & (other != NONE);
                     let me = id << 3 | i as u32;
                     // `select_unpredictable`: without it the selects became branches on
@@ -825,8 +825,10 @@ impl Epa {
             // SAFETY: as above.
             unsafe { topo.get_unchecked_mut(id as usize).nb[..D - 1].copy_from_slice(&own) };
         }
-        if third || 2 * matched != 5 * n_new {
-            return Err(Inconsistent); // a face met three times, or once only
+        // Every face side is either in a pair or not: 2 matched = 5 n exactly when every face
+        // was met twice (a face met once or three times or more leaves a side unpaired).
+        if 2 * matched != 5 * n_new {
+            return Err(Inconsistent); // a face met once only, or three times or more
         }
         Ok(())
     }
