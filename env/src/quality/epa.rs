@@ -818,7 +818,9 @@ impl Epa {
                     debug_assert!((of as usize) < n && ok < 5);
                     // Links with back indices (see `Topo::nb`): `other` is (of, ok) packed so.
                     own[i] = select_unpredictable(pair, other, NONE);
-                    *topo.get_unchecked_mut(of as usize).nb.get_unchecked_mut(ok as usize) = select_unpredictable(pair, me, NONE);
+                    // (When not a pair this writes into this facet's own slot i, which `own`
+                    // overwrites below.)
+                    *topo.get_unchecked_mut(of as usize).nb.get_unchecked_mut(ok as usize) = me;
                     matched += pair as usize;
                 }
             }
