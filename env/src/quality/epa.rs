@@ -590,10 +590,12 @@ impl Epa {
     /// neighbour links from `f0`, one new facet per horizon ridge, links between the new facets
     /// through their shared faces (a hash table of the faces' vertex ids).
     ///
-    /// This is the hot path. Measured on the benchmark's problems (18 x 8, ~21 insertions and
-    /// ~1,535 facets created per call, ~107 us per call at best on a loaded 2-core machine, ~70
-    /// ns per facet; perf): the face links take some 39% of a call, this function (new planes,
-    /// pushes, heap) 30%, the visibility search 15%, heap pops 4%, the first simplex 4%.
+    /// This is the hot path. Measured on the benchmark's problems (18 x 8, ~20.5 insertions and
+    /// ~1,549 facets created per call): 1.077M instructions per call (cachegrind; 1.311M before
+    /// the changes listed on the functions), ~700 per facet: the face links 43%, this function
+    /// (new planes, pushes, heap) 24%, the visibility search 22%, support queries and heap
+    /// pops 8%, the first simplex 3%; ~1,900 mispredicted branches per call, half of them in
+    /// the heap. About 100-120 us per call on the loaded 2-core machine (115-130 before).
     /// Tried and measured slower: linking by rotation about the faces through the removed
     /// facets (pointer chasing: 250 us), direct links between the new facets of one removed
     /// facet (branches: +15%), reusing dead facet slots through a free list (no gain), the

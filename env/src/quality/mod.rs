@@ -74,9 +74,10 @@
 //! by sorted, packed vertex keys); it is slower but cannot go wrong topologically.
 //!
 //! Cost, 18 contacts x 8 edges on grasp-like sets (`cargo bench -p synergrasp-env --bench
-//! quality`): about 0.11-0.12 ms per call against about 20 ms for qhull's full hull in the same
-//! run (some 21 insertions and 1,535 facets created per call, ~70 ns per facet); the exact cones
-//! about 0.8-1 ms.
+//! quality`): about 0.10-0.12 ms per call against about 20 ms for qhull's full hull in the same
+//! run, 163-236 times faster (six runs on a loaded 2-core machine, median ~185; some 20.5
+//! insertions, 1,549 facets created and 1.08M instructions per call); the exact cones about
+//! 0.55-0.65 ms.
 //!
 //! `epsilon_cone` runs the same search with the closed-form support of the exact cones. W is then
 //! smooth, the search cannot end on a true facet, and it keeps two bounds instead: the smallest
