@@ -115,9 +115,10 @@ fn check_quality(solver: &mut QualitySolver, contacts: &[Contact], p: &QualityPa
         eprintln!("{what}: {p:?}\n{}", contacts.iter().map(|c| format!("  {c:?}")).collect::<Vec<_>>().join("\n"));
     }
     let t0 = std::time::Instant::now();
-    // The open epsilon_cone finding (docs/robustness.md: unbounded facets, gigabytes, an abort)
-    // shows on badly conditioned cones: torque arms far beyond the object (lambda |p - c| > 20),
-    // absurd friction, or forces over more than 3 decades. With SYNERGRASP_FUZZ_SKIP_KNOWN=1
+    // The epsilon_cone finding (docs/robustness.md, finding 1: unbounded facets, gigabytes, an
+    // abort; fixed by a facet budget, but such problems still take about a second) shows on
+    // badly conditioned cones: torque arms far beyond the object (lambda |p - c| > 20), high
+    // friction, or forces over more than 3 decades. With SYNERGRASP_FUZZ_SKIP_KNOWN=1
     // epsilon_cone is left out there, so that the fuzzer looks further.
     let loaded = contacts.iter().filter(|c| c.force > 0.0).map(|c| c.force);
     let (fmin, fmax) = loaded.fold((f64::INFINITY, 0.0f64), |(a, b), f| (a.min(f), b.max(f)));
