@@ -12,6 +12,7 @@
 
 use std::cmp::Ordering;
 use std::collections::BinaryHeap;
+use std::hint::select_unpredictable;
 
 use super::wrench::W6;
 
@@ -26,12 +27,14 @@ const DEAD: u32 = u32::MAX;
 const ERR_MAX: f64 = 1e-12;
 
 /// `(a0 b0 + a2 b2 + a4 b4) + (a1 b1 + a3 b3 + a5 b5)`: the even and the odd terms summed apart,
-/// as three 2-wide products on x86-64 (SSE2 is part of its baseline). The compiler does not
-/// vectorise the scalar form by itself, and the dot products are about a sixth of a call's
-/// instructions (cachegrind: ~20 instructions each scalar, 8 here).
+/// which the compiler turns into three 2-wide products and two 2-wide sums on x86-64 (SSE2 is
+/// part of its baseline); the sequential sum it cannot reorder (5 scalar adds in a chain). The
+/// dot products are about a sixth of a call's instructions: this order takes a benchmark call
+/// from 1.248M to 1.202M instructions (cachegrind). It rounds differently from the sequential
+/// sum, which made `quality_properties`' permutation check fail by 1 ulp (see there).
 #[inline]
 fn dot(a: &W6, b: &W6) -> f64 {
-    a[0] * b[0] + a[1] * b[1] + a[2] * b[2] + a[3] * b[3] + a[4] * b[4] + a[5] * b[5]
+    (a[0] * b[0] + a[2] * b[2] + a[4] * b[4]) + (a[1] * b[1] + a[3] * b[3] + a[5] * b[5])
 }
 
 #[inline]
@@ -87,8 +90,11 @@ pub(crate) enum Stop {
     Exact { rel: f64 },
     /// Smooth set: stop when the best upper bound (the smallest support value seen) and the lower
     /// bound (the smallest facet offset of the inner polytope) are within `rel` of each other,
-    /// or after `max_vertices` vertices (then `Outcome::gap` says how far it got).
-    Gap { rel: f64, max_vertices: usize },
+    /// or after `max_vertices` vertices or `max_facets` facets created (then the answer is the
+    /// upper bound and `EpaStats::gap` says how far it got). The facet budget bounds the memory:
+    /// in 6-D the facets can grow far faster than the vertices (badly conditioned cones reached
+    /// gigabytes before 4,096 vertices), and every facet ever created is kept within a call.
+    Gap { rel: f64, max_vertices: usize, max_facets: usize },
 }
 
 /// What a search found.
@@ -128,7 +134,9 @@ struct Plane {
 struct Topo {
     /// Vertex ids, increasing.
     v: [u32; D],
-    /// `nb[k]` is the neighbour across the ridge without `v[k]`.
+    /// `nb[k]` is the neighbour across the ridge without `v[k]`, as `id << 3 | j` with `j` the
+    /// index of the neighbour's slot that names this facet back (so that replacing a facet in
+    /// its neighbour's list needs no search: that search was ~2% of a call's instructions).
     nb: [u32; D],
     /// A bound on max |a . v - h| over the facet's vertices, divided by the data's scale: how
     /// far rounding may have moved the plane (see [`Epa::insert`]).
@@ -208,7 +216,7 @@ pub(crate) struct Epa {
     seed_vertex: Vec<bool>,
     resid: Vec<W6>,
     visible: Vec<u32>,
-    /// (visible facet, index of the ridge, facet beyond it).
+    /// (visible facet, index of the ridge, the facet beyond it as in `Topo::nb`).
     horizon: Vec<(u32, u8, u32)>,
     /// The length in use of `horizon` (`visible` and `horizon` are buffers kept long enough for
     /// the worst case of an insertion).
@@ -268,7 +276,9 @@ impl Epa {
         }
         // The scale of the data: tolerances below are multiples of the rounding error of
         // quantities of this size.
-        let scale = seeds.iter().map(norm).fold(0.0, f64::max);
+        // (One square root: sqrt is monotone and correctly rounded, so this is exactly the
+        // largest norm.)
+        let scale = seeds.iter().map(|p| dot(p, p)).fold(0.0, f64::max).sqrt();
         if !(scale > 0.0) || !scale.is_finite() {
             return Ok(0.0);
         }
@@ -296,7 +306,8 @@ impl Epa {
             for u in 0..=D {
                 if u != k {
                     v[s] = u as u32;
-                    nb[s] = u as u32;
+                    // Facet u names facet k in the slot of vertex k among its own.
+                    nb[s] = (u as u32) << 3 | (if k < u { k } else { k - 1 }) as u32;
                     s += 1;
                 }
             }
@@ -337,14 +348,14 @@ impl Epa {
                         return Ok(if h > noise { h } else { 0.0 });
                     }
                 }
-                Stop::Gap { rel, max_vertices } => {
+                Stop::Gap { rel, max_vertices, max_facets } => {
                     let lower = f.h;
                     let gap = upper - lower;
                     if gap <= rel * upper + noise {
                         self.stats.gap = if upper > 0.0 { gap.max(0.0) / upper } else { 0.0 };
                         return Ok(if upper > noise { upper } else { 0.0 });
                     }
-                    if self.verts.len() >= max_vertices {
+                    if self.verts.len() >= max_vertices || self.planes.len() >= max_facets {
                         self.stats.gap = gap / upper;
                         return Ok(upper);
                     }
@@ -378,6 +389,32 @@ impl Epa {
         id
     }
 
+    /// `push_facet` without the capacity checks of the two facet vectors: without a possible
+    /// reallocation call between, the compiler stores the facet straight from registers
+    /// instead of building it on the stack and copying it (cachegrind: 1.155M -> 1.135M
+    /// instructions per benchmark call).
+    ///
+    /// # Safety
+    /// `planes` and `topo` (always of equal length) must have room for one more element.
+    #[inline]
+    unsafe fn push_facet_reserved(&mut self, v: [u32; D], nb: [u32; D], a: W6, h: f64, err: f64) -> u32 {
+        let n = self.planes.len();
+        debug_assert!(self.topo.len() == n && n < self.planes.capacity() && n < self.topo.capacity());
+        // SAFETY: the caller reserved the room; the elements are written before the lengths
+        // grow over them.
+        unsafe {
+            self.planes.as_mut_ptr().add(n).write(Plane { a, h, d: 0.0 });
+            self.planes.set_len(n + 1);
+            self.topo.as_mut_ptr().add(n).write(Topo { v, nb, err, mark: 0 });
+            self.topo.set_len(n + 1);
+        }
+        if h <= self.cutoff {
+            self.heap.push(Entry::new(h, n as u32));
+        }
+        self.stats.facets_created += 1;
+        n as u32
+    }
+
     /// Greedy maximum-spread simplex: the point farthest from the mean, the point farthest from
     /// it, then repeatedly the point farthest from the affine hull of those chosen. None when
     /// the points do not span 6-D (the farthest residual is rounding noise).
@@ -386,8 +423,13 @@ impl Epa {
         let mut mean = [0.0; D];
         for p in pts {
             for k in 0..D {
-                mean[k] += p[k] / n as f64;
+                mean[k] += p[k];
             }
+        }
+        // Summed, then one division per coordinate (not one per point: 864 divisions were ~1%
+        // of a benchmark call's time).
+        for k in 0..D {
+            mean[k] /= n as f64;
         }
         let far = |from: &W6| {
             let mut best = -1.0;
@@ -408,28 +450,31 @@ impl Epa {
         chosen[0] = far(&mean);
         let o = pts[chosen[0]];
         self.resid.clear();
-        for p in pts {
+        // The squared residual norms and their argmax are computed in the same pass as the
+        // residuals (and, below, as each projection): one pass over the points a step instead
+        // of two, and no projection after the last choice (same arithmetic, same choices).
+        let (mut best, mut arg) = (-1.0, 0);
+        for (i, p) in pts.iter().enumerate() {
             let mut r = [0.0; D];
             for k in 0..D {
                 r[k] = p[k] - o[k];
+            }
+            let d = dot(&r, &r);
+            if d > best {
+                best = d;
+                arg = i;
             }
             self.resid.push(r);
         }
         let tol = 1e-11 * scale;
         for step in 1..=D {
-            let mut best = -1.0;
-            let mut arg = 0;
-            for (i, r) in self.resid.iter().enumerate() {
-                let d = dot(r, r);
-                if d > best {
-                    best = d;
-                    arg = i;
-                }
-            }
             if !(best.sqrt() > tol) {
                 return None;
             }
             chosen[step] = arg;
+            if step == D {
+                break;
+            }
             let mut q = self.resid[arg];
             let l = norm(&q);
             for k in 0..D {
@@ -438,10 +483,16 @@ impl Epa {
             // Project the new direction out of every residual (Gram-Schmidt on the fly); the
             // residuals stay orthogonal to the chosen flat to rounding, which is all the
             // greedy choice needs.
-            for r in self.resid.iter_mut() {
+            (best, arg) = (-1.0, 0);
+            for (i, r) in self.resid.iter_mut().enumerate() {
                 let c = dot(r, &q);
                 for k in 0..D {
                     r[k] -= c * q[k];
+                }
+                let d = dot(r, r);
+                if d > best {
+                    best = d;
+                    arg = i;
                 }
             }
         }
@@ -539,27 +590,44 @@ impl Epa {
     /// neighbour links from `f0`, one new facet per horizon ridge, links between the new facets
     /// through their shared faces (a hash table of the faces' vertex ids).
     ///
-    /// This is the hot path. Measured on the benchmark's problems (18 x 8, ~21 insertions and
-    /// ~1,535 facets created per call, ~107 us per call at best on a loaded 2-core machine, ~70
-    /// ns per facet; perf): the face links take some 39% of a call, this function (new planes,
-    /// pushes, heap) 30%, the visibility search 15%, heap pops 4%, the first simplex 4%.
+    /// This is the hot path. Measured on the benchmark's problems (18 x 8, ~20.5 insertions and
+    /// ~1,549 facets created per call): 1.077M instructions per call (cachegrind; 1.311M before
+    /// the changes listed on the functions), ~700 per facet: the face links 43%, this function
+    /// (new planes, pushes, heap) 24%, the visibility search 22%, support queries and heap
+    /// pops 8%, the first simplex 3%; ~1,900 mispredicted branches per call, half of them in
+    /// the heap. About 100-120 us per call on the loaded 2-core machine (115-130 before).
     /// Tried and measured slower: linking by rotation about the faces through the removed
     /// facets (pointer chasing: 250 us), direct links between the new facets of one removed
-    /// facet (branches: +15%), reusing dead facet slots through a free list (no gain), 2-wide
-    /// SSE2 dot products (~1% faster, but the changed rounding breaks the bitwise permutation
-    /// invariance that `quality_properties` checks on a symmetric grasp), unchecked indexing in
-    /// `link_new_facets` (+18%, codegen), a table at load 1/16 (no clear gain).
+    /// facet (branches: +15%), reusing dead facet slots through a free list (no gain), the
+    /// visibility marks in an array of their own (one cache line a neighbour instead of two, in
+    /// principle: cachegrind counted 3% more L1 misses). Unchecked indexing in
+    /// `link_new_facets` was first measured +18% slower: without the bounds checks the compiler
+    /// turned the selects on `second` into branches (cachegrind: 2,300 -> 5,700 mispredicted
+    /// branches per call); with `select_unpredictable` it is 4% fewer instructions per call.
+    /// Starting from the simplex plus the support points of the 12 +-axis directions created
+    /// 35% more facets (2,094 per call) and a simplex of the support points of the 7 vertex
+    /// directions of a regular simplex 7% more (1,663): the greedy maximum-spread simplex
+    /// stays.
     fn insert(&mut self, f0: u32, p: u32, scale: f64) -> Result<(), Inconsistent> {
         self.find_visible(f0, p, scale);
         let first_new = self.planes.len() as u32;
+        self.planes.reserve(self.n_horizon);
+        self.topo.reserve(self.n_horizon);
         for hi in 0..self.n_horizon {
-            let (f, k, g) = self.horizon[hi];
-            let (fu, gu, k) = (f as usize, g as usize, k as usize);
+            // SAFETY (the unchecked reads here and the write to g's links below): hi <
+            // n_horizon <= horizon.len(); f (a visible facet) and g (a neighbour of one, named
+            // by a link of a live facet) are ids of existing facets, and facets are never
+            // removed within a call; `gl & 7` is a back index, < 6 (see `Topo::nb`). The
+            // bounds checks were ~20 instructions per new facet (cachegrind: 1.188M -> 1.155M
+            // instructions per benchmark call).
+            let (f, k, gl) = unsafe { *self.horizon.get_unchecked(hi) };
+            let (fu, gu, k) = (f as usize, (gl >> 3) as usize, k as usize);
+            debug_assert!(fu < self.topo.len() && gu < self.topo.len() && (gl & 7) < D as u32);
             // The new facet's vertices: the ridge (f's without the k-th, still increasing) and
             // then p, the largest id so far. Its neighbour across the ridge (opposite p) is g.
-            let (tf, tg) = (&self.topo[fu], &self.topo[gu]);
+            let (tf, tg) = unsafe { (self.topo.get_unchecked(fu), self.topo.get_unchecked(gu)) };
             let v = cone_ridge(&tf.v, k, p);
-            let (pf, pg) = (&self.planes[fu], &self.planes[gu]);
+            let (pf, pg) = unsafe { (self.planes.get_unchecked(fu), self.planes.get_unchecked(gu)) };
             // The new facet's hyperplane is in the pencil of the two planes through its ridge:
             // a = d_f a_g - d_g a_f, h = d_f h_g - d_g h_f (d the signed distances of p, d_f > 0
             // and d_g <= the visibility tolerance) vanishes at p and on the ridge, with no
@@ -589,19 +657,15 @@ impl Epa {
                 }
             }
             let mut nb = [NONE; D];
-            nb[D - 1] = g;
-            let id = self.push_facet(v, nb, a, h, e);
-            // g's slot that named f now names the new facet. (A select, not `position`, whose
-            // exit is a misprediction half the time.)
-            let gn = &mut self.topo[gu].nb;
-            let mut j = D;
-            for t in 0..D {
-                j = if gn[t] == f { t } else { j };
-            }
-            if j == D {
-                return Err(Inconsistent);
-            }
-            gn[j] = id;
+            nb[D - 1] = gl;
+            // SAFETY: room for n_horizon facets is reserved before the loop.
+            let id = unsafe { self.push_facet_reserved(v, nb, a, h, e) };
+            // g's slot that named f (index `gl & 7`) now names the new facet, whose slot of g
+            // is its last.
+            // SAFETY: as above.
+            let slot = unsafe { self.topo.get_unchecked_mut(gu).nb.get_unchecked_mut((gl & 7) as usize) };
+            debug_assert_eq!(*slot >> 3, f);
+            *slot = id << 3 | (D - 1) as u32;
         }
         self.link_new_facets(first_new)
     }
@@ -642,7 +706,8 @@ impl Epa {
             let f = visible[i];
             i += 1;
             let nb = topo[f as usize].nb;
-            for (k, &g) in nb.iter().enumerate() {
+            for (k, &gl) in nb.iter().enumerate() {
+                let g = gl >> 3;
                 let g_ = g as usize;
                 debug_assert!(g_ < cap && nv <= cap && nh < D * cap);
                 // SAFETY: the neighbour links of live facets name facets (`link_new_facets`
@@ -660,7 +725,7 @@ impl Epa {
                     *visible.get_unchecked_mut(nv) = g;
                     nv += (sees & !seen) as usize;
                     t.mark = if sees | seen { vis } else { 0 };
-                    *horizon.get_unchecked_mut(nh) = (f, k as u8, g);
+                    *horizon.get_unchecked_mut(nh) = (f, k as u8, gl);
                     nh += !(sees | seen) as usize;
                 }
             }
@@ -684,9 +749,12 @@ impl Epa {
         let n_new = self.planes.len() - first as usize;
         // At most 5 n / 2 faces are ever in the table (a face leaves it when met the second
         // time). Linear probing clusters on these keys: a load of at most 1/8 measured 10%
-        // faster per call than 1/4, and 1/4 than 1/2. Only that prefix of the table is used, so
-        // a large insertion once does not slow the later ones (16 KB for a typical insertion).
-        let size = (n_new * 5).next_power_of_two() * 4;
+        // faster per call than 1/4, and 1/4 than 1/2; at most 1/16 (now) takes the mispredicted
+        // probe-loop exits from ~1,200 to ~800 per call (cachegrind's branch model) for ~400
+        // more L1 misses (the table is touched at one line per face, not in full). Only that
+        // prefix of the table is used, so a large insertion once does not slow the later ones
+        // (64 KB for a typical insertion).
+        let size = (n_new * 5).next_power_of_two() * 8;
         if self.table.len() < size {
             self.table.clear();
             self.table.resize(size, Slot::default());
@@ -701,8 +769,14 @@ impl Epa {
         let mask = size - 1;
         let shift = 64 - mask.count_ones();
         let mut matched = 0;
-        for id in first..self.planes.len() as u32 {
-            let v = self.topo[id as usize].v;
+        let n = self.planes.len();
+        let (table, topo) = (&mut self.table[..size], &mut self.topo[..n]);
+        for id in first..n as u32 {
+            // SAFETY: id < n = topo.len().
+            let v = unsafe { topo.get_unchecked(id as usize).v };
+            // This facet's own links, written once after its faces (a face met the first time
+            // leaves NONE; `of` below is never this facet when `pair`: it met the face before).
+            let mut own = [NONE; D - 1];
             for i in 0..D - 1 {
                 let mut key = 0u64;
                 for (t, &u) in v[..D - 1].iter().enumerate() {
@@ -716,28 +790,49 @@ impl Epa {
                 // Step over the slots of other faces of this insertion: x = 0 is this face, x
                 // with bits above KEY_MASK an empty slot (an older stamp), so one compare. It
                 // is rarely true at this load, hence well predicted.
-                while (self.table[s].word ^ word).wrapping_sub(1) < KEY_MASK {
-                    s = (s + 1) & mask;
+                // SAFETY (all the unchecked indexing below): `s` is masked to `size` =
+                // `table.len()`; `id` < n = `topo.len()` and i < 5; `other` is read only from a
+                // slot whose word holds this insertion's stamp, written below in this call with
+                // a facet id in first..n and a slot index < 5, and (of, ok) is either that or
+                // (id, i). Measured: the bounds checks were ~25% of this function's instructions
+                // (cachegrind).
+                unsafe {
+                    while (table.get_unchecked(s).word ^ word).wrapping_sub(1) < KEY_MASK {
+                        s = (s + 1) & mask;
+                    }
+                    // Either the face's first facet (the slot is empty: claim it) or its second
+                    // (link both ways, close the slot); when first, the "other" side written is
+                    // this facet's own slot, with NONE.
+                    let slot = table.get_unchecked_mut(s);
+                    let second = slot.word == word;
+                    let other = slot.facet_slot;
+                    // A third (fourth...) facet on the face finds the slot closed: it links
+                    // nothing and leaves it closed, so it is not counted in `matched` and the
+                    // count check after the loop fails. (Not an early return: the compiler then
+                    // branched on `second`, a coin toss.)
+                    let pair = second & (other != NONE);
+                    let me = id << 3 | i as u32;
+                    // `select_unpredictable`: without it the selects became branches on
+                    // `second` once the bounds checks were gone (15% slower).
+                    *slot = Slot { word, facet_slot: select_unpredictable(second, NONE, me) };
+                    let of = select_unpredictable(pair, other >> 3, id);
+                    let ok = select_unpredictable(pair, other & 7, i as u32);
+                    debug_assert!((of as usize) < n && ok < 5);
+                    // Links with back indices (see `Topo::nb`): `other` is (of, ok) packed so.
+                    own[i] = select_unpredictable(pair, other, NONE);
+                    // (When not a pair this writes into this facet's own slot i, which `own`
+                    // overwrites below.)
+                    *topo.get_unchecked_mut(of as usize).nb.get_unchecked_mut(ok as usize) = me;
+                    matched += pair as usize;
                 }
-                // Either the face's first facet (the slot is empty: claim it) or its second
-                // (link both ways, close the slot); when first, the "other" side written is this
-                // facet's own slot, with NONE.
-                let slot = self.table[s];
-                let second = slot.word == word;
-                let other = slot.facet_slot;
-                if second & (other == NONE) {
-                    return Err(Inconsistent); // a third facet on the face
-                }
-                let me = id << 3 | i as u32;
-                self.table[s] = Slot { word, facet_slot: if second { NONE } else { me } };
-                let (of, ok) = if second { (other >> 3, other & 7) } else { (id, i as u32) };
-                self.topo[id as usize].nb[i] = if second { of } else { NONE };
-                self.topo[of as usize].nb[ok as usize] = if second { id } else { NONE };
-                matched += second as usize;
             }
+            // SAFETY: as above.
+            unsafe { topo.get_unchecked_mut(id as usize).nb[..D - 1].copy_from_slice(&own) };
         }
+        // Every face side is either in a pair or not: 2 matched = 5 n exactly when every face
+        // was met twice (a face met once or three times or more leaves a side unpaired).
         if 2 * matched != 5 * n_new {
-            return Err(Inconsistent); // a face met once only
+            return Err(Inconsistent); // a face met once only, or three times or more
         }
         Ok(())
     }
