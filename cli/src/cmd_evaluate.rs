@@ -601,7 +601,9 @@ mod plots {
         let width = 140 * names.len().max(8) as u32;
         let root = BitMapBackend::new(path, (width, 420)).into_drawing_area();
         root.fill(&WHITE).map_err(err)?;
-        let ymax = series.iter().flat_map(|s| s.2.iter().copied().chain([s.3])).fold(1e-6, f64::max) * 1.15;
+        // headroom above the tallest bar for the legend (upper right), so that it covers no bar
+        let headroom = if text && series.len() > 1 { 1.4 } else { 1.15 };
+        let ymax = series.iter().flat_map(|s| s.2.iter().copied().chain([s.3])).fold(1e-6, f64::max) * headroom;
         let n = names.len().max(1);
         let mut b = ChartBuilder::on(&root);
         b.margin(10);
@@ -648,7 +650,13 @@ mod plots {
                 .map_err(err)?;
         }
         if text && ns > 1 {
-            c.configure_series_labels().background_style(WHITE.mix(0.8)).border_style(BLACK).label_font(("sans-serif", 12)).draw().map_err(err)?;
+            c.configure_series_labels()
+                .position(SeriesLabelPosition::UpperRight)
+                .background_style(WHITE.mix(0.8))
+                .border_style(BLACK)
+                .label_font(("sans-serif", 12))
+                .draw()
+                .map_err(err)?;
         }
         root.present().map_err(err)
     }
