@@ -35,7 +35,7 @@ fn bench(c: &mut Criterion) {
         let mut t = Trainer::new(&ds, &cfg).unwrap();
         let mut g = c.benchmark_group("dynamic_epoch");
         g.sample_size(10);
-        g.bench_function(format!("full_loss_469_grasps_batch32_chunks{chunks}"), |b| b.iter(|| black_box(t.epoch(true))));
+        g.bench_function(format!("full_loss_469_grasps_batch{}_chunks{chunks}", cfg.batch_size), |b| b.iter(|| black_box(t.epoch(true))));
         g.finish();
     }
 }
