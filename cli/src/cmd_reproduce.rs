@@ -26,6 +26,11 @@ pub struct ReproduceArgs {
     /// Run every stage even when its inputs have not changed.
     #[arg(long)]
     pub force: bool,
+    /// Also write the report's tables into this README, between its results markers (the
+    /// project's README.md: `synergrasp reproduce --readme README.md`), so that its figures are
+    /// the run's and none is copied by hand.
+    #[arg(long)]
+    pub readme: Option<PathBuf>,
 }
 
 struct Stage {
@@ -186,6 +191,13 @@ fn reproduce(args: &ReproduceArgs) -> Result<(), String> {
         timings.push((st.name.into(), t.elapsed().as_secs_f64(), false));
     }
     let report = crate::report::write(out, args.quick, &timings, total.elapsed().as_secs_f64())?;
+    if let Some(readme) = &args.readme {
+        let text = std::fs::read_to_string(readme).map_err(|e| format!("cannot read {}: {e}", readme.display()))?;
+        let section = crate::report::readme_section(&std::fs::read_to_string(&report).map_err(|e| format!("cannot read {}: {e}", report.display()))?);
+        let spliced = crate::report::splice_readme(&text, &section).map_err(|e| format!("{}: {e}", readme.display()))?;
+        std::fs::write(readme, spliced).map_err(|e| format!("cannot write {}: {e}", readme.display()))?;
+        eprintln!("results written into {}", readme.display());
+    }
     println!("{}", report.display());
     Ok(())
 }
