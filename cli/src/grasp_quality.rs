@@ -43,6 +43,7 @@ use serde::Serialize;
 use synergrasp_env::objects::{ObjectSpec, objects};
 use synergrasp_env::quality::simox::{SimoxObject, SimoxParams};
 use synergrasp_env::quality::{Contact, QualityParams, QualitySolver};
+use synergrasp_policies::ablation::Estimate;
 use synergrasp_synergies::dataset::Contact as DsContact;
 use synergrasp_synergies::taxonomy::grasp_by_feix_id;
 use synergrasp_synergies::{Dataset, NUM_CHANNELS, NUM_STEPS, Pattern};
@@ -70,14 +71,9 @@ pub struct Summary {
 
 impl Summary {
     fn of(values: &[(f64, bool)]) -> Summary {
-        let n = values.len() as f64;
-        if values.is_empty() {
-            return Summary { mean: f64::NAN, lo: f64::NAN, hi: f64::NAN, force_closure: f64::NAN };
-        }
-        let m = values.iter().map(|v| v.0).sum::<f64>() / n;
-        let var = if values.len() > 1 { values.iter().map(|v| (v.0 - m).powi(2)).sum::<f64>() / (n - 1.0) } else { 0.0 };
-        let h = 1.96 * (var / n).sqrt();
-        Summary { mean: m, lo: m - h, hi: m + h, force_closure: values.iter().filter(|v| v.1).count() as f64 / n }
+        let e = Estimate::of(&values.iter().map(|v| v.0).collect::<Vec<_>>());
+        let force_closure = if values.is_empty() { f64::NAN } else { values.iter().filter(|v| v.1).count() as f64 / values.len() as f64 };
+        Summary { mean: e.mean, lo: e.lo, hi: e.hi, force_closure }
     }
 }
 

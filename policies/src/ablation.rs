@@ -97,7 +97,8 @@ pub struct Estimate {
 }
 
 impl Estimate {
-    fn of(v: &[f64]) -> Estimate {
+    /// The mean of `v` with mean +- 1.96 standard errors (NaN for no values).
+    pub fn of(v: &[f64]) -> Estimate {
         let n = v.len() as f64;
         if v.is_empty() {
             return Estimate { mean: f64::NAN, lo: f64::NAN, hi: f64::NAN };
