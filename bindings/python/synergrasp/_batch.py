@@ -134,3 +134,16 @@ def check_render_mode(render_mode: str | None) -> None:
     """None or "rgb_array", else a ValueError."""
     if render_mode is not None and render_mode != "rgb_array":
         raise ValueError(f"render_mode {render_mode!r} is not supported; valid: None, 'rgb_array'")
+
+
+def reduce_batch(venv: Any) -> tuple[Any, ...]:
+    """``__reduce__`` of the vectorised environments: rebuilt from their number, configuration
+    and render arguments (``venv._render_args`` = render_mode, width, height, camera)."""
+    render_mode, width, height, camera = venv._render_args
+    kwargs = dict(json.loads(venv._native.config_json), render_mode=render_mode, width=width, height=height, camera=camera)
+    return (_rebuild_batch, (type(venv), venv.num_envs, kwargs))
+
+
+def _rebuild_batch(cls: type, num_envs: int, kwargs: dict[str, Any]) -> Any:
+    """Unpickles a vectorised environment: a new one built with the pickled arguments."""
+    return cls(num_envs, **kwargs)

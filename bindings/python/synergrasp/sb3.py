@@ -5,7 +5,6 @@ Importing this module imports stable-baselines3 (and so torch); ``import synergr
 
 from __future__ import annotations
 
-import json
 from collections.abc import Sequence
 from typing import Any
 
@@ -13,7 +12,7 @@ import gymnasium
 import numpy as np
 from stable_baselines3.common.vec_env.base_vec_env import VecEnv, VecEnvIndices, VecEnvObs, VecEnvStepReturn
 
-from ._batch import EnvView, check_render_mode, native_batch, single_spaces
+from ._batch import EnvView, check_render_mode, native_batch, reduce_batch, single_spaces
 
 __all__ = ["SynergraspVecEnv", "make_vec"]
 
@@ -78,9 +77,7 @@ class SynergraspVecEnv(VecEnv):
         """Pickling re-creates the environments from their configuration (see
         :meth:`synergrasp.GraspEnv.__reduce__`): new environments that need ``reset()``; the
         episodes in progress, the pending seeds and the generators' states are not carried over."""
-        render_mode, width, height, camera = self._render_args
-        kwargs = dict(json.loads(self._native.config_json), render_mode=render_mode, width=width, height=height, camera=camera)
-        return (_rebuild, (type(self), self.num_envs, kwargs))
+        return reduce_batch(self)
 
     def reset(self) -> VecEnvObs:
         """Resets every environment with the seeds set by ``seed()`` (then forgotten)."""
@@ -159,8 +156,3 @@ def make_vec(num_envs: int, seed: int | None = None, **kwargs: Any) -> Synergras
         >>> PPO("MlpPolicy", venv).learn(20_000)
     """
     return SynergraspVecEnv(num_envs, seed=seed, **kwargs)
-
-
-def _rebuild(cls: type, num_envs: int, kwargs: dict[str, Any]) -> Any:
-    """Unpickles a vectorised environment: a new one built with the pickled arguments."""
-    return cls(num_envs, **kwargs)

@@ -2,14 +2,13 @@
 
 from __future__ import annotations
 
-import json
 from typing import Any
 
 import numpy as np
 from gymnasium.vector import AutoresetMode, VectorEnv
 from gymnasium.vector.utils import batch_space
 
-from ._batch import EnvView, check_render_mode, native_batch, normalise_seeds, single_spaces
+from ._batch import EnvView, check_render_mode, native_batch, normalise_seeds, reduce_batch, single_spaces
 
 __all__ = ["GraspVectorEnv"]
 
@@ -65,9 +64,7 @@ class GraspVectorEnv(VectorEnv):
         """Pickling re-creates the environments from their configuration (see
         :meth:`synergrasp.GraspEnv.__reduce__`): new environments that need ``reset()``; the
         episodes in progress and the generators' states are not carried over."""
-        render_mode, width, height, camera = self._render_args
-        kwargs = dict(json.loads(self._native.config_json), render_mode=render_mode, width=width, height=height, camera=camera)
-        return (_rebuild, (type(self), self.num_envs, kwargs))
+        return reduce_batch(self)
 
     def reset(self, *, seed: int | list[int | None] | None = None, options: dict[str, Any] | None = None) -> tuple[np.ndarray, dict[str, Any]]:
         """Resets every environment (seed: None, an int s for s + i, or one per environment)."""
@@ -121,8 +118,3 @@ class GraspVectorEnv(VectorEnv):
         """Frees the renderers."""
         for v in self._views:
             v.close()
-
-
-def _rebuild(cls: type, num_envs: int, kwargs: dict[str, Any]) -> Any:
-    """Unpickles a vectorised environment: a new one built with the pickled arguments."""
-    return cls(num_envs, **kwargs)
