@@ -5,7 +5,7 @@ use std::process::ExitCode;
 use synergrasp_env::World;
 use synergrasp_env::hand::HandSpec;
 use synergrasp_env::objects::objects;
-use synergrasp_env::preshape::calibration_grid;
+use synergrasp_env::preshape::{calibration_grid, calibration_neighbours};
 
 /// Arguments of `synergrasp calibrate`.
 #[derive(clap::Args, Debug)]
@@ -22,8 +22,10 @@ pub struct CalibrateArgs {
 }
 
 /// Runs the subcommand: for every (object, grasp type), the hold trial from each candidate
-/// offset of [`calibration_grid`]; the first offset whose trial holds with the smallest
-/// displacement wins, and the rule-based place (offset 0) is kept when none holds.
+/// offset of [`calibration_grid`]. Among the offsets whose trial holds, the one with the most
+/// holding lattice neighbours wins, then the smallest displacement, then the first: an offset
+/// that holds alone is a knife edge that the demonstrator's variation (object mass and friction,
+/// force levels, timing) falls off. The rule-based place (offset 0) is kept when none holds.
 pub fn run(args: &CalibrateArgs) -> ExitCode {
     let mut table = BTreeMap::new();
     let grid = calibration_grid();
@@ -32,20 +34,35 @@ pub fn run(args: &CalibrateArgs) -> ExitCode {
         let mut world = World::new(&HandSpec::default(), o.name).expect("every object builds");
         world.control.extensors = args.extensors;
         for (g, _) in &o.affordances {
-            let mut best: Option<([f64; 3], f64)> = None;
-            for &offset in &grid {
-                let key = world.preshape_with_offset(g, offset).expect("afforded");
-                world.set_state(&key);
-                let t = world.hold_trial_from_here(g, args.force).expect("afforded");
-                if t.held && best.is_none_or(|(_, d)| t.displacement < d) {
-                    best = Some((offset, t.displacement));
+            let trials: Vec<(bool, f64)> = grid
+                .iter()
+                .map(|&offset| {
+                    let key = world.preshape_with_offset(g, offset).expect("afforded");
+                    world.set_state(&key);
+                    let t = world.hold_trial_from_here(g, args.force).expect("afforded");
+                    (t.held, t.displacement)
+                })
+                .collect();
+            let mut best: Option<(usize, usize, f64)> = None;
+            for (i, &(h, d)) in trials.iter().enumerate() {
+                let support = calibration_neighbours(i).into_iter().filter(|&j| trials[j].0).count();
+                if h && best.is_none_or(|(_, s, bd)| support > s || (support == s && d < bd)) {
+                    best = Some((i, support, d));
                 }
             }
             total += 1;
             match best {
-                Some((offset, d)) => {
+                Some((i, support, d)) => {
                     held += 1;
-                    eprintln!("{:<12} {:<20} held, offset {:?} m, displacement {:.1} mm", o.name, g, offset, 1e3 * d);
+                    let offset = grid[i];
+                    let n_held = trials.iter().filter(|t| t.0).count();
+                    eprintln!(
+                        "{:<12} {:<20} held from {n_held} of {} offsets; offset {offset:?} m ({support} holding neighbours), displacement {:.1} mm",
+                        o.name,
+                        g,
+                        grid.len(),
+                        1e3 * d
+                    );
                     if offset != [0.0; 3] {
                         table.insert(format!("{}/{g}", o.name), offset);
                     }

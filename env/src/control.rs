@@ -14,7 +14,8 @@
 //! zero force. Measured on the world check: extensors track a fixed object far better (158 of
 //! 181 channels in contact within 10 %, against 84 of 172 pulling only: `synergrasp check
 //! --tracking [--extensors]`) but hold fewer objects after their own calibration (10 instead
-//! of 20 of 41 grasps: `synergrasp calibrate [--extensors]`), because the unloaded phalanges
+//! of 20 of 41 grasps, on the calibration lattice of 18 offsets of the time: `synergrasp
+//! calibrate [--extensors]`), because the unloaded phalanges
 //! that help hold in the pull-only mode are held off the object; so pull-only is the default.
 //!
 //! **Feedback.** A PI loop on each channel's touch sensor, low-pass filtered, corrects the

@@ -76,6 +76,36 @@ fn analysed_grasps_hold_the_object_through_the_lift() {
     }
 }
 
+/// Force tracking in the hold trial (issue #2): on every channel that the pattern loads and
+/// that is in contact through the last second, the mean reading is within 10 % of its target.
+/// These analysed types meet it on the object named; see `synergrasp check` for the others.
+#[test]
+fn analysed_grasps_track_their_targets_while_holding() {
+    for (object, grasp) in [("screwdriver", "small_diameter"), ("tennis_ball", "tripod"), ("tennis_ball", "prismatic_3_finger")] {
+        let t = world(object).hold_trial(grasp, synergrasp_env::world::TRIAL_FORCE_N).unwrap();
+        assert!(t.held, "{object} {grasp}: displacement {:.4} m", t.displacement);
+        let errors = t.tracking_errors();
+        assert!(errors.len() >= 3, "{object} {grasp}: only {} loaded channels in steady contact", errors.len());
+        for (c, e) in errors {
+            assert!(e.abs() < 0.10, "{object} {grasp}: {} tracks with error {:+.1} %", CHANNELS[c].name, 100.0 * e);
+        }
+    }
+}
+
+/// Known failures of force tracking in the hold trial (the loaded channels are not in
+/// equilibrium on the object, or the thumb touches with the wrong phalanx): kept to show the
+/// gap, run with `--ignored`.
+#[test]
+#[ignore = "tracking within 10 % while holding is not met for these types yet; see issue #2"]
+fn remaining_analysed_grasps_track_while_holding() {
+    for (object, grasp) in [("box", "parallel_extension"), ("box", "palmar_pinch"), ("card", "lateral")] {
+        let t = world(object).hold_trial(grasp, synergrasp_env::world::TRIAL_FORCE_N).unwrap();
+        for (c, e) in t.tracking_errors() {
+            assert!(e.abs() < 0.10, "{object} {grasp}: {} tracks with error {:+.1} %", CHANNELS[c].name, 100.0 * e);
+        }
+    }
+}
+
 /// Known failure (power disk): kept to show the gap, run with `--ignored`.
 #[test]
 #[ignore = "power_disk does not hold yet; see the success table in issue #2"]
