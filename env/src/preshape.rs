@@ -84,7 +84,13 @@ fn posture(g: &GraspType) -> Posture {
             } else {
                 finger((-10.0, 60.0), (0.0, 60.0), (0.0, 30.0))
             };
-            (thumb_around, fingers)
+            // a power disk: the open thumb lies in the palm plane, so that the palm can come
+            // down onto the disk's face; it closes around the rim
+            if g.family == Family::Disk && g.class == GraspClass::Power {
+                (thumb([0.0, -15.0, -10.0, 0.0, 0.0], [60.0, 30.0, -10.0, 20.0, 10.0]), fingers)
+            } else {
+                (thumb_around, fingers)
+            }
         }
         Family::Pad => match g.name {
             "parallel_extension" => (thumb_tip, finger((-10.0, 50.0), (0.0, 10.0), (0.0, 0.0))),
