@@ -79,14 +79,22 @@ fn posture(g: &GraspType) -> Posture {
             for (f, a) in [("index", 12.0), ("middle", 3.0), ("ring", -6.0), ("little", -15.0)] {
                 set(&format!("{f}_mcp_abd"), a);
             }
-            let fingers = if g.class == GraspClass::Power {
+            let power_disk = g.family == Family::Disk && g.class == GraspClass::Power;
+            let fingers = if power_disk {
+                // hooks: the fingers swing down at the knuckle with the middle joint bent, so
+                // that past the rim their tips catch its lower edge; curled as for a sphere
+                // they wedged between the rim and what the disk lies on (the jar lid's jar)
+                finger((-5.0, 50.0), (30.0, 30.0), (25.0, 5.0))
+            } else if g.class == GraspClass::Power {
                 finger((0.0, 80.0), (10.0, 100.0), (5.0, 80.0))
             } else {
                 finger((-10.0, 60.0), (0.0, 60.0), (0.0, 30.0))
             };
             // a power disk: the open thumb lies in the palm plane, so that the palm can come
-            // down onto the disk's face; it closes around the rim
-            if g.family == Family::Disk && g.class == GraspClass::Power {
+            // down onto the disk's face (hanging below the palm it held the palm 2 cm above the
+            // jar lid); closing, it comes down onto the face (it cannot reach round the rim of
+            // the 10 cm lid)
+            if power_disk {
                 (thumb([0.0, -15.0, -10.0, 0.0, 0.0], [60.0, 30.0, -10.0, 20.0, 10.0]), fingers)
             } else {
                 (thumb_around, fingers)
@@ -175,10 +183,13 @@ pub fn compute(
             let r = frame(-Vector3::z(), Vector3::x(), n, Vector3::x());
             let precision = g.class == synergrasp_synergies::taxonomy::GraspClass::Precision;
             let clearance = if precision { 0.45 * 0.27 * dims.hand_length } else { GAP };
-            // a disk: the knuckles just past the far rim, so that the fingers close on the rim
-            // and not on the face; a sphere: under the middle of the palm
+            // a power disk: the knuckles 2.5 cm past the far rim, so that the hooked fingers
+            // reach down past the rim and close under its edge, not on the face (measured on the
+            // jar lid with the hold trial's `trial_pattern`: with the knuckles 1.5 to 4 cm past
+            // the rim the lid holds, 1 cm and less it does not); a sphere: under the middle of
+            // the palm
             let x = if g.family == Family::Disk && !precision {
-                dims.palm_length - radius - 0.005
+                dims.palm_length - radius - 0.025
             } else {
                 0.55 * dims.palm_length
             };
