@@ -13,7 +13,8 @@ pub struct CalibrateArgs {
     /// Output table (`env/assets/preshapes.json` is the one the library embeds).
     #[arg(long)]
     pub out: std::path::PathBuf,
-    /// Target force of the hold trial on every loaded channel, N.
+    /// Target force of the hold trial on every loaded channel, N (the power disk's palm pads
+    /// get half, see `trial_pattern`).
     #[arg(long, default_value_t = synergrasp_env::world::TRIAL_FORCE_N)]
     pub force: f64,
     /// Use the tendon actuators both ways (flexor-extensor pairs), see ForceControlConfig.

@@ -9,7 +9,8 @@ use synergrasp_synergies::CHANNELS;
 /// Arguments of `synergrasp check`.
 #[derive(clap::Args, Debug)]
 pub struct CheckArgs {
-    /// Target normal force on every loaded channel, N.
+    /// Target normal force on every loaded channel, N (the power disk's palm pads get half,
+    /// see `trial_pattern`).
     #[arg(long, default_value_t = synergrasp_env::world::TRIAL_FORCE_N)]
     pub force: f64,
     /// Use the tendon actuators both ways (flexor-extensor pairs), see ForceControlConfig.

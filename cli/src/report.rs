@@ -130,7 +130,7 @@ pub fn write(out: &Path, quick: bool, timings: &[(String, f64, bool)], wall_s: f
     writeln!(w, "\n## 1. The world\n").unwrap();
     writeln!(
         w,
-        "`synergrasp check`: from each pre-shape the hand closes with 5 N on every channel the grasp type loads, lifts 10 cm and holds 2 s. **{} of {} (object, grasp type) pairs hold**: {}.\n",
+        "`synergrasp check`: from each pre-shape the hand closes with 5 N on every channel the grasp type loads (2.5 N on the power disk's palm pads), lifts 10 cm and holds 2 s. **{} of {} (object, grasp type) pairs hold**: {}.\n",
         held.len(),
         pairs.len(),
         held.join(", ")

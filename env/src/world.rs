@@ -290,10 +290,42 @@ pub struct HoldTrial {
     pub quality: Option<crate::quality::GraspQuality>,
 }
 
-/// The trials' force pattern: `force` on every channel the grasp type loads.
+/// The uniform force pattern: `force` on every channel the grasp type loads (the hold trial's
+/// is [`trial_pattern`]).
 pub fn trial_pattern_uniform(grasp: &str, force: f64) -> [f64; NUM_CHANNELS] {
     let g = taxonomy::grasp_by_name(grasp);
     std::array::from_fn(|i| if g.is_some_and(|g| g.channels.contains(i)) { force } else { 0.0 })
+}
+
+/// The hold trial's force pattern: `force` on every channel the grasp type loads, but for a
+/// power disk, whose palm pads press with half of it.
+///
+/// Why the power disk differs: its palm presses the disk's face against the fingertips that
+/// hook the rim's lower edge, and while the disk lies on its support (the jar lid on its jar)
+/// the support takes whatever the palm pushes beyond what the hooks lift. When the lift takes
+/// the support away, what is left must balance between palm and hooks, or the disk slides down
+/// onto the fingers. In the jar lid's pre-shape two fingertips, the index's and the little
+/// finger's, hook the rim (the longer middle and ring fingertips reach past it), lifting about
+/// 2 x `force` between them, which four pads at `force` / 2 balance. Measured on the jar lid at
+/// 5 N (traced trials): with 5 N on the pads the jar still carries 12.6 N at the end of the
+/// closing and the lid drops 18.2 mm in the hand at the lift; with 2.5 N, 5.7 N (the thumb's
+/// metacarpal rests on the face too) and 6.8 mm, held; pads from 0.5 to 4 N hold (6.6 to
+/// 8.3 mm), 4.5 N does not (12.3 mm). The other grasp types keep the uniform pattern: their
+/// pre-shapes and offsets were calibrated with it.
+pub fn trial_pattern(grasp: &str, force: f64) -> [f64; NUM_CHANNELS] {
+    use synergrasp_synergies::taxonomy::{Family, GraspClass};
+    let mut p = trial_pattern_uniform(grasp, force);
+    if let Some(g) = taxonomy::grasp_by_name(grasp)
+        && g.family == Family::Disk
+        && g.class == GraspClass::Power
+    {
+        for (i, c) in CHANNELS.iter().enumerate() {
+            if c.name.starts_with("palm_") && p[i] > 0.0 {
+                p[i] = 0.5 * force;
+            }
+        }
+    }
+    p
 }
 
 /// Default target force of the closing-and-lifting trial on every loaded channel (N).
@@ -393,7 +425,8 @@ impl World {
     }
 
     /// Closes the hand from a grasp type's pre-shape with a constant force pattern on its
-    /// loaded channels (reached by a 0.3 s ramp), lifts the mount 10 cm, holds 2 s, and reports whether the object stayed.
+    /// loaded channels ([`trial_pattern`] of `force_per_channel`, reached by a 0.3 s ramp),
+    /// lifts the mount 10 cm, holds 2 s, and reports whether the object stayed.
     pub fn hold_trial(&mut self, grasp: &str, force_per_channel: f64) -> Result<HoldTrial> {
         self.reset_to(grasp)?;
         self.hold_trial_from_here(grasp, force_per_channel)
@@ -403,7 +436,7 @@ impl World {
     pub fn hold_trial_from_here(&mut self, grasp: &str, force_per_channel: f64) -> Result<HoldTrial> {
         let g = find_grasp(grasp)?;
         let mut ctl = crate::control::ForceController::new(self.data.model(), self.control.clone());
-        let target: [f64; NUM_CHANNELS] = std::array::from_fn(|i| if g.channels.contains(i) { force_per_channel } else { 0.0 });
+        let target = trial_pattern(g.name, force_per_channel);
         let dt = self.model().opt().timestep;
         let z0 = self.data.mocap_pos()[0][2];
         let obj_z0 = self.data.xipos()[self.ids.object_body][2];

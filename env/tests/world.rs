@@ -57,32 +57,49 @@ fn every_scene_compiles_and_steps_2s_under_actuator_noise_without_warnings() {
     }
 }
 
-/// The analysed grasp types that hold on at least one object with the default trial (see the
-/// success table of `synergrasp check`): closing with a constant pattern, lifting 10 cm and
+/// Each of the 7 analysed grasp types holds on at least one object with the default trial (see
+/// the success table of `synergrasp check`): closing with a constant pattern, lifting 10 cm and
 /// holding 2 s keeps the object within 1 cm of its place in the palm.
 #[test]
 fn analysed_grasps_hold_the_object_through_the_lift() {
-    for (object, grasp) in [
+    let pairs = [
         ("marker", "small_diameter"),
         ("tennis_ball", "tripod"),
         ("box", "parallel_extension"),
         ("wood_block", "palmar_pinch"),
         ("wood_block", "prismatic_3_finger"),
+        ("jar_lid", "power_disk"),
         ("card", "lateral"),
-    ] {
+    ];
+    for g in GRASP_TYPES.iter().filter(|g| g.analysed) {
+        assert!(pairs.iter().any(|p| p.1 == g.name), "no held pair for the analysed type {}", g.name);
+    }
+    for (object, grasp) in pairs {
         let t = world(object).hold_trial(grasp, synergrasp_env::world::TRIAL_FORCE_N).unwrap();
         assert!(t.held, "{object} {grasp}: displacement {:.4} m, lift {:.4} m", t.displacement, t.lift);
         assert_eq!(t.warnings, 0);
     }
 }
 
-/// Known failure (power disk): kept to show the gap, run with `--ignored`.
+/// The power disk's hold trial presses the jar lid's face with half the force on the palm pads
+/// ([`trial_pattern`](synergrasp_env::world::trial_pattern), which says why), the other types
+/// the uniform pattern; the lid stays in the hand, and every channel in steady contact at the
+/// end tracks its target within 10 %.
 #[test]
-#[ignore = "power_disk does not hold yet; see the success table in issue #2"]
-fn remaining_analysed_grasps_hold() {
-    for (object, grasp) in [("jar_lid", "power_disk")] {
-        let t = world(object).hold_trial(grasp, synergrasp_env::world::TRIAL_FORCE_N).unwrap();
-        assert!(t.held, "{object} {grasp}: displacement {:.4} m", t.displacement);
+fn the_power_disk_holds_the_jar_lid_with_the_palm_at_half_force() {
+    use synergrasp_env::world::{TRIAL_FORCE_N, trial_pattern, trial_pattern_uniform};
+    let p = trial_pattern("power_disk", TRIAL_FORCE_N);
+    for (i, c) in CHANNELS.iter().enumerate() {
+        let want = if c.name.starts_with("palm_") { 0.5 * TRIAL_FORCE_N } else { trial_pattern_uniform("power_disk", TRIAL_FORCE_N)[i] };
+        assert_eq!(p[i], want, "{}", c.name);
+    }
+    assert_eq!(trial_pattern("power_sphere", TRIAL_FORCE_N), trial_pattern_uniform("power_sphere", TRIAL_FORCE_N));
+    let t = world("jar_lid").hold_trial("power_disk", TRIAL_FORCE_N).unwrap();
+    assert!(t.held && t.lift > 0.09, "displacement {:.4} m, lift {:.4} m", t.displacement, t.lift);
+    let errs = t.tracking_errors();
+    assert!(errs.len() >= 4, "only {} channels in steady contact", errs.len());
+    for (c, e) in errs {
+        assert!(e.abs() < 0.10, "{} tracks with error {:+.1} %", CHANNELS[c].name, 100.0 * e);
     }
 }
 
