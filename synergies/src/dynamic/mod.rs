@@ -108,9 +108,11 @@ pub struct DynamicConfig {
     pub epochs_pretrain: usize,
     /// Epochs with the full loss after those (default 1500).
     pub epochs_full: usize,
-    /// Grasps per batch (default 16; the paper does not give it). Chosen on the validation split
-    /// of the default demonstrations among 8, 16 and 32: validation RMSE (pooled) 3.10, 2.88 and
-    /// 3.71 % of the max force (`synergrasp train-dynamic --batch-size B`).
+    /// Grasps per batch (default 8; the paper does not give it). Chosen on the validation split
+    /// of the default demonstrations among 8, 16 and 32: validation RMSE (pooled) 2.27, 2.60 and
+    /// 2.92 % of the max force (`synergrasp train-dynamic --batch-size B`). (On the data set of
+    /// before the power disk and the wider pre-shape calibration, 10 grasp types, it was 16:
+    /// 3.10, 2.88 and 3.71 %; the choice follows the data.)
     pub batch_size: usize,
     /// Adam's learning rate (default 1e-3).
     pub learning_rate: f64,
@@ -152,7 +154,7 @@ impl Default for DynamicConfig {
             margin: 0.15,
             epochs_pretrain: 1500,
             epochs_full: 1500,
-            batch_size: 16,
+            batch_size: 8,
             learning_rate: 1e-3,
             adam_beta1: 0.9,
             adam_beta2: 0.999,
