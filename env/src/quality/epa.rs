@@ -6,12 +6,10 @@
 //! normal `a`, offset `h = a . v`). Facets are stored as a structure of arrays (the plane rows are
 //! one 64-byte cache line each: the visibility test reads nothing else) and are never moved or
 //! reused within a call: a dead facet keeps its plane, which the new facets' planes are built
-//! from, and its heap entry is dropped when popped (lazy deletion). All buffers live in [`Epa`]
+//! from, and its leaf in the queue is dropped when popped (lazy deletion). All buffers live in [`Epa`]
 //! and are cleared, not freed, between calls, so after the first few calls (warm-up) a call
 //! allocates nothing.
 
-use std::cmp::Ordering;
-use std::collections::BinaryHeap;
 use std::hint::select_unpredictable;
 
 use super::wrench::W6;
@@ -125,9 +123,6 @@ struct Plane {
     d: f64,
 }
 
-/// A heap entry: the facet's offset as an order-preserving integer (one integer compare per
-/// step instead of `total_cmp` and a tie-break on the id: ties pop in an order fixed by the
-/// sequence of pushes, so every result is still deterministic).
 /// A facet's combinatorics and bookkeeping, the other cache line of a facet.
 #[derive(Clone, Copy)]
 #[repr(C, align(64))]
@@ -146,38 +141,177 @@ struct Topo {
     mark: u32,
 }
 
-#[derive(Clone, Copy)]
-struct Entry {
-    key: u64,
-    id: u32,
+/// The order-preserving integer of a facet offset: the bits of the float, sign flipped for
+/// positives and all bits for negatives, sort as the floats do (one integer compare instead of
+/// `total_cmp`).
+#[inline]
+fn offset_key(h: f64) -> u64 {
+    let b = h.to_bits();
+    if b >> 63 == 0 { b | 1 << 63 } else { !b }
 }
 
-impl Entry {
+/// No facet (or one kept out, see [`Epa::cutoff`]): above every facet's key but a NaN's.
+const EMPTY: u64 = u64::MAX;
+
+/// The facets by offset: a tournament tree over the facet ids. Every facet is a leaf with its
+/// offset's key (or `EMPTY`), and every node above holds the smaller key of its two children
+/// and whose it is: the root is the nearest facet. A facet is removed when popped, dead or
+/// alive (lazy deletion, as with a heap).
+///
+/// It replaced a binary heap (`std`'s `BinaryHeap`) of the facets under the cutoff: a heap push
+/// is a sift-up whose length goes either way, and whether a facet is under the cutoff too, about
+/// 760 mispredicted branches per benchmark call of ~1,900 (cachegrind), and a pop, one of ~200
+/// per call (most of them dead facets), another ~170. Here the new facets of an insertion are
+/// written as leaves (above the cutoff as `EMPTY`) and their nodes recomputed level by level,
+/// and a pop recomputes the path of its leaf: loops of fixed length, no data-dependent branch.
+/// Measured on the benchmark's problems: 1,915 -> 1,369 mispredicted branches and 1.077M ->
+/// 1.108M instructions per call (cachegrind), 97-99 -> 85 us of CPU time per call (best of 10
+/// blocks, the two builds alternated three times on the loaded machine). Ties between facets
+/// of equal offset now pop in another order: 37 of 4,533 test problems (the benchmark's, 2,000
+/// random ones both ways, 500 grasp-like) end on another facet, whose offset differs in the
+/// last bits: up to 42 ulp (1e-14 relative).
+///
+/// The levels are stored one after the other, level l with room for `cap >> l` nodes, and only
+/// as many levels as the facet count needs are walked, so one large search does not slow the
+/// later ones.
+#[derive(Default)]
+struct MinTree {
+    key: Vec<u64>,
+    id: Vec<u32>,
+    /// Leaves room (a power of two, 0 before the first use); `key` and `id` hold 2 `cap`.
+    cap: usize,
+    /// Leaves in use (the facet count). Level l uses ceil(len / 2^l) nodes, and the node after
+    /// them (if there is room) is `EMPTY`.
+    len: usize,
+}
+
+impl MinTree {
+    /// The level of the root for `n` leaves: ceil(log2 n).
     #[inline]
-    fn new(h: f64, id: u32) -> Self {
-        // The bits of a float, sign flipped for positives and all bits for negatives, sort as
-        // the floats do.
-        let b = h.to_bits();
-        let key = if b >> 63 == 0 { b | 1 << 63 } else { !b };
-        Entry { key, id }
+    fn top(n: usize) -> u32 {
+        if n <= 1 { 0 } else { (n - 1).ilog2() + 1 }
     }
-}
 
-impl PartialEq for Entry {
-    fn eq(&self, o: &Self) -> bool {
-        self.key == o.key
+    /// Empties the tree. Nothing is reset: a node in use is written (by `push_leaf` or
+    /// `update_from`) before it is read, and `update_from` writes `EMPTY` past the used end of
+    /// each level, the only node beyond it that is ever read. (Resetting the nodes of the last
+    /// call was a 25 KB fill per benchmark call.)
+    fn clear(&mut self) {
+        self.len = 0;
     }
-}
-impl Eq for Entry {}
-impl PartialOrd for Entry {
-    fn partial_cmp(&self, o: &Self) -> Option<Ordering> {
-        Some(self.cmp(o))
+
+    /// Room for `n` leaves (grows by doubling, keeping the nodes in use).
+    fn reserve(&mut self, n: usize) {
+        if n <= self.cap {
+            return;
+        }
+        let mut cap = self.cap.max(1024);
+        while cap < n {
+            cap *= 2;
+        }
+        let (mut key, mut id) = (vec![EMPTY; 2 * cap], vec![0; 2 * cap]);
+        let (mut off_old, mut off_new, mut m) = (0, 0, self.len);
+        let (mut c_old, mut c_new) = (self.cap, cap);
+        while m > 0 && c_old > 0 {
+            key[off_new..off_new + m].copy_from_slice(&self.key[off_old..off_old + m]);
+            id[off_new..off_new + m].copy_from_slice(&self.id[off_old..off_old + m]);
+            off_old += c_old;
+            off_new += c_new;
+            c_old >>= 1;
+            c_new >>= 1;
+            m = if m == 1 { 0 } else { m.div_ceil(2) };
+        }
+        (self.key, self.id, self.cap) = (key, id, cap);
     }
-}
-impl Ord for Entry {
-    // BinaryHeap is a max-heap: reverse so that the smallest offset pops first.
-    fn cmp(&self, o: &Self) -> Ordering {
-        o.key.cmp(&self.key)
+
+    /// Appends the leaf of the next facet id (`len`; room reserved) with `key`, or `EMPTY` when
+    /// `keep` is false, without updating the nodes above: [`MinTree::update_from`] does, for
+    /// all new leaves at once.
+    ///
+    /// # Safety
+    /// Room must be reserved: `len < cap`.
+    #[inline]
+    unsafe fn push_leaf(&mut self, key: u64, keep: bool) {
+        let i = self.len;
+        debug_assert!(i < self.cap && self.key.len() == 2 * self.cap && self.id.len() == 2 * self.cap);
+        // SAFETY: i < cap <= both lengths (the caller's contract).
+        unsafe {
+            *self.key.get_unchecked_mut(i) = select_unpredictable(keep, key, EMPTY);
+            *self.id.get_unchecked_mut(i) = i as u32;
+        }
+        self.len = i + 1;
+    }
+
+    /// Recomputes the nodes above leaves `first..len`, level by level.
+    fn update_from(&mut self, first: usize) {
+        if first >= self.len {
+            return;
+        }
+        let top = Self::top(self.len);
+        let (mut lo, mut hi) = (first, self.len - 1);
+        let (mut off, mut c) = (0, self.cap);
+        assert!(self.key.len() == 2 * self.cap && self.id.len() == 2 * self.cap);
+        let (key, id) = (self.key.as_mut_ptr(), self.id.as_mut_ptr());
+        for _ in 0..top {
+            if hi + 1 < c {
+                // SAFETY: off + hi + 1 < off + c <= 2 cap.
+                unsafe { *key.add(off + hi + 1) = EMPTY };
+            }
+            let up = off + c;
+            (lo, hi) = (lo >> 1, hi >> 1);
+            for i in lo..=hi {
+                // SAFETY: level l starts at `off` with room for c nodes (c even below the
+                // root's level), its last used node is the old hi, and 2 i + 1 <= old hi + 1,
+                // which is below c when old hi is even; the level above starts at off + c with
+                // room for c / 2 > hi nodes; all levels end by 2 cap (both buffers' length).
+                unsafe {
+                    let (l, r) = (off + 2 * i, off + 2 * i + 1);
+                    let right = *key.add(r) < *key.add(l);
+                    let j = select_unpredictable(right, r, l);
+                    *key.add(up + i) = *key.add(j);
+                    *id.add(up + i) = *id.add(j);
+                }
+            }
+            off = up;
+            c >>= 1;
+        }
+    }
+
+    /// Removes and returns the facet of the smallest key (`None` when there is none left).
+    #[inline]
+    fn pop(&mut self) -> Option<u32> {
+        let top = Self::top(self.len);
+        let root = 2 * self.cap - ((2 * self.cap) >> top);
+        if self.len == 0 || self.key[root] == EMPTY {
+            return None;
+        }
+        let leaf = self.id[root] as usize;
+        // Its leaf becomes empty and the path above it is recomputed.
+        let (key, id) = (self.key.as_mut_ptr(), self.id.as_mut_ptr());
+        let (mut kc, mut ic) = (EMPTY, leaf as u32);
+        let (mut off, mut c, mut i) = (0, self.cap, leaf);
+        // SAFETY: the root was read (bounds checked) at the start of level `top`; the path of
+        // leaf < len stays in the levels below it (i < c at every level).
+        unsafe {
+            *key.add(leaf) = EMPTY;
+            for _ in 0..top {
+                let s = i ^ 1;
+                let (ks, is) = (*key.add(off + s), *id.add(off + s));
+                // The sibling wins when smaller: on a tie the node keeps the facet of this path,
+                // whichever side it is on (not the left one's, as in `update_from`: that test
+                // was 5 of a level's 17 instructions). The facet a tie goes to then depends on
+                // the order of the updates, which is fixed by the search: still deterministic.
+                let sib = ks < kc;
+                kc = select_unpredictable(sib, ks, kc);
+                ic = select_unpredictable(sib, is, ic);
+                off += c;
+                c >>= 1;
+                i >>= 1;
+                *key.add(off + i) = kc;
+                *id.add(off + i) = ic;
+            }
+        }
+        Some(leaf as u32)
     }
 }
 
@@ -212,7 +346,8 @@ pub(crate) struct Epa {
     // The facets, a structure of arrays indexed by facet id.
     planes: Vec<Plane>,
     topo: Vec<Topo>,
-    heap: BinaryHeap<Entry>,
+    /// The facets by offset (the nearest first).
+    queue: MinTree,
     seed_vertex: Vec<bool>,
     resid: Vec<W6>,
     visible: Vec<u32>,
@@ -225,7 +360,7 @@ pub(crate) struct Epa {
     table_stamp: u64,
     keys: Vec<(u128, u32, u8)>,
     stamp: u32,
-    /// Facets with a larger offset are kept out of the heap: the best upper bound U (the
+    /// Facets with a larger offset are kept out of the queue: the best upper bound U (the
     /// smallest support value seen) plus a margin far above rounding. They would never be
     /// popped: the nearest facet of P has an offset of at most dist(0, boundary P) <=
     /// dist(0, boundary K) <= U when the origin is inside P, and at most 0 otherwise.
@@ -261,7 +396,7 @@ impl Epa {
         self.verts.clear();
         self.planes.clear();
         self.topo.clear();
-        self.heap.clear();
+        self.queue.clear();
         self.seed_vertex.clear();
         self.stamp = 0;
         self.cutoff = f64::INFINITY;
@@ -316,14 +451,15 @@ impl Epa {
             };
             self.push_facet(v, nb, a, h, e);
         }
+        self.queue.update_from(0);
 
         let mut point = [0.0; D];
         let mut upper = f64::INFINITY;
         loop {
-            let Some(e) = self.heap.pop() else {
+            let Some(e) = self.queue.pop() else {
                 return Ok(0.0);
             };
-            let id = e.id as usize;
+            let id = e as usize;
             if self.topo[id].mark == DEAD {
                 continue;
             }
@@ -370,7 +506,7 @@ impl Epa {
             if self.robust || p >= 1 << ID_BITS {
                 self.insert_robust(p, scale);
             } else {
-                self.insert(e.id, p, scale)?;
+                self.insert(e, p, scale)?;
             }
         }
     }
@@ -381,10 +517,10 @@ impl Epa {
         self.planes.push(Plane { a, h, d: 0.0 });
         self.topo.push(Topo { v, nb, err, mark: 0 });
         // A facet beyond the best upper bound can never be the nearest one (see `cutoff`):
-        // it stays in the complex, out of the heap.
-        if h <= self.cutoff {
-            self.heap.push(Entry::new(h, id));
-        }
+        // it stays in the complex, out of the queue (an `EMPTY` leaf).
+        self.queue.reserve(id as usize + 1);
+        // SAFETY: room reserved on the line above.
+        unsafe { self.queue.push_leaf(offset_key(h), h <= self.cutoff) };
         self.stats.facets_created += 1;
         id
     }
@@ -395,7 +531,8 @@ impl Epa {
     /// instructions per benchmark call).
     ///
     /// # Safety
-    /// `planes` and `topo` (always of equal length) must have room for one more element.
+    /// `planes` and `topo` (always of equal length) and `queue` must have room for one more
+    /// element.
     #[inline]
     unsafe fn push_facet_reserved(&mut self, v: [u32; D], nb: [u32; D], a: W6, h: f64, err: f64) -> u32 {
         let n = self.planes.len();
@@ -408,9 +545,8 @@ impl Epa {
             self.topo.as_mut_ptr().add(n).write(Topo { v, nb, err, mark: 0 });
             self.topo.set_len(n + 1);
         }
-        if h <= self.cutoff {
-            self.heap.push(Entry::new(h, n as u32));
-        }
+        // SAFETY: the caller reserved room in the tree too (see `insert`).
+        unsafe { self.queue.push_leaf(offset_key(h), h <= self.cutoff) };
         self.stats.facets_created += 1;
         n as u32
     }
@@ -613,6 +749,7 @@ impl Epa {
         let first_new = self.planes.len() as u32;
         self.planes.reserve(self.n_horizon);
         self.topo.reserve(self.n_horizon);
+        self.queue.reserve(first_new as usize + self.n_horizon);
         for hi in 0..self.n_horizon {
             // SAFETY (the unchecked reads here and the write to g's links below): hi <
             // n_horizon <= horizon.len(); f (a visible facet) and g (a neighbour of one, named
@@ -667,6 +804,7 @@ impl Epa {
             debug_assert_eq!(*slot >> 3, f);
             *slot = id << 3 | (D - 1) as u32;
         }
+        self.queue.update_from(first_new as usize);
         self.link_new_facets(first_new)
     }
 
@@ -862,6 +1000,7 @@ impl Epa {
                 self.visible.push(i as u32);
             }
         }
+        let first_new = self.planes.len();
         self.keys.clear();
         for &f in &self.visible {
             let fv = &self.topo[f as usize].v;
@@ -897,6 +1036,7 @@ impl Epa {
             }
             i = j;
         }
+        self.queue.update_from(first_new);
     }
 
     /// Vertices of the last search's inner polytope.

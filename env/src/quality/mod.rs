@@ -45,8 +45,9 @@
 //!    from it, then repeatedly the farthest from the affine hull of those chosen). If some step
 //!    finds no point farther than 1e-11 x the data's scale from that hull, W is not
 //!    full-dimensional and epsilon is 0. The simplex need not contain the origin.
-//! 2. Keep P's facets (unit outward normal a, signed offset h = a . x on the facet) in a min-heap
-//!    by offset. Pop the nearest facet and query the support s = h_W(a).
+//! 2. Keep P's facets (unit outward normal a, signed offset h = a . x on the facet) in a priority
+//!    queue by offset (a tournament tree over the facet ids). Pop the nearest facet and query
+//!    the support s = h_W(a).
 //!    * s <= 0: W lies in {a . x <= 0}; the origin is not strictly inside: 0.
 //!    * s <= h + 1e-11 |h| (+ rounding noise of the data's scale), or the support point is
 //!      already a vertex of P: the facet is a facet of W. Every other facet of P has an
@@ -64,7 +65,7 @@
 //!      1e-12 x the data's scale is recomputed from its vertices (Gram-Schmidt). The answer is
 //!      the offset of the final facet's plane recomputed from its vertices.
 //!    * Facets with an offset above the best upper bound (the smallest support value seen)
-//!      stay out of the heap: they can never be the nearest.
+//!      stay out of the queue: they can never be the nearest.
 //! 3. Every insertion adds a point of W that is not yet a vertex, so the search ends after at
 //!    most as many insertions as there are points (typically 15-30 of 144).
 //!
@@ -200,10 +201,10 @@ const EXACT_REL: f64 = 1e-11;
 pub const CONE_GAP: f64 = 1e-8;
 /// Vertex cap of the exact-cone search.
 const CONE_MAX_VERTICES: usize = 4096;
-/// Facet budget of the exact-cone search: about 220 bytes per facet created (both facet cache
-/// lines, the horizon buffer, the heap), so some 100-120 MB at most. Without it badly
-/// conditioned cones (long torque arms, forces over several decades) grew to gigabytes before
-/// the vertex cap and aborted (docs/robustness.md, finding 1).
+/// Facet budget of the exact-cone search: about 230-260 bytes per facet created (both facet
+/// cache lines, the horizon buffer, the queue's tree of 24-48 bytes a facet), so some 135 MB at
+/// most. Without it badly conditioned cones (long torque arms, forces over several decades)
+/// grew to gigabytes before the vertex cap and aborted (docs/robustness.md, finding 1).
 const CONE_MAX_FACETS: usize = 1 << 19;
 
 /// Reusable buffers for the epsilon computations: create one per thread and reuse it; after the
