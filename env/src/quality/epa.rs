@@ -915,19 +915,29 @@ impl Epa {
             // This facet's own links, written once after its faces (a face met the first time
             // leaves NONE; `of` below is never this facet when `pair`: it met the face before).
             let mut own = [NONE; D - 1];
-            for i in 0..D - 1 {
-                let mut key = 0u64;
-                for (t, &u) in v[..D - 1].iter().enumerate() {
-                    if t != i {
-                        key = key << ID_BITS | u as u64;
-                    }
-                }
+            // The 5 face keys, written out (from a loop that skips id i the compiler made a
+            // jump table once the probe below had two reads).
+            let (a, b, c, d, e) = (v[0] as u64, v[1] as u64, v[2] as u64, v[3] as u64, v[4] as u64);
+            let (ab, cd) = (a << ID_BITS | b, c << ID_BITS | d);
+            let abc = ab << ID_BITS | c;
+            let keys = [
+                (b << 2 * ID_BITS | cd) << ID_BITS | e,
+                (a << 2 * ID_BITS | cd) << ID_BITS | e,
+                (ab << ID_BITS | d) << ID_BITS | e,
+                abc << ID_BITS | e,
+                abc << ID_BITS | d,
+            ];
+            for (i, &key) in keys.iter().enumerate() {
                 let word = stamp | key;
                 // Fibonacci hashing of the packed ids.
                 let mut s = (key.wrapping_mul(0x9E37_79B9_7F4A_7C15) >> shift) as usize;
-                // Step over the slots of other faces of this insertion: x = 0 is this face, x
-                // with bits above KEY_MASK an empty slot (an older stamp), so one compare. It
-                // is rarely true at this load, hence well predicted.
+                // Step over the slots of other faces of this insertion (`taken`: x = 0 is this
+                // face, x with bits above KEY_MASK an empty slot, an older stamp, so one
+                // compare). The first step is a select, the loop only runs on the second: the
+                // first slot is another face's for ~5% of the faces, which as the loop's branch
+                // was ~780 mispredictions per benchmark call, 57% of them (cachegrind: 1,369 ->
+                // 657 per call for 1.108M -> 1.159M instructions; CPU time 85.4-87.9 -> 83.1-83.8
+                // us per call, best blocks, alternated three times).
                 // SAFETY (all the unchecked indexing below): `s` is masked to `size` =
                 // `table.len()`; `id` < n = `topo.len()` and i < 5; `other` is read only from a
                 // slot whose word holds this insertion's stamp, written below in this call with
@@ -935,7 +945,9 @@ impl Epa {
                 // (id, i). Measured: the bounds checks were ~25% of this function's instructions
                 // (cachegrind).
                 unsafe {
-                    while (table.get_unchecked(s).word ^ word).wrapping_sub(1) < KEY_MASK {
+                    let taken = |s: usize| (table.get_unchecked(s).word ^ word).wrapping_sub(1) < KEY_MASK;
+                    s = select_unpredictable(taken(s), (s + 1) & mask, s);
+                    while taken(s) {
                         s = (s + 1) & mask;
                     }
                     // Either the face's first facet (the slot is empty: claim it) or its second
