@@ -808,16 +808,17 @@ impl Epa {
         self.link_new_facets(first_new)
     }
 
-    /// The facets that see `p` (into the start of `visible`, from `f0`, which does, by
-    /// breadth-first search over neighbour links: the visible region of a convex polytope is
-    /// connected) and the horizon ridges (into `horizon[..n_horizon]`); the visible facets are
+    /// The facets that see `p` (their links into the start of `visible`, from `f0`, which
+    /// does, by breadth-first search over neighbour links: the visible region of a convex
+    /// polytope is connected) and the horizon ridges (into `horizon[..n_horizon]`); the visible facets are
     /// marked dead.
     ///
     /// Without data-dependent branches: whether a neighbour sees p, and whether it was seen
     /// before, go either way at random (callgrind: 1.3 mispredictions per facet created, some
-    /// 15% of a call). Every neighbour's distance is computed (again: it comes out the same),
-    /// and the pushes write unconditionally and advance by the condition, into buffers kept
-    /// long enough for the worst case.
+    /// 15% of a call). Every neighbour's distance is computed (again, when it was seen from
+    /// another visible facet than its finder: it comes out the same), and the pushes write
+    /// unconditionally and advance by the condition, into buffers kept long enough for the
+    /// worst case.
     #[inline(never)]
     fn find_visible(&mut self, f0: u32, p: u32, scale: f64) {
         let vis_tol = 1e-13 * scale;
@@ -835,41 +836,59 @@ impl Epa {
         let pt = self.verts[p as usize];
         // f0 counts as seen: its support gap passed a finer test than vis_tol.
         self.topo[f0 as usize].mark = vis;
-        self.visible[0] = f0;
+        // `visible` holds the links by which the facets were found (facet << 3 | its slot
+        // naming the facet it was found from, see `Topo::nb`): that neighbour is visible and
+        // seen, so its check is skipped, 5 checks per facet instead of 6 (all 6 for f0), the
+        // same results (cachegrind: 1.159M -> 1.134M instructions per benchmark call; CPU time
+        // 81.4-83.0 -> 79.7-82.0 us per call, best blocks, alternated three times).
+        self.visible[0] = f0 << 3;
         let (mut nv, mut nh) = (1, 0);
-        let mut i = 0;
         let (planes, topo) = (&mut self.planes[..], &mut self.topo[..]);
         let (visible, horizon) = (&mut self.visible[..], &mut self.horizon[..]);
-        while i < nv {
-            let f = visible[i];
-            i += 1;
-            let nb = topo[f as usize].nb;
-            for (k, &gl) in nb.iter().enumerate() {
-                let g = gl >> 3;
-                let g_ = g as usize;
+        // The check of the neighbour of f across its ridge k.
+        // SAFETY (of each use): the neighbour links of live facets name facets
+        // (`link_new_facets` checks that every link was made), k < D, each facet is pushed to
+        // `visible` at most once (marked seen), so nv <= cap (`visible` holds cap + 1), and nh
+        // is below the number of checks made, at most D + (D - 1) (nv - 1) <= D cap (the
+        // length of `horizon`). Unchecked: the bounds checks were a third of this function's
+        // instructions (measured 111 -> 107 us per call).
+        macro_rules! check {
+            ($f:expr, $k:expr) => {{
+                let (f, k): (u32, usize) = ($f, $k);
+                let gl = *topo.get_unchecked(f as usize).nb.get_unchecked(k);
+                let g_ = (gl >> 3) as usize;
                 debug_assert!(g_ < cap && nv <= cap && nh < D * cap);
-                // SAFETY: the neighbour links of live facets name facets (`link_new_facets`
-                // checks that every link was made), each facet is pushed to `visible` at most
-                // once (marked seen), so nv <= cap, and nh counts ridges of distinct visible
-                // facets, at most D (nv - 1) + k < D cap. Unchecked: the bounds checks were a
-                // third of this function's instructions (measured 111 -> 107 us per call).
-                unsafe {
-                    let pl = planes.get_unchecked_mut(g_);
-                    let d = dot(&pl.a, &pt) - pl.h;
-                    let t = topo.get_unchecked_mut(g_);
-                    let seen = t.mark == vis;
-                    pl.d = d;
-                    let sees = d > vis_tol;
-                    *visible.get_unchecked_mut(nv) = g;
-                    nv += (sees & !seen) as usize;
-                    t.mark = if sees | seen { vis } else { 0 };
-                    *horizon.get_unchecked_mut(nh) = (f, k as u8, gl);
-                    nh += !(sees | seen) as usize;
+                let pl = planes.get_unchecked_mut(g_);
+                let d = dot(&pl.a, &pt) - pl.h;
+                let t = topo.get_unchecked_mut(g_);
+                let seen = t.mark == vis;
+                pl.d = d;
+                let sees = d > vis_tol;
+                *visible.get_unchecked_mut(nv) = gl;
+                nv += (sees & !seen) as usize;
+                t.mark = if sees | seen { vis } else { 0 };
+                *horizon.get_unchecked_mut(nh) = (f, k as u8, gl);
+                nh += !(sees | seen) as usize;
+            }};
+        }
+        // SAFETY: see `check`.
+        unsafe {
+            for k in 0..D {
+                check!(f0, k);
+            }
+            let mut i = 1;
+            while i < nv {
+                let e = *visible.get_unchecked(i);
+                i += 1;
+                let (f, j) = (e >> 3, (e & 7) as usize);
+                // The other ridges in increasing order (the horizon's order as with all six).
+                for t in 0..D - 1 {
+                    check!(f, t + (t >= j) as usize);
                 }
             }
         }
-        for &f in &self.visible[..nv] {
-            self.topo[f as usize].mark = DEAD;
+        for &e in &self.visible[..nv] {
+            self.topo[(e >> 3) as usize].mark = DEAD;
         }
         self.n_horizon = nh;
     }
@@ -921,8 +940,8 @@ impl Epa {
             let (ab, cd) = (a << ID_BITS | b, c << ID_BITS | d);
             let abc = ab << ID_BITS | c;
             let keys = [
-                (b << 2 * ID_BITS | cd) << ID_BITS | e,
-                (a << 2 * ID_BITS | cd) << ID_BITS | e,
+                (b << (2 * ID_BITS) | cd) << ID_BITS | e,
+                (a << (2 * ID_BITS) | cd) << ID_BITS | e,
                 (ab << ID_BITS | d) << ID_BITS | e,
                 abc << ID_BITS | e,
                 abc << ID_BITS | d,
