@@ -727,11 +727,14 @@ impl Epa {
     /// through their shared faces (a hash table of the faces' vertex ids).
     ///
     /// This is the hot path. Measured on the benchmark's problems (18 x 8, ~20.5 insertions and
-    /// ~1,549 facets created per call): 1.077M instructions per call (cachegrind; 1.311M before
-    /// the changes listed on the functions), ~700 per facet: the face links 43%, this function
-    /// (new planes, pushes, heap) 24%, the visibility search 22%, support queries and heap
-    /// pops 8%, the first simplex 3%; ~1,900 mispredicted branches per call, half of them in
-    /// the heap. About 100-120 us per call on the loaded 2-core machine (115-130 before).
+    /// ~1,549 facets created per call): 1.134M instructions per call (cachegrind; 1.311M before
+    /// the changes listed on the functions, 1.077M before the tournament tree and the face
+    /// table's select, which traded instructions for mispredictions), ~730 per facet: the face
+    /// links ~43%, this function (new planes, pushes, the queue's updates) ~25%, the visibility
+    /// search ~17%, support queries and pops ~9%, the first simplex 3%; ~650 mispredicted
+    /// branches per call (~1,900 before those two). About 80-90 us per call on the loaded 2-core
+    /// machine (95-99 us before those two and the visibility search's skipped checks, best
+    /// blocks of CPU time; 100-120 us earlier).
     /// Tried and measured slower: linking by rotation about the faces through the removed
     /// facets (pointer chasing: 250 us), direct links between the new facets of one removed
     /// facet (branches: +15%), reusing dead facet slots through a free list (no gain), the

@@ -75,10 +75,13 @@
 //! by sorted, packed vertex keys); it is slower but cannot go wrong topologically.
 //!
 //! Cost, 18 contacts x 8 edges on grasp-like sets (`cargo bench -p synergrasp-env --bench
-//! quality`): about 0.10-0.12 ms per call against about 20 ms for qhull's full hull in the same
-//! run, 163-236 times faster (six runs on a loaded 2-core machine, median ~185; some 20.5
-//! insertions, 1,549 facets created and 1.08M instructions per call); the exact cones about
-//! 0.55-0.65 ms.
+//! quality`): about 0.083-0.12 ms per call against about 18.5-30 ms for qhull's full hull in the
+//! same run, 182-320 times faster (eight runs on a loaded 2-core machine, load average 1.7-2.5,
+//! median ~220; 163-236, median ~185, before the tournament tree, the face table's select and
+//! the skipped visibility checks); in CPU time, the best of several blocks with qhull's in the
+//! same process, 80 us against 18.1-18.5 ms, 227-230 times (94-96 us and 194-204 times before).
+//! Some 20.5 insertions, 1,549 facets created, 1.134M instructions and ~650 mispredicted
+//! branches per call. The exact cones about 0.55-0.65 ms.
 //!
 //! `epsilon_cone` runs the same search with the closed-form support of the exact cones. W is then
 //! smooth, the search cannot end on a true facet, and it keeps two bounds instead: the smallest
