@@ -79,7 +79,8 @@
 //! same run, 182-320 times faster (eight runs on a loaded 2-core machine, load average 1.7-2.5,
 //! median ~220; 163-236, median ~185, before the tournament tree, the face table's select and
 //! the skipped visibility checks); in CPU time, the best of several blocks with qhull's in the
-//! same process, 80 us against 18.1-18.5 ms, 227-230 times (94-96 us and 194-204 times before).
+//! same process, 80-83 us against 18.1-19.5 ms, 226-235 times (five runs; 93-96 us and 192-204
+//! times before).
 //! Some 20.5 insertions, 1,549 facets created, 1.134M instructions and ~650 mispredicted
 //! branches per call. The exact cones about 0.55-0.65 ms.
 //!
