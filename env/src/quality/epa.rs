@@ -746,7 +746,11 @@ impl Epa {
     /// Starting from the simplex plus the support points of the 12 +-axis directions created
     /// 35% more facets (2,094 per call) and a simplex of the support points of the 7 vertex
     /// directions of a regular simplex 7% more (1,663): the greedy maximum-spread simplex
-    /// stays.
+    /// stays. Measured no faster (CPU time, alternated): leaves in the queue's tree only for the
+    /// facets under the cutoff (1.2% fewer instructions, ties in another order), the face table
+    /// at a load of 1/8 or 1/4 once its first probe step was a select, both probe slots' words
+    /// read before that select (~900 more L1 misses per call), `cone_ridge` by indexed loads
+    /// (0.3% fewer instructions).
     fn insert(&mut self, f0: u32, p: u32, scale: f64) -> Result<(), Inconsistent> {
         self.find_visible(f0, p, scale);
         let first_new = self.planes.len() as u32;
