@@ -6,12 +6,10 @@
 //! normal `a`, offset `h = a . v`). Facets are stored as a structure of arrays (the plane rows are
 //! one 64-byte cache line each: the visibility test reads nothing else) and are never moved or
 //! reused within a call: a dead facet keeps its plane, which the new facets' planes are built
-//! from, and its heap entry is dropped when popped (lazy deletion). All buffers live in [`Epa`]
+//! from, and its leaf in the queue is dropped when popped (lazy deletion). All buffers live in [`Epa`]
 //! and are cleared, not freed, between calls, so after the first few calls (warm-up) a call
 //! allocates nothing.
 
-use std::cmp::Ordering;
-use std::collections::BinaryHeap;
 use std::hint::select_unpredictable;
 
 use super::wrench::W6;
@@ -125,9 +123,6 @@ struct Plane {
     d: f64,
 }
 
-/// A heap entry: the facet's offset as an order-preserving integer (one integer compare per
-/// step instead of `total_cmp` and a tie-break on the id: ties pop in an order fixed by the
-/// sequence of pushes, so every result is still deterministic).
 /// A facet's combinatorics and bookkeeping, the other cache line of a facet.
 #[derive(Clone, Copy)]
 #[repr(C, align(64))]
@@ -146,38 +141,177 @@ struct Topo {
     mark: u32,
 }
 
-#[derive(Clone, Copy)]
-struct Entry {
-    key: u64,
-    id: u32,
+/// The order-preserving integer of a facet offset: the bits of the float, sign flipped for
+/// positives and all bits for negatives, sort as the floats do (one integer compare instead of
+/// `total_cmp`).
+#[inline]
+fn offset_key(h: f64) -> u64 {
+    let b = h.to_bits();
+    if b >> 63 == 0 { b | 1 << 63 } else { !b }
 }
 
-impl Entry {
+/// No facet (or one kept out, see [`Epa::cutoff`]): above every facet's key but a NaN's.
+const EMPTY: u64 = u64::MAX;
+
+/// The facets by offset: a tournament tree over the facet ids. Every facet is a leaf with its
+/// offset's key (or `EMPTY`), and every node above holds the smaller key of its two children
+/// and whose it is: the root is the nearest facet. A facet is removed when popped, dead or
+/// alive (lazy deletion, as with a heap).
+///
+/// It replaced a binary heap (`std`'s `BinaryHeap`) of the facets under the cutoff: a heap push
+/// is a sift-up whose length goes either way, and whether a facet is under the cutoff too, about
+/// 760 mispredicted branches per benchmark call of ~1,900 (cachegrind), and a pop, one of ~200
+/// per call (most of them dead facets), another ~170. Here the new facets of an insertion are
+/// written as leaves (above the cutoff as `EMPTY`) and their nodes recomputed level by level,
+/// and a pop recomputes the path of its leaf: loops of fixed length, no data-dependent branch.
+/// Measured on the benchmark's problems: 1,915 -> 1,369 mispredicted branches and 1.077M ->
+/// 1.108M instructions per call (cachegrind), 97-99 -> 85 us of CPU time per call (best of 10
+/// blocks, the two builds alternated three times on the loaded machine). Ties between facets
+/// of equal offset now pop in another order: 37 of 4,533 test problems (the benchmark's, 2,000
+/// random ones both ways, 500 grasp-like) end on another facet, whose offset differs in the
+/// last bits: up to 42 ulp (1e-14 relative).
+///
+/// The levels are stored one after the other, level l with room for `cap >> l` nodes, and only
+/// as many levels as the facet count needs are walked, so one large search does not slow the
+/// later ones.
+#[derive(Default)]
+struct MinTree {
+    key: Vec<u64>,
+    id: Vec<u32>,
+    /// Leaves room (a power of two, 0 before the first use); `key` and `id` hold 2 `cap`.
+    cap: usize,
+    /// Leaves in use (the facet count). Level l uses ceil(len / 2^l) nodes, and the node after
+    /// them (if there is room) is `EMPTY`.
+    len: usize,
+}
+
+impl MinTree {
+    /// The level of the root for `n` leaves: ceil(log2 n).
     #[inline]
-    fn new(h: f64, id: u32) -> Self {
-        // The bits of a float, sign flipped for positives and all bits for negatives, sort as
-        // the floats do.
-        let b = h.to_bits();
-        let key = if b >> 63 == 0 { b | 1 << 63 } else { !b };
-        Entry { key, id }
+    fn top(n: usize) -> u32 {
+        if n <= 1 { 0 } else { (n - 1).ilog2() + 1 }
     }
-}
 
-impl PartialEq for Entry {
-    fn eq(&self, o: &Self) -> bool {
-        self.key == o.key
+    /// Empties the tree. Nothing is reset: a node in use is written (by `push_leaf` or
+    /// `update_from`) before it is read, and `update_from` writes `EMPTY` past the used end of
+    /// each level, the only node beyond it that is ever read. (Resetting the nodes of the last
+    /// call was a 25 KB fill per benchmark call.)
+    fn clear(&mut self) {
+        self.len = 0;
     }
-}
-impl Eq for Entry {}
-impl PartialOrd for Entry {
-    fn partial_cmp(&self, o: &Self) -> Option<Ordering> {
-        Some(self.cmp(o))
+
+    /// Room for `n` leaves (grows by doubling, keeping the nodes in use).
+    fn reserve(&mut self, n: usize) {
+        if n <= self.cap {
+            return;
+        }
+        let mut cap = self.cap.max(1024);
+        while cap < n {
+            cap *= 2;
+        }
+        let (mut key, mut id) = (vec![EMPTY; 2 * cap], vec![0; 2 * cap]);
+        let (mut off_old, mut off_new, mut m) = (0, 0, self.len);
+        let (mut c_old, mut c_new) = (self.cap, cap);
+        while m > 0 && c_old > 0 {
+            key[off_new..off_new + m].copy_from_slice(&self.key[off_old..off_old + m]);
+            id[off_new..off_new + m].copy_from_slice(&self.id[off_old..off_old + m]);
+            off_old += c_old;
+            off_new += c_new;
+            c_old >>= 1;
+            c_new >>= 1;
+            m = if m == 1 { 0 } else { m.div_ceil(2) };
+        }
+        (self.key, self.id, self.cap) = (key, id, cap);
     }
-}
-impl Ord for Entry {
-    // BinaryHeap is a max-heap: reverse so that the smallest offset pops first.
-    fn cmp(&self, o: &Self) -> Ordering {
-        o.key.cmp(&self.key)
+
+    /// Appends the leaf of the next facet id (`len`; room reserved) with `key`, or `EMPTY` when
+    /// `keep` is false, without updating the nodes above: [`MinTree::update_from`] does, for
+    /// all new leaves at once.
+    ///
+    /// # Safety
+    /// Room must be reserved: `len < cap`.
+    #[inline]
+    unsafe fn push_leaf(&mut self, key: u64, keep: bool) {
+        let i = self.len;
+        debug_assert!(i < self.cap && self.key.len() == 2 * self.cap && self.id.len() == 2 * self.cap);
+        // SAFETY: i < cap <= both lengths (the caller's contract).
+        unsafe {
+            *self.key.get_unchecked_mut(i) = select_unpredictable(keep, key, EMPTY);
+            *self.id.get_unchecked_mut(i) = i as u32;
+        }
+        self.len = i + 1;
+    }
+
+    /// Recomputes the nodes above leaves `first..len`, level by level.
+    fn update_from(&mut self, first: usize) {
+        if first >= self.len {
+            return;
+        }
+        let top = Self::top(self.len);
+        let (mut lo, mut hi) = (first, self.len - 1);
+        let (mut off, mut c) = (0, self.cap);
+        assert!(self.key.len() == 2 * self.cap && self.id.len() == 2 * self.cap);
+        let (key, id) = (self.key.as_mut_ptr(), self.id.as_mut_ptr());
+        for _ in 0..top {
+            if hi + 1 < c {
+                // SAFETY: off + hi + 1 < off + c <= 2 cap.
+                unsafe { *key.add(off + hi + 1) = EMPTY };
+            }
+            let up = off + c;
+            (lo, hi) = (lo >> 1, hi >> 1);
+            for i in lo..=hi {
+                // SAFETY: level l starts at `off` with room for c nodes (c even below the
+                // root's level), its last used node is the old hi, and 2 i + 1 <= old hi + 1,
+                // which is below c when old hi is even; the level above starts at off + c with
+                // room for c / 2 > hi nodes; all levels end by 2 cap (both buffers' length).
+                unsafe {
+                    let (l, r) = (off + 2 * i, off + 2 * i + 1);
+                    let right = *key.add(r) < *key.add(l);
+                    let j = select_unpredictable(right, r, l);
+                    *key.add(up + i) = *key.add(j);
+                    *id.add(up + i) = *id.add(j);
+                }
+            }
+            off = up;
+            c >>= 1;
+        }
+    }
+
+    /// Removes and returns the facet of the smallest key (`None` when there is none left).
+    #[inline]
+    fn pop(&mut self) -> Option<u32> {
+        let top = Self::top(self.len);
+        let root = 2 * self.cap - ((2 * self.cap) >> top);
+        if self.len == 0 || self.key[root] == EMPTY {
+            return None;
+        }
+        let leaf = self.id[root] as usize;
+        // Its leaf becomes empty and the path above it is recomputed.
+        let (key, id) = (self.key.as_mut_ptr(), self.id.as_mut_ptr());
+        let (mut kc, mut ic) = (EMPTY, leaf as u32);
+        let (mut off, mut c, mut i) = (0, self.cap, leaf);
+        // SAFETY: the root was read (bounds checked) at the start of level `top`; the path of
+        // leaf < len stays in the levels below it (i < c at every level).
+        unsafe {
+            *key.add(leaf) = EMPTY;
+            for _ in 0..top {
+                let s = i ^ 1;
+                let (ks, is) = (*key.add(off + s), *id.add(off + s));
+                // The sibling wins when smaller: on a tie the node keeps the facet of this path,
+                // whichever side it is on (not the left one's, as in `update_from`: that test
+                // was 5 of a level's 17 instructions). The facet a tie goes to then depends on
+                // the order of the updates, which is fixed by the search: still deterministic.
+                let sib = ks < kc;
+                kc = select_unpredictable(sib, ks, kc);
+                ic = select_unpredictable(sib, is, ic);
+                off += c;
+                c >>= 1;
+                i >>= 1;
+                *key.add(off + i) = kc;
+                *id.add(off + i) = ic;
+            }
+        }
+        Some(leaf as u32)
     }
 }
 
@@ -212,7 +346,8 @@ pub(crate) struct Epa {
     // The facets, a structure of arrays indexed by facet id.
     planes: Vec<Plane>,
     topo: Vec<Topo>,
-    heap: BinaryHeap<Entry>,
+    /// The facets by offset (the nearest first).
+    queue: MinTree,
     seed_vertex: Vec<bool>,
     resid: Vec<W6>,
     visible: Vec<u32>,
@@ -225,7 +360,7 @@ pub(crate) struct Epa {
     table_stamp: u64,
     keys: Vec<(u128, u32, u8)>,
     stamp: u32,
-    /// Facets with a larger offset are kept out of the heap: the best upper bound U (the
+    /// Facets with a larger offset are kept out of the queue: the best upper bound U (the
     /// smallest support value seen) plus a margin far above rounding. They would never be
     /// popped: the nearest facet of P has an offset of at most dist(0, boundary P) <=
     /// dist(0, boundary K) <= U when the origin is inside P, and at most 0 otherwise.
@@ -261,7 +396,7 @@ impl Epa {
         self.verts.clear();
         self.planes.clear();
         self.topo.clear();
-        self.heap.clear();
+        self.queue.clear();
         self.seed_vertex.clear();
         self.stamp = 0;
         self.cutoff = f64::INFINITY;
@@ -316,14 +451,15 @@ impl Epa {
             };
             self.push_facet(v, nb, a, h, e);
         }
+        self.queue.update_from(0);
 
         let mut point = [0.0; D];
         let mut upper = f64::INFINITY;
         loop {
-            let Some(e) = self.heap.pop() else {
+            let Some(e) = self.queue.pop() else {
                 return Ok(0.0);
             };
-            let id = e.id as usize;
+            let id = e as usize;
             if self.topo[id].mark == DEAD {
                 continue;
             }
@@ -370,7 +506,7 @@ impl Epa {
             if self.robust || p >= 1 << ID_BITS {
                 self.insert_robust(p, scale);
             } else {
-                self.insert(e.id, p, scale)?;
+                self.insert(e, p, scale)?;
             }
         }
     }
@@ -381,10 +517,10 @@ impl Epa {
         self.planes.push(Plane { a, h, d: 0.0 });
         self.topo.push(Topo { v, nb, err, mark: 0 });
         // A facet beyond the best upper bound can never be the nearest one (see `cutoff`):
-        // it stays in the complex, out of the heap.
-        if h <= self.cutoff {
-            self.heap.push(Entry::new(h, id));
-        }
+        // it stays in the complex, out of the queue (an `EMPTY` leaf).
+        self.queue.reserve(id as usize + 1);
+        // SAFETY: room reserved on the line above.
+        unsafe { self.queue.push_leaf(offset_key(h), h <= self.cutoff) };
         self.stats.facets_created += 1;
         id
     }
@@ -395,7 +531,8 @@ impl Epa {
     /// instructions per benchmark call).
     ///
     /// # Safety
-    /// `planes` and `topo` (always of equal length) must have room for one more element.
+    /// `planes` and `topo` (always of equal length) and `queue` must have room for one more
+    /// element.
     #[inline]
     unsafe fn push_facet_reserved(&mut self, v: [u32; D], nb: [u32; D], a: W6, h: f64, err: f64) -> u32 {
         let n = self.planes.len();
@@ -408,9 +545,8 @@ impl Epa {
             self.topo.as_mut_ptr().add(n).write(Topo { v, nb, err, mark: 0 });
             self.topo.set_len(n + 1);
         }
-        if h <= self.cutoff {
-            self.heap.push(Entry::new(h, n as u32));
-        }
+        // SAFETY: the caller reserved room in the tree too (see `insert`).
+        unsafe { self.queue.push_leaf(offset_key(h), h <= self.cutoff) };
         self.stats.facets_created += 1;
         n as u32
     }
@@ -591,11 +727,14 @@ impl Epa {
     /// through their shared faces (a hash table of the faces' vertex ids).
     ///
     /// This is the hot path. Measured on the benchmark's problems (18 x 8, ~20.5 insertions and
-    /// ~1,549 facets created per call): 1.077M instructions per call (cachegrind; 1.311M before
-    /// the changes listed on the functions), ~700 per facet: the face links 43%, this function
-    /// (new planes, pushes, heap) 24%, the visibility search 22%, support queries and heap
-    /// pops 8%, the first simplex 3%; ~1,900 mispredicted branches per call, half of them in
-    /// the heap. About 100-120 us per call on the loaded 2-core machine (115-130 before).
+    /// ~1,549 facets created per call): 1.134M instructions per call (cachegrind; 1.311M before
+    /// the changes listed on the functions, 1.077M before the tournament tree and the face
+    /// table's select, which traded instructions for mispredictions), ~730 per facet: the face
+    /// links ~43%, this function (new planes, pushes, the queue's updates) ~25%, the visibility
+    /// search ~17%, support queries and pops ~9%, the first simplex 3%; ~650 mispredicted
+    /// branches per call (~1,900 before those two). About 80-90 us per call on the loaded 2-core
+    /// machine (95-99 us before those two and the visibility search's skipped checks, best
+    /// blocks of CPU time; 100-120 us earlier).
     /// Tried and measured slower: linking by rotation about the faces through the removed
     /// facets (pointer chasing: 250 us), direct links between the new facets of one removed
     /// facet (branches: +15%), reusing dead facet slots through a free list (no gain), the
@@ -607,12 +746,17 @@ impl Epa {
     /// Starting from the simplex plus the support points of the 12 +-axis directions created
     /// 35% more facets (2,094 per call) and a simplex of the support points of the 7 vertex
     /// directions of a regular simplex 7% more (1,663): the greedy maximum-spread simplex
-    /// stays.
+    /// stays. Measured no faster (CPU time, alternated): leaves in the queue's tree only for the
+    /// facets under the cutoff (1.2% fewer instructions, ties in another order), the face table
+    /// at a load of 1/8 or 1/4 once its first probe step was a select, both probe slots' words
+    /// read before that select (~900 more L1 misses per call), `cone_ridge` by indexed loads
+    /// (0.3% fewer instructions).
     fn insert(&mut self, f0: u32, p: u32, scale: f64) -> Result<(), Inconsistent> {
         self.find_visible(f0, p, scale);
         let first_new = self.planes.len() as u32;
         self.planes.reserve(self.n_horizon);
         self.topo.reserve(self.n_horizon);
+        self.queue.reserve(first_new as usize + self.n_horizon);
         for hi in 0..self.n_horizon {
             // SAFETY (the unchecked reads here and the write to g's links below): hi <
             // n_horizon <= horizon.len(); f (a visible facet) and g (a neighbour of one, named
@@ -667,19 +811,21 @@ impl Epa {
             debug_assert_eq!(*slot >> 3, f);
             *slot = id << 3 | (D - 1) as u32;
         }
+        self.queue.update_from(first_new as usize);
         self.link_new_facets(first_new)
     }
 
-    /// The facets that see `p` (into the start of `visible`, from `f0`, which does, by
-    /// breadth-first search over neighbour links: the visible region of a convex polytope is
-    /// connected) and the horizon ridges (into `horizon[..n_horizon]`); the visible facets are
+    /// The facets that see `p` (their links into the start of `visible`, from `f0`, which
+    /// does, by breadth-first search over neighbour links: the visible region of a convex
+    /// polytope is connected) and the horizon ridges (into `horizon[..n_horizon]`); the visible facets are
     /// marked dead.
     ///
     /// Without data-dependent branches: whether a neighbour sees p, and whether it was seen
     /// before, go either way at random (callgrind: 1.3 mispredictions per facet created, some
-    /// 15% of a call). Every neighbour's distance is computed (again: it comes out the same),
-    /// and the pushes write unconditionally and advance by the condition, into buffers kept
-    /// long enough for the worst case.
+    /// 15% of a call). Every neighbour's distance is computed (again, when it was seen from
+    /// another visible facet than its finder: it comes out the same), and the pushes write
+    /// unconditionally and advance by the condition, into buffers kept long enough for the
+    /// worst case.
     #[inline(never)]
     fn find_visible(&mut self, f0: u32, p: u32, scale: f64) {
         let vis_tol = 1e-13 * scale;
@@ -697,41 +843,59 @@ impl Epa {
         let pt = self.verts[p as usize];
         // f0 counts as seen: its support gap passed a finer test than vis_tol.
         self.topo[f0 as usize].mark = vis;
-        self.visible[0] = f0;
+        // `visible` holds the links by which the facets were found (facet << 3 | its slot
+        // naming the facet it was found from, see `Topo::nb`): that neighbour is visible and
+        // seen, so its check is skipped, 5 checks per facet instead of 6 (all 6 for f0), the
+        // same results (cachegrind: 1.159M -> 1.134M instructions per benchmark call; CPU time
+        // 81.4-83.0 -> 79.7-82.0 us per call, best blocks, alternated three times).
+        self.visible[0] = f0 << 3;
         let (mut nv, mut nh) = (1, 0);
-        let mut i = 0;
         let (planes, topo) = (&mut self.planes[..], &mut self.topo[..]);
         let (visible, horizon) = (&mut self.visible[..], &mut self.horizon[..]);
-        while i < nv {
-            let f = visible[i];
-            i += 1;
-            let nb = topo[f as usize].nb;
-            for (k, &gl) in nb.iter().enumerate() {
-                let g = gl >> 3;
-                let g_ = g as usize;
+        // The check of the neighbour of f across its ridge k.
+        // SAFETY (of each use): the neighbour links of live facets name facets
+        // (`link_new_facets` checks that every link was made), k < D, each facet is pushed to
+        // `visible` at most once (marked seen), so nv <= cap (`visible` holds cap + 1), and nh
+        // is below the number of checks made, at most D + (D - 1) (nv - 1) <= D cap (the
+        // length of `horizon`). Unchecked: the bounds checks were a third of this function's
+        // instructions (measured 111 -> 107 us per call).
+        macro_rules! check {
+            ($f:expr, $k:expr) => {{
+                let (f, k): (u32, usize) = ($f, $k);
+                let gl = *topo.get_unchecked(f as usize).nb.get_unchecked(k);
+                let g_ = (gl >> 3) as usize;
                 debug_assert!(g_ < cap && nv <= cap && nh < D * cap);
-                // SAFETY: the neighbour links of live facets name facets (`link_new_facets`
-                // checks that every link was made), each facet is pushed to `visible` at most
-                // once (marked seen), so nv <= cap, and nh counts ridges of distinct visible
-                // facets, at most D (nv - 1) + k < D cap. Unchecked: the bounds checks were a
-                // third of this function's instructions (measured 111 -> 107 us per call).
-                unsafe {
-                    let pl = planes.get_unchecked_mut(g_);
-                    let d = dot(&pl.a, &pt) - pl.h;
-                    let t = topo.get_unchecked_mut(g_);
-                    let seen = t.mark == vis;
-                    pl.d = d;
-                    let sees = d > vis_tol;
-                    *visible.get_unchecked_mut(nv) = g;
-                    nv += (sees & !seen) as usize;
-                    t.mark = if sees | seen { vis } else { 0 };
-                    *horizon.get_unchecked_mut(nh) = (f, k as u8, gl);
-                    nh += !(sees | seen) as usize;
+                let pl = planes.get_unchecked_mut(g_);
+                let d = dot(&pl.a, &pt) - pl.h;
+                let t = topo.get_unchecked_mut(g_);
+                let seen = t.mark == vis;
+                pl.d = d;
+                let sees = d > vis_tol;
+                *visible.get_unchecked_mut(nv) = gl;
+                nv += (sees & !seen) as usize;
+                t.mark = if sees | seen { vis } else { 0 };
+                *horizon.get_unchecked_mut(nh) = (f, k as u8, gl);
+                nh += !(sees | seen) as usize;
+            }};
+        }
+        // SAFETY: see `check`.
+        unsafe {
+            for k in 0..D {
+                check!(f0, k);
+            }
+            let mut i = 1;
+            while i < nv {
+                let e = *visible.get_unchecked(i);
+                i += 1;
+                let (f, j) = (e >> 3, (e & 7) as usize);
+                // The other ridges in increasing order (the horizon's order as with all six).
+                for t in 0..D - 1 {
+                    check!(f, t + (t >= j) as usize);
                 }
             }
         }
-        for &f in &self.visible[..nv] {
-            self.topo[f as usize].mark = DEAD;
+        for &e in &self.visible[..nv] {
+            self.topo[(e >> 3) as usize].mark = DEAD;
         }
         self.n_horizon = nh;
     }
@@ -777,19 +941,29 @@ impl Epa {
             // This facet's own links, written once after its faces (a face met the first time
             // leaves NONE; `of` below is never this facet when `pair`: it met the face before).
             let mut own = [NONE; D - 1];
-            for i in 0..D - 1 {
-                let mut key = 0u64;
-                for (t, &u) in v[..D - 1].iter().enumerate() {
-                    if t != i {
-                        key = key << ID_BITS | u as u64;
-                    }
-                }
+            // The 5 face keys, written out (from a loop that skips id i the compiler made a
+            // jump table once the probe below had two reads).
+            let (a, b, c, d, e) = (v[0] as u64, v[1] as u64, v[2] as u64, v[3] as u64, v[4] as u64);
+            let (ab, cd) = (a << ID_BITS | b, c << ID_BITS | d);
+            let abc = ab << ID_BITS | c;
+            let keys = [
+                (b << (2 * ID_BITS) | cd) << ID_BITS | e,
+                (a << (2 * ID_BITS) | cd) << ID_BITS | e,
+                (ab << ID_BITS | d) << ID_BITS | e,
+                abc << ID_BITS | e,
+                abc << ID_BITS | d,
+            ];
+            for (i, &key) in keys.iter().enumerate() {
                 let word = stamp | key;
                 // Fibonacci hashing of the packed ids.
                 let mut s = (key.wrapping_mul(0x9E37_79B9_7F4A_7C15) >> shift) as usize;
-                // Step over the slots of other faces of this insertion: x = 0 is this face, x
-                // with bits above KEY_MASK an empty slot (an older stamp), so one compare. It
-                // is rarely true at this load, hence well predicted.
+                // Step over the slots of other faces of this insertion (`taken`: x = 0 is this
+                // face, x with bits above KEY_MASK an empty slot, an older stamp, so one
+                // compare). The first step is a select, the loop only runs on the second: the
+                // first slot is another face's for ~5% of the faces, which as the loop's branch
+                // was ~780 mispredictions per benchmark call, 57% of them (cachegrind: 1,369 ->
+                // 657 per call for 1.108M -> 1.159M instructions; CPU time 85.4-87.9 -> 83.1-83.8
+                // us per call, best blocks, alternated three times).
                 // SAFETY (all the unchecked indexing below): `s` is masked to `size` =
                 // `table.len()`; `id` < n = `topo.len()` and i < 5; `other` is read only from a
                 // slot whose word holds this insertion's stamp, written below in this call with
@@ -797,7 +971,9 @@ impl Epa {
                 // (id, i). Measured: the bounds checks were ~25% of this function's instructions
                 // (cachegrind).
                 unsafe {
-                    while (table.get_unchecked(s).word ^ word).wrapping_sub(1) < KEY_MASK {
+                    let taken = |s: usize| (table.get_unchecked(s).word ^ word).wrapping_sub(1) < KEY_MASK;
+                    s = select_unpredictable(taken(s), (s + 1) & mask, s);
+                    while taken(s) {
                         s = (s + 1) & mask;
                     }
                     // Either the face's first facet (the slot is empty: claim it) or its second
@@ -862,6 +1038,7 @@ impl Epa {
                 self.visible.push(i as u32);
             }
         }
+        let first_new = self.planes.len();
         self.keys.clear();
         for &f in &self.visible {
             let fv = &self.topo[f as usize].v;
@@ -897,6 +1074,7 @@ impl Epa {
             }
             i = j;
         }
+        self.queue.update_from(first_new);
     }
 
     /// Vertices of the last search's inner polytope.
