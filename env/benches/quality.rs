@@ -2,7 +2,13 @@
 //! search against qhull's full hull, in the same run.
 //!
 //! `cargo bench -p synergrasp-env --bench quality -- --warm-up-time 1 --measurement-time 3`
+//!
+//! Besides criterion's wall-clock figures it prints the ratio of the two in thread CPU time,
+//! from interleaved blocks (the best block of each): on this shared machine the wall-clock
+//! medians of one run swung from 154x to 320x with the load of other jobs, which the thread's
+//! own CPU time does not count.
 use std::hint::black_box;
+use std::time::Duration;
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use synergrasp_env::quality::{Contact, QualityParams, QualitySolver};
@@ -51,6 +57,7 @@ fn bench(cr: &mut Criterion) {
     }
     let n = probs.len() as f64;
     eprintln!("per call: {:.1} insertions, {:.0} facets created", ins as f64 / n, fac as f64 / n);
+    same_run_cpu_ratio(&probs, &points, &mut solver);
     let mut i = 0;
     cr.bench_function("epsilon_18x8_epa", |b| {
         b.iter(|| {
@@ -74,6 +81,41 @@ fn bench(cr: &mut Criterion) {
             black_box(qhull_epsilon(black_box(&points[i])).unwrap())
         })
     });
+}
+
+/// CPU time of the calling thread.
+fn thread_cpu() -> Duration {
+    let mut t = libc::timespec { tv_sec: 0, tv_nsec: 0 };
+    // SAFETY: a valid clock id and a valid pointer to a timespec.
+    let rc = unsafe { libc::clock_gettime(libc::CLOCK_THREAD_CPUTIME_ID, &mut t) };
+    assert_eq!(rc, 0, "clock_gettime(CLOCK_THREAD_CPUTIME_ID)");
+    Duration::new(t.tv_sec as u64, t.tv_nsec as u32)
+}
+
+/// Epsilon and the full hull per call in thread CPU time: 7 interleaved blocks, each all 32
+/// problems (epsilon 20 times over, the hull once); the best block of each and their ratio.
+fn same_run_cpu_ratio(probs: &[(Vec<Contact>, QualityParams)], points: &[Vec<[f64; 6]>], solver: &mut QualitySolver) {
+    let (mut ours, mut hull) = (f64::INFINITY, f64::INFINITY);
+    for _ in 0..7 {
+        let t = thread_cpu();
+        for _ in 0..20 {
+            for (c, p) in probs {
+                black_box(solver.epsilon(black_box(c), p).unwrap());
+            }
+        }
+        ours = ours.min((thread_cpu() - t).as_secs_f64() / (20 * probs.len()) as f64);
+        let t = thread_cpu();
+        for pts in points {
+            black_box(qhull_epsilon(black_box(pts)).unwrap());
+        }
+        hull = hull.min((thread_cpu() - t).as_secs_f64() / points.len() as f64);
+    }
+    eprintln!(
+        "thread CPU time per call, best of 7 interleaved blocks: epsilon {:.1} us, qhull full hull {:.2} ms: {:.0}x",
+        1e6 * ours,
+        1e3 * hull,
+        hull / ours
+    );
 }
 
 criterion_group!(benches, bench);
