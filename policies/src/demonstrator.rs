@@ -207,7 +207,8 @@ pub struct Demonstration {
     pub forces_n: Vec<[f64; NUM_CHANNELS]>,
     /// The targets commanded during each step, N.
     pub targets_n: Vec<[f64; NUM_CHANNELS]>,
-    /// Whether the object was held through the lift ([`GraspRun::held`]).
+    /// Whether the object was held through the lift ([`GraspRun::held`]) with stable physics
+    /// (no MuJoCo warning).
     pub held: bool,
     /// Largest displacement of the object in the palm after the lift's start, m.
     pub displacement_m: f64,
@@ -449,7 +450,11 @@ fn run_episode(
         strategy.observe(i, world);
     }
     let DemoStrategy { p, planned, gfo_total_n, level, hand_bodies, mut contacts, .. } = strategy;
-    let held = run.held(world);
+    // A demonstration in which MuJoCo raised a warning (unstable physics: it then resets the
+    // state, and the rest of the recording is not the grasp) is not kept, whatever the object
+    // did after.
+    let stable = world.data.ffi().warning.iter().all(|w| w.number == 0);
+    let held = stable && run.held(world);
     object_contacts(&world.data, world.ids.object_body, &hand_bodies, &mut contacts);
     let o = world.data.xpos()[world.ids.object_body];
     let r = world.data.xmat()[world.ids.object_body];

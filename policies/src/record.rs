@@ -17,8 +17,8 @@
 //!    with the seed `mix(seed, feix id, a)`; attempts run in rounds, in parallel (one World per
 //!    object and thread), and held grasps are accepted in attempt order until the quota is met or
 //!    `max_attempts_factor x quota + 8` attempts are spent. Grasps in which the object was not held
-//!    are dropped and counted. A type that spends its attempts short of its quota hands the rest to
-//!    the other reliable types. The result depends on the seed only, not on the number of threads.
+//!    (or the physics became unstable: a MuJoCo warning) are dropped and counted. A type that
+//!    spends its attempts short of its quota hands the rest to the other reliable types. The result depends on the seed only, not on the number of threads.
 //! 3. **Normalisation.** `max_force_n` is the largest touch reading of the kept grasps (the
 //!    DESIGN's "largest force of the data set"), unless [`RecordConfig::max_force_n`] fixes it
 //!    (e.g. the paper's 32.4 N; then a larger reading is an error).
