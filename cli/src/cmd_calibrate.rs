@@ -5,7 +5,7 @@ use std::process::ExitCode;
 use synergrasp_env::World;
 use synergrasp_env::hand::HandSpec;
 use synergrasp_env::objects::objects;
-use synergrasp_env::preshape::{calibration_grid, calibration_neighbours};
+use synergrasp_env::preshape::{calibrated_offset, calibration_grid, calibration_neighbours};
 
 /// Arguments of `synergrasp calibrate`.
 #[derive(clap::Args, Debug)]
@@ -20,6 +20,10 @@ pub struct CalibrateArgs {
     /// Use the tendon actuators both ways (flexor-extensor pairs), see ForceControlConfig.
     #[arg(long)]
     pub extensors: bool,
+    /// Calibrate only this object's grasps (repeat for several); the other objects' entries are
+    /// copied from the table the library embeds. Default: every object (about 8 minutes).
+    #[arg(long = "object", value_name = "NAME")]
+    pub objects: Vec<String>,
 }
 
 /// Runs the subcommand: for every (object, grasp type), the hold trial from each candidate
@@ -31,7 +35,22 @@ pub fn run(args: &CalibrateArgs) -> ExitCode {
     let mut table = BTreeMap::new();
     let grid = calibration_grid();
     let (mut held, mut total) = (0, 0);
+    for name in &args.objects {
+        if let Err(e) = synergrasp_env::world::find_object(name) {
+            eprintln!("synergrasp calibrate: {e}");
+            return ExitCode::from(2);
+        }
+    }
     for o in objects() {
+        if !args.objects.is_empty() && !args.objects.iter().any(|n| n == o.name) {
+            for (g, _) in &o.affordances {
+                let offset = calibrated_offset(o.name, g);
+                if offset != [0.0; 3] {
+                    table.insert(format!("{}/{g}", o.name), offset);
+                }
+            }
+            continue;
+        }
         let mut world = World::new(&HandSpec::default(), o.name).expect("every object builds");
         world.control.extensors = args.extensors;
         for (g, _) in &o.affordances {
@@ -72,7 +91,7 @@ pub fn run(args: &CalibrateArgs) -> ExitCode {
             }
         }
     }
-    eprintln!("{held} of {total} grasps hold with their calibrated pre-shape");
+    eprintln!("{held} of {total} calibrated grasps hold with their calibrated pre-shape");
     match std::fs::write(&args.out, serde_json::to_string_pretty(&table).expect("plain values") + "\n") {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {

@@ -31,6 +31,12 @@ pub struct CheckArgs {
 
 /// Runs the subcommand.
 pub fn run(args: &CheckArgs) -> ExitCode {
+    if let Some(name) = &args.object
+        && let Err(e) = synergrasp_env::world::find_object(name)
+    {
+        eprintln!("synergrasp check: {e}");
+        return ExitCode::from(2);
+    }
     let mut trials = Vec::new();
     for o in objects().iter().filter(|o| args.object.as_deref().is_none_or(|n| n == o.name)) {
         let mut world = match World::new(&HandSpec::default(), o.name) {

@@ -35,3 +35,26 @@ fn scene_writes_a_self_contained_mjcf_and_bad_names_exit_2_with_the_valid_ones()
     assert!(String::from_utf8_lossy(&bad.stderr).contains("wood_block"));
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// `calibrate --object` re-calibrates one object and copies the others from the embedded table:
+/// calibrating the card again reproduces the shipped table exactly (the calibration is
+/// deterministic and the shipped table is its output). Unknown names exit 2 with the valid ones,
+/// for `check --object` too.
+#[test]
+fn calibrating_one_object_reproduces_the_shipped_table_and_bad_names_exit_2() {
+    let dir = std::env::temp_dir().join(format!("synergrasp-calibrate-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let out = dir.join("preshapes.json");
+    let o = synergrasp(&["calibrate", "--object", "card", "--out", out.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("card         lateral              held"));
+    let parse = |s: &str| serde_json::from_str::<serde_json::Value>(s).unwrap();
+    let shipped = include_str!("../../env/assets/preshapes.json");
+    assert_eq!(parse(&std::fs::read_to_string(&out).unwrap()), parse(shipped));
+    for cmd in [&["calibrate", "--object", "teapot", "--out", out.to_str().unwrap()][..], &["check", "--object", "teapot"][..]] {
+        let bad = synergrasp(cmd);
+        assert_eq!(bad.status.code(), Some(2), "{cmd:?}");
+        assert!(String::from_utf8_lossy(&bad.stderr).contains("wood_block"), "{cmd:?}");
+    }
+    std::fs::remove_dir_all(&dir).ok();
+}
