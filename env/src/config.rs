@@ -87,10 +87,9 @@ pub struct EnvConfig {
     /// objects that afford it). See `synergrasp list objects`.
     pub objects: Vec<String>,
     /// Grasp types to draw scenarios from. Default: empty = the 7 analysed types less those the
-    /// models have no demonstrations of (with the shipped models: 6 types on 10 objects-type
-    /// pairs; power_disk has none: they were recorded before the power disk's pre-shape hooked
-    /// the jar lid's rim). A scenario is an
-    /// (object, grasp type) pair the object affords; reset draws one uniformly.
+    /// models have no demonstrations of (with the shipped models: all 7 types, on the 14
+    /// object-type pairs whose demonstrations held). A scenario is an (object, grasp type) pair
+    /// the object affords; reset draws one uniformly.
     pub grasp_types: Vec<String>,
     /// Shorthand for `objects = [object]` (default none).
     pub object: Option<String>,
