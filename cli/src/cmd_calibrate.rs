@@ -20,8 +20,11 @@ pub struct CalibrateArgs {
     /// Use the tendon actuators both ways (flexor-extensor pairs), see ForceControlConfig.
     #[arg(long)]
     pub extensors: bool,
+    /// Pulling only, let all tendons of a loaded digit pull (co-activation), see ForceControlConfig.
+    #[arg(long)]
+    pub coactivation: bool,
     /// Calibrate only this object's grasps (repeat for several); the other objects' entries are
-    /// copied from the table the library embeds. Default: every object (about 8 minutes).
+    /// copied from the table the library embeds. Default: every object (the objects run in parallel: about 4 minutes on 2 cores).
     #[arg(long = "object", value_name = "NAME")]
     pub objects: Vec<String>,
 }
@@ -32,63 +35,39 @@ pub struct CalibrateArgs {
 /// that holds alone is a knife edge that the demonstrator's variation (object mass and friction,
 /// force levels, timing) falls off. The rule-based place (offset 0) is kept when none holds.
 pub fn run(args: &CalibrateArgs) -> ExitCode {
-    let mut table = BTreeMap::new();
-    let grid = calibration_grid();
-    let (mut held, mut total) = (0, 0);
     for name in &args.objects {
         if let Err(e) = synergrasp_env::world::find_object(name) {
             eprintln!("synergrasp calibrate: {e}");
             return ExitCode::from(2);
         }
     }
-    for o in objects() {
-        if !args.objects.is_empty() && !args.objects.iter().any(|n| n == o.name) {
-            for (g, _) in &o.affordances {
-                let offset = calibrated_offset(o.name, g);
-                if offset != [0.0; 3] {
-                    table.insert(format!("{}/{g}", o.name), offset);
-                }
-            }
-            continue;
-        }
-        let mut world = World::new(&HandSpec::default(), o.name).expect("every object builds");
-        world.control.extensors = args.extensors;
+    let chosen = |name: &str| args.objects.is_empty() || args.objects.iter().any(|n| n == name);
+    // the objects are independent: one world per object, calibrated in parallel (rayon); the
+    // report is printed in the object order
+    use rayon::prelude::*;
+    let per_object: Vec<Vec<(String, Option<([f64; 3], String)>)>> =
+        objects().par_iter().filter(|o| chosen(o.name)).map(|o| calibrate_object(args, o.name)).collect();
+    let mut table = BTreeMap::new();
+    for o in objects().iter().filter(|o| !chosen(o.name)) {
         for (g, _) in &o.affordances {
-            let trials: Vec<(bool, f64)> = grid
-                .iter()
-                .map(|&offset| {
-                    let key = world.preshape_with_offset(g, offset).expect("afforded");
-                    world.set_state(&key);
-                    let t = world.hold_trial_from_here(g, args.force).expect("afforded");
-                    (t.held, t.displacement)
-                })
-                .collect();
-            let mut best: Option<(usize, usize, f64)> = None;
-            for (i, &(h, d)) in trials.iter().enumerate() {
-                let support = calibration_neighbours(i).into_iter().filter(|&j| trials[j].0).count();
-                if h && best.is_none_or(|(_, s, bd)| support > s || (support == s && d < bd)) {
-                    best = Some((i, support, d));
+            let offset = calibrated_offset(o.name, g);
+            if offset != [0.0; 3] {
+                table.insert(format!("{}/{g}", o.name), offset);
+            }
+        }
+    }
+    let (mut held, mut total) = (0, 0);
+    for (key, result) in per_object.into_iter().flatten() {
+        total += 1;
+        match result {
+            Some((offset, line)) => {
+                held += 1;
+                eprintln!("{line}");
+                if offset != [0.0; 3] {
+                    table.insert(key, offset);
                 }
             }
-            total += 1;
-            match best {
-                Some((i, support, d)) => {
-                    held += 1;
-                    let offset = grid[i];
-                    let n_held = trials.iter().filter(|t| t.0).count();
-                    eprintln!(
-                        "{:<12} {:<20} held from {n_held} of {} offsets; offset {offset:?} m ({support} holding neighbours), displacement {:.1} mm",
-                        o.name,
-                        g,
-                        grid.len(),
-                        1e3 * d
-                    );
-                    if offset != [0.0; 3] {
-                        table.insert(format!("{}/{g}", o.name), offset);
-                    }
-                }
-                None => eprintln!("{:<12} {:<20} no candidate holds", o.name, g),
-            }
+            None => eprintln!("{:<33} no candidate holds", key.replace('/', " ")),
         }
     }
     eprintln!("{held} of {total} calibrated grasps hold with their calibrated pre-shape");
@@ -99,4 +78,45 @@ pub fn run(args: &CalibrateArgs) -> ExitCode {
             ExitCode::FAILURE
         }
     }
+}
+
+/// Calibrates every afforded grasp of one object: per grasp its table key and, when some
+/// offset holds, the chosen offset and its report line.
+fn calibrate_object(args: &CalibrateArgs, object: &str) -> Vec<(String, Option<([f64; 3], String)>)> {
+    let grid = calibration_grid();
+    let mut world = World::new(&HandSpec::default(), object).expect("every object builds");
+    world.control.extensors = args.extensors;
+    world.control.coactivation = args.coactivation;
+    let affordances: Vec<String> = world.object.affordances.iter().map(|(g, _)| g.to_string()).collect();
+    let mut out = Vec::new();
+    for g in &affordances {
+        let trials: Vec<(bool, f64)> = grid
+            .iter()
+            .map(|&offset| {
+                let key = world.preshape_with_offset(g, offset).expect("afforded");
+                world.set_state(&key);
+                let t = world.hold_trial_from_here(g, args.force).expect("afforded");
+                (t.held, t.displacement)
+            })
+            .collect();
+        let mut best: Option<(usize, usize, f64)> = None;
+        for (i, &(h, d)) in trials.iter().enumerate() {
+            let support = calibration_neighbours(i).into_iter().filter(|&j| trials[j].0).count();
+            if h && best.is_none_or(|(_, s, bd)| support > s || (support == s && d < bd)) {
+                best = Some((i, support, d));
+            }
+        }
+        let result = best.map(|(i, support, d)| {
+            let offset = grid[i];
+            let n_held = trials.iter().filter(|t| t.0).count();
+            let line = format!(
+                "{object:<12} {g:<20} held from {n_held} of {} offsets; offset {offset:?} m ({support} holding neighbours), displacement {:.1} mm",
+                grid.len(),
+                1e3 * d
+            );
+            (offset, line)
+        });
+        out.push((format!("{object}/{g}"), result));
+    }
+    out
 }

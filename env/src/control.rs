@@ -46,11 +46,16 @@ pub struct ForceControlConfig {
     /// hold back to balance the loaded ones. Off, a channel with no target is slack and the
     /// others only pull.
     pub extensors: bool,
+    /// Pulling only, let every tendon of a digit that has a loaded channel pull as much as
+    /// the digit's balance needs (default false): a pad force then comes from the distal,
+    /// middle and proximal tendons together, as the flexors co-contract in a human pinch.
+    /// Off, only the loaded channels' tendons pull. Ignored with `extensors`.
+    pub coactivation: bool,
 }
 
 impl Default for ForceControlConfig {
     fn default() -> Self {
-        ForceControlConfig { kp: 0.3, ki: 15.0, filter_tau: 0.004, contact_threshold: 0.05, integral_limit: 10.0, extensors: false }
+        ForceControlConfig { kp: 0.3, ki: 15.0, filter_tau: 0.004, contact_threshold: 0.05, integral_limit: 10.0, extensors: false, coactivation: false }
     }
 }
 
@@ -244,6 +249,11 @@ impl ForceController {
             }
         }
         // back-substitution through the tendon moment arms
+        let mut digit_loaded = [false; 6];
+        for (k, &t) in targets.iter().enumerate() {
+            digit_loaded[CHANNELS_DIGIT[k]] |= t > 0.0;
+        }
+        digit_loaded[5] = false; // the palm pads are independent
         let mut force = [0.0; NUM_CHANNELS];
         let mut solved = [false; NUM_CHANNELS];
         for s in &self.order {
@@ -258,7 +268,7 @@ impl ForceController {
                 // every tendon of a digit takes part, loaded or not: the unloaded ones hold the
                 // proximal joints against the torques of the pressing ones
                 (t / arm).clamp(-self.ctrl_max, self.ctrl_max)
-            } else if targets[s.channel] > 0.0 {
+            } else if targets[s.channel] > 0.0 || (self.cfg.coactivation && digit_loaded[CHANNELS_DIGIT[s.channel]]) {
                 (t / arm).clamp(0.0, self.ctrl_max)
             } else {
                 0.0
@@ -313,6 +323,10 @@ impl ForceController {
         }
     }
 }
+
+/// The digit of each channel (thumb, index, middle, ring, little; 5: each palm pad is its own
+/// tendon, so the palm counts as no digit for co-activation).
+const CHANNELS_DIGIT: [usize; NUM_CHANNELS] = [0, 0, 1, 1, 1, 2, 2, 2, 3, 3, 3, 4, 4, 4, 5, 5, 5, 5];
 
 fn chan(name: &str) -> usize {
     CHANNELS.iter().position(|c| c.name == name).unwrap_or_else(|| panic!("channel {name}"))

@@ -1,0 +1,62 @@
+//! Scratch: trace a hold trial's closing phase per 0.1 s (thumb joints, tendon forces, touch,
+//! contacts per geom). `cargo run --release -p synergrasp-env --example trace -- OBJECT GRASP [co]`
+use mujoco_rs::mujoco_c::mj_contactForce;
+use mujoco_rs::wrappers::mj_model::MjtObjBase as MjtObj;
+use synergrasp_env::World;
+use synergrasp_env::hand::HandSpec;
+use synergrasp_synergies::CHANNELS;
+
+fn main() {
+    let a: Vec<String> = std::env::args().collect();
+    let mut w = World::new(&HandSpec::default(), &a[1]).unwrap();
+    w.control.coactivation = a.get(3).is_some_and(|s| s == "co");
+    w.control.extensors = a.get(3).is_some_and(|s| s == "ext");
+    w.reset_to(&a[2]).unwrap();
+    let g = synergrasp_env::world::find_grasp(&a[2]).unwrap();
+    let target = synergrasp_env::world::trial_pattern(g.name, 5.0);
+    let mut ctl = synergrasp_env::control::ForceController::new(w.data.model(), w.control.clone());
+    let m = w.model();
+    let joints = ["rh_thumb_cmc_abd", "rh_thumb_cmc_flex", "rh_thumb_cmc_rot", "rh_thumb_mcp", "rh_thumb_ip", "rh_index_mcp", "rh_index_pip", "rh_index_dip"];
+    let qa: Vec<usize> = joints.iter().map(|j| unsafe { *m.ffi().jnt_qposadr.add(m.name_to_id(MjtObj::mjOBJ_JOINT, j).unwrap()) as usize }).collect();
+    let names: Vec<String> = (0..m.ffi().ngeom as usize).map(|g| m.id_to_name(MjtObj::mjOBJ_GEOM, g).unwrap_or("?").to_string()).collect();
+    let dt = m.opt().timestep;
+    {
+        use mujoco_rs::mujoco_c::mj_jac;
+        let nv = m.ffi().nv as usize;
+        let body = m.name_to_id(MjtObj::mjOBJ_BODY, "rh_thumb_dp").unwrap();
+        let site = m.name_to_id(MjtObj::mjOBJ_SITE, "rh_thumb_dp_site").unwrap();
+        let b = w.data.xmat()[body];
+        let n = [-b[2], -b[5], -b[8]];
+        let sp = w.data.site_xpos()[site];
+        let p = [sp[0] + n[0] * 0.0093, sp[1] + n[1] * 0.0093, sp[2] + n[2] * 0.0093];
+        let mut jacp = vec![0.0; 3 * nv];
+        unsafe { mj_jac(m.ffi(), w.data.ffi(), jacp.as_mut_ptr(), std::ptr::null_mut(), &p, body as i32) };
+        let dofs: Vec<(String, usize)> = ["rh_thumb_cmc_abd", "rh_thumb_cmc_flex", "rh_thumb_cmc_rot", "rh_thumb_mcp", "rh_thumb_ip"].iter().map(|j| (j.to_string(), unsafe { *m.ffi().jnt_dofadr.add(m.name_to_id(MjtObj::mjOBJ_JOINT, j).unwrap()) as usize })).collect();
+        let tau: Vec<String> = dofs.iter().map(|(j, v)| format!("{j}={:.1}mm", 1e3 * (jacp[*v] * n[0] + jacp[nv + *v] * n[1] + jacp[2 * nv + *v] * n[2]))).collect();
+        println!("thumb pad lever arms (tau per N along the pad normal): {}", tau.join(" "));
+    }
+    let _ = m;
+    for step in 0..(1.2 / dt) as usize {
+        let ramp = (step as f64 * dt / 0.3).min(1.0);
+        let now: [f64; 18] = std::array::from_fn(|i| ramp * target[i]);
+        ctl.apply(&mut w.data, &now);
+        w.data.step();
+        if step % 50 == 49 || step < 40 && step % 5 == 0 {
+            let q = w.data.qpos();
+            let ang: Vec<String> = qa.iter().map(|&i| format!("{:.0}", q[i].to_degrees())).collect();
+            let tf: Vec<String> = (0..18).filter(|&i| ctl.tendon_force[i] != 0.0).map(|i| format!("{}={:.1}", CHANNELS[i].name, ctl.tendon_force[i])).collect();
+            let t = w.touch();
+            let tt: Vec<String> = (0..18).filter(|&i| t[i] > 0.01).map(|i| format!("{}={:.2}", CHANNELS[i].name, t[i])).collect();
+            println!("t={:.2} joints(abd,flex,rot,mcp,ip,imcp,ipip,idip)=[{}]\n  tendons {}\n  touch {}", (step + 1) as f64 * dt, ang.join(","), tf.join(" "), tt.join(" "));
+            let mut cs = Vec::new();
+            for (i, c) in w.data.contact().iter().enumerate() {
+                let mut f = [0.0; 6];
+                unsafe { mj_contactForce(w.data.model().ffi(), w.data.ffi(), i as i32, &mut f) };
+                if f[0] > 0.01 {
+                    cs.push(format!("{}|{}={:.2}", names[c.geom[0] as usize], names[c.geom[1] as usize], f[0]));
+                }
+            }
+            println!("  contacts {}", cs.join(" "));
+        }
+    }
+}
