@@ -90,28 +90,34 @@ fn calibrate_object(args: &CalibrateArgs, object: &str) -> Vec<(String, Option<(
     let affordances: Vec<String> = world.object.affordances.iter().map(|(g, _)| g.to_string()).collect();
     let mut out = Vec::new();
     for g in &affordances {
-        let trials: Vec<(bool, f64)> = grid
+        // per offset: held, on its own pattern (see `HoldTrial::on_pattern`), displacement
+        let trials: Vec<(bool, bool, f64)> = grid
             .iter()
             .map(|&offset| {
                 let key = world.preshape_with_offset(g, offset).expect("afforded");
                 world.set_state(&key);
                 let t = world.hold_trial_from_here(g, args.force).expect("afforded");
-                (t.held, t.displacement)
+                (t.held, t.held && t.on_pattern(), t.displacement)
             })
             .collect();
-        let mut best: Option<(usize, usize, f64)> = None;
-        for (i, &(h, d)) in trials.iter().enumerate() {
+        // among the held offsets: on pattern first, then the most holding neighbours, then
+        // the smallest displacement
+        let mut best: Option<(usize, bool, usize, f64)> = None;
+        for (i, &(h, on, d)) in trials.iter().enumerate() {
             let support = calibration_neighbours(i).into_iter().filter(|&j| trials[j].0).count();
-            if h && best.is_none_or(|(_, s, bd)| support > s || (support == s && d < bd)) {
-                best = Some((i, support, d));
+            let better = |(_, bon, s, bd): (usize, bool, usize, f64)| (on, support).cmp(&(bon, s)).then(bd.total_cmp(&d)).is_gt();
+            if h && best.is_none_or(better) {
+                best = Some((i, on, support, d));
             }
         }
-        let result = best.map(|(i, support, d)| {
+        let result = best.map(|(i, on, support, d)| {
             let offset = grid[i];
             let n_held = trials.iter().filter(|t| t.0).count();
+            let n_on = trials.iter().filter(|t| t.1).count();
             let line = format!(
-                "{object:<12} {g:<20} held from {n_held} of {} offsets; offset {offset:?} m ({support} holding neighbours), displacement {:.1} mm",
+                "{object:<12} {g:<20} held from {n_held} of {} offsets ({n_on} on pattern); offset {offset:?} m ({}{support} holding neighbours), displacement {:.1} mm",
                 grid.len(),
+                if on { "on pattern, " } else { "" },
                 1e3 * d
             );
             (offset, line)

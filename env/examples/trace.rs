@@ -59,4 +59,8 @@ fn main() {
             println!("  contacts {}", cs.join(" "));
         }
     }
+    if let Ok(path) = std::env::var("SG_QPOS") {
+        let q: Vec<String> = w.data.qpos().iter().map(|v| format!("{v}")).collect();
+        std::fs::write(path, q.join(" ")).unwrap();
+    }
 }
