@@ -30,10 +30,14 @@ pub struct CalibrateArgs {
 }
 
 /// Runs the subcommand: for every (object, grasp type), the hold trial from each candidate
-/// offset of [`calibration_grid`]. Among the offsets whose trial holds, the one with the most
-/// holding lattice neighbours wins, then the smallest displacement, then the first: an offset
-/// that holds alone is a knife edge that the demonstrator's variation (object mass and friction,
-/// force levels, timing) falls off. The rule-based place (offset 0) is kept when none holds.
+/// offset of [`calibration_grid`]. Among the offsets whose trial holds, the winner is one that
+/// holds on the grasp's own pattern (`HoldTrial::on_pattern`: the loaded channels in contact
+/// track within 10 % and under 10 % of the force lands on channels without a target), then the
+/// one with the most holding lattice neighbours, then the smallest displacement, then the
+/// first: an offset that holds alone is a knife edge that the demonstrator's variation (object
+/// mass and friction, force levels, timing) falls off, and one that holds by pressing with
+/// phalanges the grasp type does not load records forces off its pattern. The rule-based place
+/// (offset 0) is kept when none holds.
 pub fn run(args: &CalibrateArgs) -> ExitCode {
     for name in &args.objects {
         if let Err(e) = synergrasp_env::world::find_object(name) {

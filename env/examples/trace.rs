@@ -1,5 +1,12 @@
-//! Scratch: trace a hold trial's closing phase per 0.1 s (thumb joints, tendon forces, touch,
-//! contacts per geom). `cargo run --release -p synergrasp-env --example trace -- OBJECT GRASP [co]`
+//! A diagnostic: the first 1.2 s of a hold trial from a grasp's calibrated pre-shape (the
+//! trial pattern at 5 N, its 0.3 s ramp, no lift), printed every 10 ms for 0.2 s then every
+//! 0.1 s: thumb and index joint angles, the tendon forces, the touch readings and the normal
+//! force of every contact per geom pair; first the thumb pad's lever arm on each thumb joint.
+//! It shows which phalanx carries the force when a channel does not track.
+//!
+//! `cargo run --release -p synergrasp-env --example trace -- OBJECT GRASP [--coactivation |
+//! --extensors] [--qpos FILE]` (`--qpos` writes the final qpos, space-separated, for rendering
+//! the state in the scene that `synergrasp scene` writes).
 use mujoco_rs::mujoco_c::mj_contactForce;
 use mujoco_rs::wrappers::mj_model::MjtObjBase as MjtObj;
 use synergrasp_env::World;
@@ -9,8 +16,9 @@ use synergrasp_synergies::CHANNELS;
 fn main() {
     let a: Vec<String> = std::env::args().collect();
     let mut w = World::new(&HandSpec::default(), &a[1]).unwrap();
-    w.control.coactivation = a.get(3).is_some_and(|s| s == "co");
-    w.control.extensors = a.get(3).is_some_and(|s| s == "ext");
+    w.control.coactivation = a.iter().any(|s| s == "--coactivation");
+    w.control.extensors = a.iter().any(|s| s == "--extensors");
+    let qpos_out = a.iter().position(|s| s == "--qpos").map(|i| a[i + 1].clone());
     w.reset_to(&a[2]).unwrap();
     let g = synergrasp_env::world::find_grasp(&a[2]).unwrap();
     let target = synergrasp_env::world::trial_pattern(g.name, 5.0);
@@ -35,7 +43,6 @@ fn main() {
         let tau: Vec<String> = dofs.iter().map(|(j, v)| format!("{j}={:.1}mm", 1e3 * (jacp[*v] * n[0] + jacp[nv + *v] * n[1] + jacp[2 * nv + *v] * n[2]))).collect();
         println!("thumb pad lever arms (tau per N along the pad normal): {}", tau.join(" "));
     }
-    let _ = m;
     for step in 0..(1.2 / dt) as usize {
         let ramp = (step as f64 * dt / 0.3).min(1.0);
         let now: [f64; 18] = std::array::from_fn(|i| ramp * target[i]);
@@ -59,7 +66,7 @@ fn main() {
             println!("  contacts {}", cs.join(" "));
         }
     }
-    if let Ok(path) = std::env::var("SG_QPOS") {
+    if let Some(path) = qpos_out {
         let q: Vec<String> = w.data.qpos().iter().map(|v| format!("{v}")).collect();
         std::fs::write(path, q.join(" ")).unwrap();
     }

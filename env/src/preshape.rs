@@ -371,7 +371,6 @@ fn pad_ik(
     let body = unsafe { *f.site_bodyid.add(site) } as usize;
     let geom = model.name_to_id(MjtObj::mjOBJ_GEOM, &format!("rh_{}_dp", DIGITS[d])).expect("distal geom");
     let radius = unsafe { *f.geom_size.add(3 * geom) };
-    let normal_weight: f64 = std::env::var("SG_NW").ok().and_then(|v| v.parse().ok()).unwrap_or(0.3);
     let cost = |data: &mut MjData<&MjModel>, x: &[f64]| -> f64 {
         for (k, &(a, lo, hi)) in joints.iter().enumerate() {
             data.qpos_mut()[a] = x[k].clamp(lo, hi);
@@ -388,7 +387,7 @@ fn pad_ik(
                 overlap += (GAP - data.geom_distance(a, b, 0.01, None)).max(0.0);
             }
         }
-        (pad - goal).norm_squared() / 1e-4 + normal_weight * (1.0 - n.dot(&normal)) + 10.0 * out + 1e3 * overlap
+        (pad - goal).norm_squared() / 1e-4 + 0.3 * (1.0 - n.dot(&normal)) + 10.0 * out + 1e3 * overlap
     };
     let starts: Vec<Vec<f64>> = [true, false]
         .iter()

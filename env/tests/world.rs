@@ -86,7 +86,8 @@ fn analysed_grasps_hold_the_object_through_the_lift() {
 /// These analysed types meet it on the object named; see `synergrasp check` for the others.
 #[test]
 fn analysed_grasps_track_their_targets_while_holding() {
-    for (object, grasp) in [("screwdriver", "small_diameter"), ("tennis_ball", "tripod"), ("tennis_ball", "prismatic_3_finger")] {
+    let pairs = [("screwdriver", "small_diameter"), ("tennis_ball", "tripod"), ("tennis_ball", "prismatic_3_finger"), ("box", "parallel_extension")];
+    for (object, grasp) in pairs {
         let t = world(object).hold_trial(grasp, synergrasp_env::world::TRIAL_FORCE_N).unwrap();
         assert!(t.held, "{object} {grasp}: displacement {:.4} m", t.displacement);
         let errors = t.tracking_errors();
@@ -97,13 +98,59 @@ fn analysed_grasps_track_their_targets_while_holding() {
     }
 }
 
+/// Where some calibration offset holds on the grasp's own pattern, the calibration chose one
+/// (`synergrasp calibrate`): the loaded channels in contact track within 10 % and less than
+/// 10 % of the force lands on channels without a target. These are the pairs whose lattice has
+/// such an offset with the default (pull-only) control.
+#[test]
+fn calibrated_pre_shapes_hold_on_their_own_pattern_where_one_does() {
+    for (object, grasp) in [("screwdriver", "small_diameter"), ("box", "parallel_extension"), ("jar_lid", "power_disk"), ("tennis_ball", "power_sphere")] {
+        let t = world(object).hold_trial(grasp, synergrasp_env::world::TRIAL_FORCE_N).unwrap();
+        assert!(t.held, "{object} {grasp}: displacement {:.4} m", t.displacement);
+        assert!(t.on_pattern(), "{object} {grasp}: {:.0} % of the force off the pattern, errors {:?}", 100.0 * t.off_pattern_share(), t.tracking_errors());
+    }
+}
+
+/// The off-pattern share and the on-pattern rule on hand-made readings.
+#[test]
+fn off_pattern_share_counts_the_force_on_channels_without_a_target() {
+    let mut target = [0.0; 18];
+    target[0] = 5.0;
+    target[2] = 5.0;
+    let mut measured = [0.0; 18];
+    measured[0] = 5.2; // +4 %
+    measured[2] = 4.7; // -6 %
+    measured[1] = 1.1; // thumb_pp, no target: 1.1 of 11 N
+    let mut t = synergrasp_env::world::HoldTrial {
+        object: "box".into(),
+        grasp: "palmar_pinch".into(),
+        held: true,
+        displacement: 0.0,
+        lift: 0.1,
+        target,
+        measured,
+        steady_contact: [true; 18],
+        warnings: 0,
+        quality: None,
+    };
+    assert!((t.off_pattern_share() - 0.1).abs() < 1e-12, "{}", t.off_pattern_share());
+    t.measured[1] = 1.2; // 1.2 of 11.1 N: 10.8 %
+    assert!(!t.on_pattern());
+    t.measured[1] = 1.0; // 9.2 %
+    assert!(t.on_pattern());
+    t.measured[2] = 4.4; // -12 %
+    assert!(!t.on_pattern());
+    t.measured = [0.0; 18];
+    assert_eq!(t.off_pattern_share(), 0.0);
+}
+
 /// Known failures of force tracking in the hold trial (the loaded channels are not in
 /// equilibrium on the object, or the thumb touches with the wrong phalanx): kept to show the
 /// gap, run with `--ignored`.
 #[test]
 #[ignore = "tracking within 10 % while holding is not met for these types yet; see issue #2"]
 fn remaining_analysed_grasps_track_while_holding() {
-    for (object, grasp) in [("box", "parallel_extension"), ("box", "palmar_pinch"), ("card", "lateral")] {
+    for (object, grasp) in [("box", "palmar_pinch"), ("wood_block", "palmar_pinch"), ("card", "lateral")] {
         let t = world(object).hold_trial(grasp, synergrasp_env::world::TRIAL_FORCE_N).unwrap();
         for (c, e) in t.tracking_errors() {
             assert!(e.abs() < 0.10, "{object} {grasp}: {} tracks with error {:+.1} %", CHANNELS[c].name, 100.0 * e);

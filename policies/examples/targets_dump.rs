@@ -1,6 +1,11 @@
-//! Scratch: re-run the demonstrations of a data set (same object, grasp type and seed) and write
-//! their commanded targets next to the recorded forces, both / max_force_n, as raw f32 [N,46,18]
-//! files (`cargo run --release -p synergrasp-policies --example targets_dump -- demos.npz OUTDIR`).
+//! A diagnostic: re-runs the demonstrations of a data set (same object, grasp type and seed:
+//! the recording is deterministic, so the forces come out bitwise the same) and writes their
+//! commanded targets next to the recorded forces, both divided by `max_force_n`, as raw
+//! little-endian f32 arrays [N, 46, 18] (`forces.f32`, `targets.f32`), and whether each was held
+//! (`held.u8`). With `--coactivation` or `--extensors` the same demonstrations run under that
+//! control mode instead. Read with `numpy.fromfile(path, dtype=numpy.float32).reshape(-1, 46, 18)`.
+//!
+//! `cargo run --release -p synergrasp-policies --example targets_dump -- DEMOS.npz OUTDIR [--coactivation | --extensors]`
 use rayon::prelude::*;
 use synergrasp_env::World;
 use synergrasp_env::hand::HandSpec;
@@ -22,8 +27,8 @@ fn main() {
             let o = objs[ds.object_id[i] as usize].name;
             let g = GRASP_TYPES.iter().find(|g| g.feix_id == ds.grasp_type[i]).unwrap().name;
             let mut w = World::new(&HandSpec::default(), o).unwrap();
-            w.control.coactivation = std::env::var("SG_CO").is_ok();
-            w.control.extensors = std::env::var("SG_EXT").is_ok();
+            w.control.coactivation = a.iter().any(|s| s == "--coactivation");
+            w.control.extensors = a.iter().any(|s| s == "--extensors");
             let d = demonstrate(&mut w, g, seeds[i] as u64, &DemoConfig::default()).unwrap();
             let f: Vec<f32> = d.forces_n.iter().flatten().map(|&v| (v / ds.max_force_n) as f32).collect();
             let t: Vec<f32> = d.targets_n.iter().flatten().map(|&v| (v / ds.max_force_n) as f32).collect();
