@@ -41,6 +41,10 @@ fn main() {
         unsafe { mj_jac(m.ffi(), w.data.ffi(), jacp.as_mut_ptr(), std::ptr::null_mut(), &p, body as i32) };
         let dofs: Vec<(String, usize)> = ["rh_thumb_cmc_abd", "rh_thumb_cmc_flex", "rh_thumb_cmc_rot", "rh_thumb_mcp", "rh_thumb_ip"].iter().map(|j| (j.to_string(), unsafe { *m.ffi().jnt_dofadr.add(m.name_to_id(MjtObj::mjOBJ_JOINT, j).unwrap()) as usize })).collect();
         let tau: Vec<String> = dofs.iter().map(|(j, v)| format!("{j}={:.1}mm", 1e3 * (jacp[*v] * n[0] + jacp[nv + *v] * n[1] + jacp[2 * nv + *v] * n[2]))).collect();
+        let bi = m.name_to_id(MjtObj::mjOBJ_BODY, "rh_index_dp").unwrap();
+        let c = w.data.xmat()[bi];
+        let ni = [-c[2], -c[5], -c[8]];
+        println!("thumb pad normal . index pad normal = {:.2} (opposed pads: -1)", n[0] * ni[0] + n[1] * ni[1] + n[2] * ni[2]);
         println!("thumb pad lever arms (tau per N along the pad normal): {}", tau.join(" "));
     }
     for step in 0..(1.2 / dt) as usize {
@@ -64,6 +68,10 @@ fn main() {
                 }
             }
             println!("  contacts {}", cs.join(" "));
+            let obj = w.ids.object_geoms[0];
+            let gids: Vec<(&str, usize)> = ["rh_thumb_dp_pad", "rh_thumb_dp", "rh_thumb_pp", "rh_index_dp_pad"].iter().map(|n| (*n, w.model().name_to_id(MjtObj::mjOBJ_GEOM, n).unwrap())).collect();
+            let dist: Vec<String> = gids.iter().map(|(n, g)| format!("{n}={:.1}mm", 1e3 * w.data.geom_distance(*g, obj, 0.05, None))).collect();
+            println!("  distance to the object {}", dist.join(" "));
         }
     }
     if let Some(path) = qpos_out {
