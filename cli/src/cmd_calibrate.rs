@@ -30,13 +30,14 @@ pub struct CalibrateArgs {
 }
 
 /// Runs the subcommand: for every (object, grasp type), the hold trial from each candidate
-/// offset of [`calibration_grid`]. Among the offsets whose trial holds, the winner is one that
-/// holds on the grasp's own pattern (`HoldTrial::on_pattern`: the loaded channels in contact
-/// track within 10 % and under 10 % of the force lands on channels without a target), then the
-/// one with the most holding lattice neighbours, then the smallest displacement, then the
-/// first: an offset that holds alone is a knife edge that the demonstrator's variation (object
-/// mass and friction, force levels, timing) falls off, and one that holds by pressing with
-/// phalanges the grasp type does not load records forces off its pattern. The rule-based place
+/// offset of [`calibration_grid`]. Among the offsets whose trial holds, the winner is, in this
+/// order: one that is not a knife edge (at least [`MIN_SUPPORT`] holding lattice neighbours:
+/// an offset that holds alone is one that the demonstrator's variation of object mass and
+/// friction, force levels and timing falls off); one that holds on the grasp's own pattern
+/// (`HoldTrial::on_pattern`: the loaded channels in contact track within 10 % and under 10 % of
+/// the force lands on channels without a target; an offset that holds by pressing with
+/// phalanges the grasp type does not load records forces off its pattern); the one with the
+/// most holding neighbours; the smallest displacement; the first. The rule-based place
 /// (offset 0) is kept when none holds.
 pub fn run(args: &CalibrateArgs) -> ExitCode {
     for name in &args.objects {
@@ -84,6 +85,12 @@ pub fn run(args: &CalibrateArgs) -> ExitCode {
     }
 }
 
+/// Holding lattice neighbours an offset needs not to count as a knife edge. Measured: the
+/// tennis ball's power sphere on pattern at an offset with one holding neighbour dropped 101 of
+/// 112 demonstrations (the demonstrator's variation falls off it), against 23 of 49 at the
+/// offset with the most support.
+const MIN_SUPPORT: usize = 2;
+
 /// Calibrates every afforded grasp of one object: per grasp its table key and, when some
 /// offset holds, the chosen offset and its report line.
 fn calibrate_object(args: &CalibrateArgs, object: &str) -> Vec<(String, Option<([f64; 3], String)>)> {
@@ -104,12 +111,14 @@ fn calibrate_object(args: &CalibrateArgs, object: &str) -> Vec<(String, Option<(
                 (t.held, t.held && t.on_pattern(), t.displacement)
             })
             .collect();
-        // among the held offsets: on pattern first, then the most holding neighbours, then
-        // the smallest displacement
+        // among the held offsets: not a knife edge (at least MIN_SUPPORT holding neighbours)
+        // first, then on pattern, then the most holding neighbours, then the smallest
+        // displacement
         let mut best: Option<(usize, bool, usize, f64)> = None;
         for (i, &(h, on, d)) in trials.iter().enumerate() {
             let support = calibration_neighbours(i).into_iter().filter(|&j| trials[j].0).count();
-            let better = |(_, bon, s, bd): (usize, bool, usize, f64)| (on, support).cmp(&(bon, s)).then(bd.total_cmp(&d)).is_gt();
+            let key = |on: bool, s: usize| (s >= MIN_SUPPORT, on, s);
+            let better = |(_, bon, s, bd): (usize, bool, usize, f64)| key(on, support).cmp(&key(bon, s)).then(bd.total_cmp(&d)).is_gt();
             if h && best.is_none_or(better) {
                 best = Some((i, on, support, d));
             }
