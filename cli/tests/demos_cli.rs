@@ -43,6 +43,22 @@ fn short_demos_run_is_a_valid_data_set_deterministic_across_threads_and_evaluate
     let py_max: f64 = String::from_utf8_lossy(&out.stdout).trim().parse().unwrap();
     assert_eq!(py_max, ds.max_force_n);
 
+    // the commanded targets: zero on the channels the grasp type does not load, positive on
+    // the ones it loads by the last step
+    let targets = ds.targets.as_ref().expect("demos record the commanded targets");
+    assert_eq!(targets.len(), 24);
+    for (i, t) in targets.iter().enumerate() {
+        let g = synergrasp_synergies::taxonomy::grasp_by_feix_id(ds.grasp_type[i]).unwrap();
+        for c in 0..NUM_CHANNELS {
+            let loaded = g.channels.contains(c);
+            assert!(t.iter().all(|f| f[c] >= 0.0), "grasp {i} channel {c}: a negative target");
+            assert_eq!(t[45][c] > 0.0, loaded, "grasp {i} ({}) channel {c}: target {} at the last step", g.name, t[45][c]);
+            if !loaded {
+                assert!(t.iter().all(|f| f[c] == 0.0), "grasp {i} ({}) channel {c}: a target on a channel it does not load", g.name);
+            }
+        }
+    }
+
     // evaluate: the JSON keys, the model file and the four PNGs
     let (json, plots, model) = (dir.join("eval.json"), dir.join("plots"), dir.join("static.safetensors"));
     let o = synergrasp(&["evaluate", "--data", s(&a), "--json", s(&json), "--plots", s(&plots), "--model", s(&model)]);

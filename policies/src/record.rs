@@ -27,7 +27,10 @@
 //! first control step after the pre-shape, not a detected first contact: the pre-shapes place
 //! the pads a few millimetres from the object, so contact comes within the first steps), with
 //! the touch readings averaged over each step ([`DemoConfig::record_step_mean`]).
-//! Besides the required arrays the data set carries `seed`, `duration_s` (1.84 s), the final
+//! Besides the required arrays the data set carries `targets` (the force targets the
+//! demonstrator commanded at each step, normalised by `max_force_n` like `forces`: the two
+//! differ where a channel does not reach its target or a phalanx without one is pressed onto
+//! the object), `seed`, `duration_s` (1.84 s), the final
 //! contact set in the object frame (`final_contacts`, with the demonstration's friction) and the
 //! channel of each final contact (`final_contact_channel`: the channel whose touch sensor counts
 //! it, by MuJoCo's rule, [`crate::demonstrator::touch_channels`]; -1 for none).
@@ -384,7 +387,15 @@ pub fn record_dataset(cfg: &RecordConfig, progress: &dyn RecordProgress) -> Resu
     let mut durations = Vec::new();
     let mut contacts = Vec::new();
     let mut channels = Vec::new();
+    let mut targets = Vec::new();
     for d in &all {
+        let mut t = [[0.0f32; NUM_CHANNELS]; NUM_STEPS];
+        for (i, row) in d.targets_n.iter().enumerate() {
+            for c in 0..NUM_CHANNELS {
+                t[i][c] = (row[c] / max_force_n) as f32;
+            }
+        }
+        targets.push(t);
         let mut p = [[0.0f32; NUM_CHANNELS]; NUM_STEPS];
         for (i, row) in d.forces_n.iter().enumerate() {
             for c in 0..NUM_CHANNELS {
@@ -409,6 +420,7 @@ pub fn record_dataset(cfg: &RecordConfig, progress: &dyn RecordProgress) -> Resu
         );
         channels.push(d.final_contact_channels.clone());
     }
+    ds.targets = Some(targets);
     ds.seed = Some(seeds);
     ds.duration_s = Some(durations);
     ds.final_contacts = Some(contacts);

@@ -6,6 +6,7 @@
 //! | `grasp_type` | int64 | `[N]` | Feix id of the grasp type ([`crate::taxonomy::GRASP_TYPES`]) |
 //! | `object_id` | int64 | `[N]` | index into the object list (`synergrasp list objects`), 0..[`NUM_OBJECTS`] |
 //! | `max_force_n` | float64 | `[] (0-d)` | the force in newtons that 1.0 stands for (the data set's largest force) |
+//! | `targets` | float32 | `[N, 46, 18]` | optional: the force targets commanded at each step (a demonstrator's, or a glove study's instructed levels), normalised by `max_force_n` like `forces`; finite and >= 0 (they may exceed 1) |
 //! | `seed` | int64 | `[N]` | optional: seed (or subject id) of each demonstration |
 //! | `duration_s` | float64 | `[N]` | optional: seconds from first contact to stable grasp |
 //! | `joint_angles` | float32 | `[N, 46, J]` | optional: hand joint angles in radians over the same 46 steps |
@@ -98,6 +99,8 @@ pub struct Dataset {
     pub object_id: Vec<usize>,
     /// The force in newtons that 1.0 stands for.
     pub max_force_n: f64,
+    /// The force targets commanded at each step, normalised like `forces` (>= 0, may exceed 1).
+    pub targets: Option<Vec<Pattern>>,
     /// Seed or subject id of each grasp.
     pub seed: Option<Vec<i64>>,
     /// Seconds from first contact to stable grasp.
@@ -138,6 +141,7 @@ impl Dataset {
             grasp_type: Vec::new(),
             object_id: Vec::new(),
             max_force_n,
+            targets: None,
             seed: None,
             duration_s: None,
             joint_angles: None,
@@ -211,6 +215,18 @@ impl Dataset {
                 return err("object_id", format!("element {i} = {o} is out of range; valid: 0..{NUM_OBJECTS} (indices into the object list)"));
             }
         }
+        if let Some(t) = &self.targets {
+            if t.len() != n {
+                return err("targets", format!("{} patterns for {n} grasps", t.len()));
+            }
+            for (i, p) in t.iter().enumerate() {
+                for (s, f) in p.iter().enumerate() {
+                    if let Some((c, v)) = f.iter().enumerate().find(|(_, v)| !(v.is_finite() && **v >= 0.0)) {
+                        return err("targets", format!("element [{i}, {s}, {c}] = {v}; targets are normalised by max_force_n and must be finite and >= 0"));
+                    }
+                }
+            }
+        }
         if let Some(seed) = &self.seed
             && seed.len() != n
         {
@@ -282,6 +298,13 @@ impl Dataset {
             Array { name: "object_id", shape: vec![n], data: Data::I64(self.object_id.iter().map(|&o| o as i64).collect()) },
             Array { name: "max_force_n", shape: vec![], data: Data::F64(vec![self.max_force_n]) },
         ];
+        if let Some(t) = &self.targets {
+            out.push(Array {
+                name: "targets",
+                shape: vec![n, NUM_STEPS as u64, NUM_CHANNELS as u64],
+                data: Data::F32(t.iter().flat_map(|p| p.iter().flatten().copied()).collect()),
+            });
+        }
         if let Some(seed) = &self.seed {
             out.push(Array { name: "seed", shape: vec![n], data: Data::I64(seed.clone()) });
         }
@@ -418,6 +441,12 @@ impl Dataset {
         let (_, grasp_type) = r.i64("grasp_type", &[Some(n)], "(N,) with N the number of grasps in `forces`")?;
         let (_, object_id) = r.i64("object_id", &[Some(n)], "(N,) with N the number of grasps in `forces`")?;
         let (_, max_force) = r.f64("max_force_n", &[], "() (a 0-d array, e.g. np.float64(32.4))")?;
+        let targets = if names.contains("targets") {
+            let (_, v) = r.f32("targets", &[Some(n), Some(NUM_STEPS), Some(NUM_CHANNELS)], "(N, 46, 18) with N the number of grasps in `forces`")?;
+            Some(to_patterns(&v, n))
+        } else {
+            None
+        };
         let seed = if names.contains("seed") { Some(r.i64("seed", &[Some(n)], "(N,)")?.1) } else { None };
         let duration_s = if names.contains("duration_s") { Some(r.f64("duration_s", &[Some(n)], "(N,)")?.1) } else { None };
         let joint_angles = if names.contains("joint_angles") {
@@ -503,13 +532,7 @@ impl Dataset {
             }
             oid.push(o as usize);
         }
-        let mut patterns = vec![[[0.0f32; NUM_CHANNELS]; NUM_STEPS]; n];
-        for (i, p) in patterns.iter_mut().enumerate() {
-            for (s, f) in p.iter_mut().enumerate() {
-                let at = (i * NUM_STEPS + s) * NUM_CHANNELS;
-                f.copy_from_slice(&forces[at..at + NUM_CHANNELS]);
-            }
-        }
+        let patterns = to_patterns(&forces, n);
         let (final_contacts, final_contact_channel) = match final_contacts {
             Some((s, c)) => (Some(s), c),
             None => (None, None),
@@ -519,6 +542,7 @@ impl Dataset {
             grasp_type: gt,
             object_id: oid,
             max_force_n: max_force[0],
+            targets,
             seed,
             duration_s,
             joint_angles,
@@ -528,6 +552,18 @@ impl Dataset {
         ds.check().map_err(|(array, message)| r.array_err(&array, message))?;
         Ok(ds)
     }
+}
+
+/// Row-major [n, 46, 18] values as patterns.
+fn to_patterns(flat: &[f32], n: usize) -> Vec<Pattern> {
+    let mut patterns = vec![[[0.0f32; NUM_CHANNELS]; NUM_STEPS]; n];
+    for (i, p) in patterns.iter_mut().enumerate() {
+        for (s, f) in p.iter_mut().enumerate() {
+            let at = (i * NUM_STEPS + s) * NUM_CHANNELS;
+            f.copy_from_slice(&flat[at..at + NUM_CHANNELS]);
+        }
+    }
+    patterns
 }
 
 fn contact_row(c: &Contact) -> [f32; CONTACT_COLUMNS] {

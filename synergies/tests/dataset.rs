@@ -27,6 +27,8 @@ fn random_dataset(n: usize, seed: u64, extras: bool) -> Dataset {
         ds.object_id.push(i % NUM_OBJECTS);
     }
     if extras {
+        // targets may exceed 1 (a target above the data set's largest measured force)
+        ds.targets = Some(ds.forces.iter().map(|p| p.map(|f| f.map(|v| 1.25 * v))).collect());
         ds.seed = Some((0..n as i64).map(|i| i * 1000 - 7).collect());
         ds.duration_s = Some((0..n).map(|i| 0.5 + i as f64 * 0.01).collect());
         ds.joint_angles = Some(JointAngles { num_joints: 3, values: (0..n * NUM_STEPS * 3).map(|i| i as f32 * 1e-3).collect() });
@@ -82,7 +84,11 @@ fn content_hash_sees_every_value() {
     e.final_contact_channel.as_mut().unwrap()[3][1] = Some(5);
     let mut g = ds.clone();
     g.final_contact_channel = None;
-    for other in [a, b, c, d, e, g] {
+    let mut t = ds.clone();
+    t.targets.as_mut().unwrap()[2][10][4] += 1e-3;
+    let mut u = ds.clone();
+    u.targets = None;
+    for other in [a, b, c, d, e, g, t, u] {
         assert_ne!(other.content_hash(), h);
     }
 }
@@ -110,7 +116,7 @@ print(json.dumps({"sum": float(f.sum()), "probe": float(f[16, 45, 17]), "probe2"
   "gt": d["grasp_type"].tolist(), "obj": d["object_id"].tolist(), "max": float(d["max_force_n"]),
   "seed": d["seed"].tolist(), "count": d["final_contact_count"].tolist(),
   "c": float(d["final_contacts"][3, 2, 6]), "ja": float(d["joint_angles"][2, 5, 1]),
-  "ch": d["final_contact_channel"].tolist()}))
+  "ch": d["final_contact_channel"].tolist(), "t": float(d["targets"][16, 45, 17])}))
 "#,
         &[p.to_str().unwrap()],
     );
@@ -123,6 +129,7 @@ print(json.dumps({"sum": float(f.sum()), "probe": float(f[16, 45, 17]), "probe2"
         "grasp_type": ["int64", [n]],
         "object_id": ["int64", [n]],
         "max_force_n": ["float64", []],
+        "targets": ["float32", [n, 46, 18]],
         "seed": ["int64", [n]],
         "duration_s": ["float64", [n]],
         "joint_angles": ["float32", [n, 46, 3]],
@@ -140,6 +147,8 @@ print(json.dumps({"sum": float(f.sum()), "probe": float(f[16, 45, 17]), "probe2"
     let obj: Vec<usize> = serde_json::from_value(v["obj"].clone()).unwrap();
     assert_eq!(obj, ds.object_id);
     assert_eq!(v["max"].as_f64().unwrap(), 32.4);
+    assert_eq!(v["t"].as_f64().unwrap(), ds.targets.as_ref().unwrap()[16][45][17] as f64);
+    assert!(ds.targets.as_ref().unwrap()[16][45][17] > 1.0, "a target above 1 survives the round trip");
     let seed: Vec<i64> = serde_json::from_value(v["seed"].clone()).unwrap();
     assert_eq!(&seed, ds.seed.as_ref().unwrap());
     let count: Vec<usize> = serde_json::from_value(v["count"].clone()).unwrap();
@@ -258,6 +267,9 @@ fn bad_arrays_give_errors_that_name_file_array_and_rule() {
         ("a['max_force_n'] = np.array([20.0])", "max_force_n", &["(1,)", "0-d"]),
         ("a['max_force_n'] = np.float64(-1)", "max_force_n", &["-1", "positive"]),
         ("a['duration_s'] = np.array([1, 2, np.inf, 4, 5.0])", "duration_s", &["element 2 = inf"]),
+        ("a['targets'] = a['forces'][:, :45].copy()", "targets", &["(5, 45, 18)", "(N, 46, 18)"]),
+        ("a['targets'] = a['forces'].copy(); a['targets'][4, 1, 2] = -0.5", "targets", &["[4, 1, 2]", "-0.5", ">= 0"]),
+        ("a['targets'] = a['forces'].copy(); a['targets'][0, 0, 0] = np.inf", "targets", &["[0, 0, 0]", "inf"]),
         ("a['final_contacts'] = np.zeros((5, 2, 8), np.float32)", "final_contact_count", &["missing"]),
         ("a['final_contact_channel'] = np.zeros((5, 2), np.int64)", "final_contact_channel", &["without `final_contacts`"]),
         (
