@@ -25,6 +25,13 @@
 //! grasps' squared RMSEs, so never below the mean over grasps. `per_type` is over all grasps of
 //! each type.
 //!
+//! For a data set with `targets` (the commanded forces), also `"recording": {"off_target_share",
+//! "loaded_within_10pct", "rmse_pct_off_target_zeroed", "per_type": {"<name>": {"n",
+//! "off_target_share", "loaded_within_10pct"}}}`: how much of the recorded force lands on
+//! channels without a target, how often a loaded channel in contact is within 10 % of its target,
+//! and the static error the data set would have without the untargeted force (see
+//! [`RecordingReport`]).
+//!
 //! Plots of Fig. 11: `fig11_grasp_quality_simox.png` and `fig11b_grasp_quality_exact.png`.
 //!
 //! `separation_accuracy`: leave-one-out nearest-centroid accuracy of the grasp type from the
@@ -153,10 +160,95 @@ pub struct DynamicReport {
     pub per_type: BTreeMap<String, TypeError>,
 }
 
+/// How the recorded forces relate to the commanded targets (data sets with `targets`).
+#[derive(Clone, Debug, Serialize)]
+pub struct RecordingReport {
+    /// Share of the recorded force (summed over grasps, steps and channels) on channels whose
+    /// target is zero at that step: phalanges pressed onto the object without being loaded.
+    pub off_target_share: f64,
+    /// Of the (grasp, step, loaded channel) values whose channel touches (above 0.3 N), the
+    /// fraction within 10 % of its target.
+    pub loaded_within_10pct: f64,
+    /// The static k reproduction RMSE (the definition, % of max force) of the recorded
+    /// forces with every channel without a target set to zero, a PCA fitted on them: what the
+    /// static error would be if those phalanges carried nothing.
+    pub rmse_pct_off_target_zeroed: f64,
+    /// Per grasp type (sorted by name): grasps, `off_target_share`, `loaded_within_10pct`.
+    pub per_type: BTreeMap<String, RecordingType>,
+}
+
+/// [`RecordingReport`] of one grasp type.
+#[derive(Clone, Debug, Serialize)]
+pub struct RecordingType {
+    /// Grasps of the type.
+    pub n: usize,
+    /// See [`RecordingReport::off_target_share`].
+    pub off_target_share: f64,
+    /// See [`RecordingReport::loaded_within_10pct`].
+    pub loaded_within_10pct: f64,
+}
+
+/// A touch reading above this (N) counts as contact in [`RecordingReport`].
+const CONTACT_N: f64 = 0.3;
+
+/// Sums over the grasps `idx`: (force on channels without a target, all force, loaded values in
+/// contact, of them within 10 %).
+fn recording_sums(ds: &Dataset, targets: &[Pattern], idx: &[usize]) -> (f64, f64, usize, usize) {
+    let contact = (CONTACT_N / ds.max_force_n) as f32;
+    let (mut off, mut all, mut touching, mut within) = (0.0, 0.0, 0, 0);
+    for &i in idx {
+        for (f, t) in ds.forces[i].iter().zip(&targets[i]) {
+            for c in 0..NUM_CHANNELS {
+                all += f[c] as f64;
+                if t[c] == 0.0 {
+                    off += f[c] as f64;
+                } else if f[c] > contact {
+                    touching += 1;
+                    within += usize::from(((f[c] - t[c]) / t[c]).abs() < 0.10);
+                }
+            }
+        }
+    }
+    (off, all, touching, within)
+}
+
+/// The recording's figures, `None` without targets.
+fn recording_report(ds: &Dataset, cfg: &StaticConfig) -> Result<Option<RecordingReport>, String> {
+    let Some(targets) = &ds.targets else { return Ok(None) };
+    let ratio = |a: f64, b: f64| if b > 0.0 { a / b } else { 0.0 };
+    let mut per_type = BTreeMap::new();
+    for feix in ds.grasp_types_present() {
+        let idx = ds.indices_of_type(feix);
+        let (off, all, touching, within) = recording_sums(ds, targets, &idx);
+        per_type.insert(type_name(feix), RecordingType { n: idx.len(), off_target_share: ratio(off, all), loaded_within_10pct: ratio(within as f64, touching as f64) });
+    }
+    let (off, all, touching, within) = recording_sums(ds, targets, &(0..ds.len()).collect::<Vec<_>>());
+    let mut zeroed = ds.clone();
+    for (p, t) in zeroed.forces.iter_mut().zip(targets) {
+        for (f, tf) in p.iter_mut().zip(t) {
+            for c in 0..NUM_CHANNELS {
+                if tf[c] == 0.0 {
+                    f[c] = 0.0;
+                }
+            }
+        }
+    }
+    let pca = synergrasp_synergies::pca::Pca::fit_dataset(&zeroed, cfg.k).map_err(|e| e.to_string())?;
+    let rmse = mean(&zeroed.forces.iter().map(|p| pattern_rmse(p, &pca.reconstruct(p)) * ds.max_force_n).collect::<Vec<_>>());
+    Ok(Some(RecordingReport {
+        off_target_share: ratio(off, all),
+        loaded_within_10pct: ratio(within as f64, touching as f64),
+        rmse_pct_off_target_zeroed: 100.0 * rmse / ds.max_force_n,
+        per_type,
+    }))
+}
+
 #[derive(Serialize)]
 struct Report {
     #[serde(rename = "static")]
     static_: StaticReport,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    recording: Option<RecordingReport>,
     #[serde(skip_serializing_if = "Option::is_none")]
     dynamic: Option<DynamicReport>,
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -300,6 +392,16 @@ fn evaluate(args: &EvaluateArgs) -> Result<(), String> {
     let cum: Vec<String> = report.cumulative_explained_variance.iter().map(|v| format!("{v:.4}")).collect();
     println!("cumulative explained variance: {}", cum.join(" "));
     print_per_type(&report.per_type);
+    let recording = recording_report(&ds, &cfg)?;
+    if let Some(r) = &recording {
+        println!(
+            "recording: {:.1} % of the recorded force on channels without a target; loaded channels in contact within 10 % of their target {:.1} % of the time; static k = {} RMSE with the untargeted channels zeroed {:.3} %",
+            100.0 * r.off_target_share,
+            100.0 * r.loaded_within_10pct,
+            cfg.k,
+            r.rmse_pct_off_target_zeroed
+        );
+    }
     let dyn_report = match &dynamic {
         Some((m, _)) => {
             let d = dynamic_report(&ds, m)?;
@@ -327,7 +429,7 @@ fn evaluate(args: &EvaluateArgs) -> Result<(), String> {
             args.data.display()
         ),
     }
-    let json = serde_json::to_string_pretty(&Report { static_: report.clone(), dynamic: dyn_report.clone(), grasp_quality: quality.clone() }).expect("plain values");
+    let json = serde_json::to_string_pretty(&Report { static_: report.clone(), recording: recording.clone(), dynamic: dyn_report.clone(), grasp_quality: quality.clone() }).expect("plain values");
     std::fs::write(&args.json, json).map_err(|e| format!("cannot write {}: {e}", args.json.display()))?;
     if let Some(p) = &args.model {
         model.save(p).map_err(|e| e.to_string())?;

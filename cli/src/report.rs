@@ -168,6 +168,22 @@ pub fn write(out: &Path, quick: bool, timings: &[(String, f64, bool)], wall_s: f
         if quick { "; in quick mode the dynamic model is far from trained" } else { "" }
     )
     .unwrap();
+    let rec = &ev["recording"];
+    if rec.is_object() {
+        writeln!(
+            w,
+            "How the recording relates to what the demonstrator commanded (the data set's `targets`): {:.1} % of the recorded force lands on channels without a target (phalanges pressed onto the object without being loaded), and a loaded channel in contact is within 10 % of its target {:.1} % of the time. With the untargeted channels set to zero, the static k = 8 error would be {:.2} % of F_max instead of {:.2} %. Per grasp type, the share off target / within 10 %: {}.\n",
+            100.0 * f(rec, "off_target_share"),
+            100.0 * f(rec, "loaded_within_10pct"),
+            f(rec, "rmse_pct_off_target_zeroed"),
+            f(st, "rmse_pct"),
+            rec["per_type"]
+                .as_object()
+                .map(|m| m.iter().map(|(g, v)| format!("{g} {:.0} % / {:.0} %", 100.0 * f(v, "off_target_share"), 100.0 * f(v, "loaded_within_10pct"))).collect::<Vec<_>>().join(", "))
+                .unwrap_or_default()
+        )
+        .unwrap();
+    }
     for (file, caption) in [
         ("plots/fig2_synergy_trajectories.png", "Fig. 2: grasps as trajectories in the first static synergies"),
         ("plots/fig3_gmr_means.png", "Fig. 3: per-type GMR means E_g(t) with +-1 sd, static space"),

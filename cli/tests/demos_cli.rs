@@ -83,6 +83,30 @@ fn short_demos_run_is_a_valid_data_set_deterministic_across_threads_and_evaluate
     assert_eq!(m.k(), 8);
     let recomputed: f64 = ds.forces.iter().map(|p| m.reproduction_rmse_n(p)).sum::<f64>() / 24.0;
     assert!((recomputed - rmse_n).abs() < 1e-9);
+    // the recording block: the share off target recomputed here, the zeroed data set's k = 8
+    // error by numpy's SVD (an independent PCA)
+    let rec = &v["recording"];
+    let (mut off, mut all) = (0.0f64, 0.0f64);
+    for (p, t) in ds.forces.iter().zip(targets) {
+        for (f, tf) in p.iter().zip(t) {
+            for c in 0..NUM_CHANNELS {
+                all += f[c] as f64;
+                if tf[c] == 0.0 {
+                    off += f[c] as f64;
+                }
+            }
+        }
+    }
+    assert!((rec["off_target_share"].as_f64().unwrap() - off / all).abs() < 1e-12, "{rec}");
+    assert!((0.0..=1.0).contains(&rec["loaded_within_10pct"].as_f64().unwrap()));
+    let per_type_n: u64 = rec["per_type"].as_object().unwrap().values().map(|t| t["n"].as_u64().unwrap()).sum();
+    assert_eq!(per_type_n, 24);
+    let code = "import numpy, sys\nd = numpy.load(sys.argv[1])\nF = numpy.where(d['targets'] > 0, d['forces'], 0).astype(numpy.float64)\nX = F.reshape(-1, 18)\nmu = X.mean(0)\nV = numpy.linalg.svd(X - mu, full_matrices=False)[2][:8]\nR = (X - mu) @ V.T @ V + mu\ne = numpy.sqrt(((R - X) ** 2).reshape(len(F), -1).mean(1)).mean()\nprint(100 * e)";
+    let out = Command::new(python()).arg("-c").arg(code).arg(&a).output().unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let np_zeroed: f64 = String::from_utf8_lossy(&out.stdout).trim().parse().unwrap();
+    let zeroed = rec["rmse_pct_off_target_zeroed"].as_f64().unwrap();
+    assert!((zeroed - np_zeroed).abs() < 1e-4 * np_zeroed.max(1e-3), "zeroed k = 8 error {zeroed} % vs numpy {np_zeroed} %");
     // Fig. 11: grasp quality of demonstrated vs decoded forces on the recorded final contacts
     let chans = ds.final_contact_channel.as_ref().expect("demos record the contacts' channels");
     assert!(chans.iter().flatten().any(Option::is_some), "some final contact is on a touch sensor");
