@@ -24,7 +24,7 @@ pub struct CalibrateArgs {
     #[arg(long)]
     pub coactivation: bool,
     /// Calibrate only this object's grasps (repeat for several); the other objects' entries are
-    /// copied from the table the library embeds. Default: every object (the objects run in parallel: about 4 minutes on 2 cores).
+    /// copied from the table the library embeds. Default: every object (in parallel: 3 min 18 s on 2 cores).
     #[arg(long = "object", value_name = "NAME")]
     pub objects: Vec<String>,
 }
@@ -72,7 +72,10 @@ pub fn run(args: &CalibrateArgs) -> ExitCode {
                     table.insert(key, offset);
                 }
             }
-            None => eprintln!("{:<33} no candidate holds", key.replace('/', " ")),
+            None => {
+                let (object, grasp) = key.split_once('/').expect("object/grasp");
+                eprintln!("{object:<12} {grasp:<20} no candidate holds");
+            }
         }
     }
     eprintln!("{held} of {total} calibrated grasps hold with their calibrated pre-shape");

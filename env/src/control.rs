@@ -17,6 +17,12 @@
 //! of 20 of 41 grasps, on the calibration lattice of 18 offsets of the time: `synergrasp
 //! calibrate [--extensors]`), because the unloaded phalanges
 //! that help hold in the pull-only mode are held off the object; so pull-only is the default.
+//! With `coactivation` (pull-only still), every tendon of a digit that has a loaded channel
+//! pulls as much as the digit's balance needs, so a pad force comes from the distal, middle and
+//! proximal tendons together instead of curling the finger onto its other phalanges. Measured
+//! (`synergrasp check --tracking`, channels in contact within 10 %): pull-only 93 of 173,
+//! co-activation 133 of 184, extensors 156 of 180; held after their own calibration 24 of 41
+//! (pull-only) and 19 of 41 (co-activation).
 //!
 //! **Feedback.** A PI loop on each channel's touch sensor, low-pass filtered, corrects the
 //! commanded force: f_cmd = f* + Kp (f* - f) + Ki int (f* - f) dt. It integrates only while the
