@@ -24,7 +24,7 @@ def test_scene_xml_is_the_current_scene_with_its_preshape_as_keyframe_0():
 
 
 def test_rgb_array_frames_show_the_lift():
-    env = synergrasp.GraspEnv(action_type="static", object="can", grasp_type="prismatic_3_finger", render_mode="rgb_array", width=120, height=90)
+    env = synergrasp.GraspEnv(action_type="static", object="marker", grasp_type="small_diameter", render_mode="rgb_array", width=120, height=90)
     env.reset(seed=0)
     first = env.render()
     assert first.shape == (90, 120, 3) and first.dtype == np.uint8
@@ -33,9 +33,12 @@ def test_rgb_array_frames_show_the_lift():
         _, _, term, trunc, info = env.step(np.zeros(8, np.float32))
         if term or trunc:
             break
-    assert info["is_success"]  # the zero action (the static space's centre) holds the can
+    # the zero action (the static space's centre, the shipped data set's mean pattern) holds the
+    # marker in a small-diameter wrap (it depends on the shipped models: which pairs it holds is
+    # printed by checking each with np.zeros(8) as here)
+    assert info["is_success"]
     last = env.render()
-    assert np.abs(first.astype(int) - last).mean() > 1  # hand and can rose 10 cm
+    assert np.abs(first.astype(int) - last).mean() > 1  # hand and marker rose 10 cm
     env.close()
     env.close()  # twice is fine
 

@@ -50,7 +50,7 @@ pub fn run(args: &CalibrateArgs) -> ExitCode {
     // the objects are independent: one world per object, calibrated in parallel (rayon); the
     // report is printed in the object order
     use rayon::prelude::*;
-    let per_object: Vec<Vec<(String, Option<([f64; 3], String)>)>> =
+    let per_object: Vec<Vec<Calibrated>> =
         objects().par_iter().filter(|o| chosen(o.name)).map(|o| calibrate_object(args, o.name)).collect();
     let mut table = BTreeMap::new();
     for o in objects().iter().filter(|o| !chosen(o.name)) {
@@ -62,7 +62,7 @@ pub fn run(args: &CalibrateArgs) -> ExitCode {
         }
     }
     let (mut held, mut total) = (0, 0);
-    for (key, result) in per_object.into_iter().flatten() {
+    for Calibrated { key, result } in per_object.into_iter().flatten() {
         total += 1;
         match result {
             Some((offset, line)) => {
@@ -94,9 +94,16 @@ pub fn run(args: &CalibrateArgs) -> ExitCode {
 /// offset with the most support.
 const MIN_SUPPORT: usize = 2;
 
-/// Calibrates every afforded grasp of one object: per grasp its table key and, when some
-/// offset holds, the chosen offset and its report line.
-fn calibrate_object(args: &CalibrateArgs, object: &str) -> Vec<(String, Option<([f64; 3], String)>)> {
+/// The calibration of one (object, grasp type).
+struct Calibrated {
+    /// The table key, `object/grasp`.
+    key: String,
+    /// When some offset holds: the chosen offset and its report line.
+    result: Option<([f64; 3], String)>,
+}
+
+/// Calibrates every afforded grasp of one object.
+fn calibrate_object(args: &CalibrateArgs, object: &str) -> Vec<Calibrated> {
     let grid = calibration_grid();
     let mut world = World::new(&HandSpec::default(), object).expect("every object builds");
     world.control.extensors = args.extensors;
@@ -138,7 +145,7 @@ fn calibrate_object(args: &CalibrateArgs, object: &str) -> Vec<(String, Option<(
             );
             (offset, line)
         });
-        out.push((format!("{object}/{g}"), result));
+        out.push(Calibrated { key: format!("{object}/{g}"), result });
     }
     out
 }
