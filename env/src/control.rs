@@ -32,6 +32,7 @@
 use mujoco_rs::mujoco_c::{mj_contactForce, mj_jac};
 use mujoco_rs::prelude::*;
 use mujoco_rs::wrappers::mj_model::MjtObjBase as MjtObj;
+use synergrasp_synergies::channels::Region;
 use synergrasp_synergies::{CHANNELS, NUM_CHANNELS};
 
 /// Settings of the force controller.
@@ -255,11 +256,12 @@ impl ForceController {
             }
         }
         // back-substitution through the tendon moment arms
+        // per hand region (`Region` order: thumb .. little, palm): whether a channel is loaded;
+        // the palm pads are independent slides, so the palm never co-activates
         let mut digit_loaded = [false; 6];
-        for (k, &t) in targets.iter().enumerate() {
-            digit_loaded[CHANNELS_DIGIT[k]] |= t > 0.0;
+        for (c, &t) in CHANNELS.iter().zip(targets) {
+            digit_loaded[c.region as usize] |= t > 0.0 && c.region != Region::Palm;
         }
-        digit_loaded[5] = false; // the palm pads are independent
         let mut force = [0.0; NUM_CHANNELS];
         let mut solved = [false; NUM_CHANNELS];
         for s in &self.order {
@@ -274,7 +276,7 @@ impl ForceController {
                 // every tendon of a digit takes part, loaded or not: the unloaded ones hold the
                 // proximal joints against the torques of the pressing ones
                 (t / arm).clamp(-self.ctrl_max, self.ctrl_max)
-            } else if targets[s.channel] > 0.0 || (self.cfg.coactivation && digit_loaded[CHANNELS_DIGIT[s.channel]]) {
+            } else if targets[s.channel] > 0.0 || (self.cfg.coactivation && digit_loaded[CHANNELS[s.channel].region as usize]) {
                 (t / arm).clamp(0.0, self.ctrl_max)
             } else {
                 0.0
@@ -329,10 +331,6 @@ impl ForceController {
         }
     }
 }
-
-/// The digit of each channel (thumb, index, middle, ring, little; 5: each palm pad is its own
-/// tendon, so the palm counts as no digit for co-activation).
-const CHANNELS_DIGIT: [usize; NUM_CHANNELS] = [0, 0, 1, 1, 1, 2, 2, 2, 3, 3, 3, 4, 4, 4, 5, 5, 5, 5];
 
 fn chan(name: &str) -> usize {
     CHANNELS.iter().position(|c| c.name == name).unwrap_or_else(|| panic!("channel {name}"))

@@ -271,3 +271,46 @@ fn out_of_range_hand_parameters_are_errors_naming_the_field_and_range() {
         assert!((w.hand.hand_length() - 0.108 * h).abs() < 1e-12);
     }
 }
+
+/// Co-activation (`ForceControlConfig::coactivation`): with only a fingertip loaded, the
+/// finger's middle and proximal tendons pull too (never push), the digits without a loaded
+/// channel and the palm pads stay slack; without it only the loaded channels' tendons pull.
+/// On the fixed box, the prismatic grasps then track every loaded channel in contact within
+/// 10 % (pull-only they do not: the fingers curl onto their unloaded phalanges).
+#[test]
+fn coactivation_pulls_every_tendon_of_a_loaded_digit_and_tracks_the_box() {
+    use synergrasp_env::control::ForceController;
+    let mut target = [0.0; 18];
+    target[2] = 3.0; // index_dp
+    target[16] = 3.0; // palm_distal_radial
+    for coactivation in [false, true] {
+        let mut w = world("box");
+        w.control.coactivation = coactivation;
+        w.reset_to("prismatic_4_finger").unwrap();
+        let mut ctl = ForceController::new(w.data.model(), w.control.clone());
+        ctl.apply(&mut w.data, &target);
+        let t = ctl.tendon_force;
+        assert!(t.iter().all(|&f| f >= 0.0), "a pull-only mode pushes: {t:?}");
+        assert!(t[2] > 0.0 && t[16] > 0.0, "{t:?}");
+        assert_eq!(t[3] > 0.0 || t[4] > 0.0, coactivation, "index_mp/index_pp with coactivation {coactivation}: {t:?}");
+        for (c, &f) in t.iter().enumerate() {
+            if !(2..=4).contains(&c) && c != 16 {
+                assert_eq!(f, 0.0, "{} pulls with coactivation {coactivation}", CHANNELS[c].name);
+            }
+        }
+    }
+    for grasp in ["prismatic_4_finger", "prismatic_3_finger"] {
+        let mut within = [0; 2];
+        for (k, coactivation) in [false, true].into_iter().enumerate() {
+            let mut w = world("box");
+            w.control.coactivation = coactivation;
+            let errors = w.tracking_trial(grasp, 5.0).unwrap().tracking_errors();
+            assert!(errors.len() >= 3, "{grasp}: {errors:?}");
+            within[k] = errors.iter().filter(|(_, e)| e.abs() < 0.10).count();
+            if coactivation {
+                assert_eq!(within[k], errors.len(), "{grasp} with coactivation: {errors:?}");
+            }
+        }
+        assert!(within[0] < within[1], "{grasp}: pull-only {} vs co-activation {} channels within 10 %", within[0], within[1]);
+    }
+}
