@@ -217,24 +217,22 @@ fn recording_report(ds: &Dataset, cfg: &StaticConfig) -> Result<Option<Recording
     let Some(targets) = &ds.targets else { return Ok(None) };
     let ratio = |a: f64, b: f64| if b > 0.0 { a / b } else { 0.0 };
     let mut per_type = BTreeMap::new();
+    // the totals are the sums of the types' sums (every grasp has one type)
+    let (mut off, mut all, mut touching, mut within) = (0.0, 0.0, 0, 0);
     for feix in ds.grasp_types_present() {
         let idx = ds.indices_of_type(feix);
-        let (off, all, touching, within) = recording_sums(ds, targets, &idx);
-        per_type.insert(type_name(feix), RecordingType { n: idx.len(), off_target_share: ratio(off, all), loaded_within_10pct: ratio(within as f64, touching as f64) });
+        let (o, a, t, w) = recording_sums(ds, targets, &idx);
+        per_type.insert(type_name(feix), RecordingType { n: idx.len(), off_target_share: ratio(o, a), loaded_within_10pct: ratio(w as f64, t as f64) });
+        (off, all, touching, within) = (off + o, all + a, touching + t, within + w);
     }
-    let (off, all, touching, within) = recording_sums(ds, targets, &(0..ds.len()).collect::<Vec<_>>());
-    let mut zeroed = ds.clone();
-    for (p, t) in zeroed.forces.iter_mut().zip(targets) {
-        for (f, tf) in p.iter_mut().zip(t) {
-            for c in 0..NUM_CHANNELS {
-                if tf[c] == 0.0 {
-                    f[c] = 0.0;
-                }
-            }
-        }
-    }
-    let pca = synergrasp_synergies::pca::Pca::fit_dataset(&zeroed, cfg.k).map_err(|e| e.to_string())?;
-    let rmse = mean(&zeroed.forces.iter().map(|p| pattern_rmse(p, &pca.reconstruct(p)) * ds.max_force_n).collect::<Vec<_>>());
+    let zeroed: Vec<Pattern> = ds
+        .forces
+        .iter()
+        .zip(targets)
+        .map(|(p, t)| std::array::from_fn(|s| std::array::from_fn(|c| if t[s][c] == 0.0 { 0.0 } else { p[s][c] })))
+        .collect();
+    let pca = synergrasp_synergies::pca::Pca::fit(zeroed.iter().flatten(), cfg.k).map_err(|e| e.to_string())?;
+    let rmse = mean(&zeroed.iter().map(|p| pattern_rmse(p, &pca.reconstruct(p)) * ds.max_force_n).collect::<Vec<_>>());
     Ok(Some(RecordingReport {
         off_target_share: ratio(off, all),
         loaded_within_10pct: ratio(within as f64, touching as f64),

@@ -255,13 +255,13 @@ impl ForceController {
                 self.tau[dof] += k * (q[qa] - r);
             }
         }
-        // back-substitution through the tendon moment arms
-        // per hand region (`Region` order: thumb .. little, palm): whether a channel is loaded;
-        // the palm pads are independent slides, so the palm never co-activates
+        // per hand region (`Region` order: thumb .. little, palm), for co-activation: whether
+        // a channel is loaded; the palm pads are independent slides, so the palm never counts
         let mut digit_loaded = [false; 6];
         for (c, &t) in CHANNELS.iter().zip(targets) {
             digit_loaded[c.region as usize] |= t > 0.0 && c.region != Region::Palm;
         }
+        // back-substitution through the tendon moment arms
         let mut force = [0.0; NUM_CHANNELS];
         let mut solved = [false; NUM_CHANNELS];
         for s in &self.order {

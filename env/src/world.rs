@@ -381,7 +381,7 @@ impl HoldTrial {
     /// The share of the measured force (sum over channels) that lands on channels without a
     /// target: phalanges the grasp type does not load, pressed by the loaded ones' tendons
     /// (0 when nothing is measured).
-    pub fn off_pattern_share(&self) -> f64 {
+    pub fn off_target_share(&self) -> f64 {
         let total: f64 = self.measured.iter().sum();
         let off: f64 = (0..NUM_CHANNELS).filter(|&i| self.target[i] == 0.0).map(|i| self.measured[i]).sum();
         if total > 0.0 { off / total } else { 0.0 }
@@ -391,15 +391,12 @@ impl HoldTrial {
     /// steady contact tracks it within 10 %, and less than 10 % of the measured force lands on
     /// channels without a target.
     pub fn on_pattern(&self) -> bool {
-        self.tracking_errors().iter().all(|(_, e)| e.abs() < 0.10) && self.off_pattern_share() < 0.10
+        self.tracking_errors().iter().all(|(_, e)| e.abs() < 0.10) && self.off_target_share() < 0.10
     }
 
     /// The channel with the largest relative steady-state tracking error, and that error.
     pub fn tracking_error(&self) -> Option<(usize, f64)> {
-        (0..NUM_CHANNELS)
-            .filter(|&i| self.target[i] > 0.0 && self.steady_contact[i])
-            .map(|i| (i, (self.measured[i] - self.target[i]) / self.target[i]))
-            .max_by(|a, b| a.1.abs().total_cmp(&b.1.abs()))
+        self.tracking_errors().into_iter().max_by(|a, b| a.1.abs().total_cmp(&b.1.abs()))
     }
 }
 

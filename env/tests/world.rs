@@ -108,13 +108,13 @@ fn calibrated_pre_shapes_hold_on_their_own_pattern_where_one_does() {
     for (object, grasp) in [("screwdriver", "small_diameter"), ("box", "parallel_extension"), ("jar_lid", "power_disk")] {
         let t = world(object).hold_trial(grasp, synergrasp_env::world::TRIAL_FORCE_N).unwrap();
         assert!(t.held, "{object} {grasp}: displacement {:.4} m", t.displacement);
-        assert!(t.on_pattern(), "{object} {grasp}: {:.0} % of the force off the pattern, errors {:?}", 100.0 * t.off_pattern_share(), t.tracking_errors());
+        assert!(t.on_pattern(), "{object} {grasp}: {:.0} % of the force off the pattern, errors {:?}", 100.0 * t.off_target_share(), t.tracking_errors());
     }
 }
 
-/// The off-pattern share and the on-pattern rule on hand-made readings.
+/// The off-target share and the on-pattern rule on hand-made readings.
 #[test]
-fn off_pattern_share_counts_the_force_on_channels_without_a_target() {
+fn off_target_share_counts_the_force_on_channels_without_a_target() {
     let mut target = [0.0; 18];
     target[0] = 5.0;
     target[2] = 5.0;
@@ -134,7 +134,7 @@ fn off_pattern_share_counts_the_force_on_channels_without_a_target() {
         warnings: 0,
         quality: None,
     };
-    assert!((t.off_pattern_share() - 0.1).abs() < 1e-12, "{}", t.off_pattern_share());
+    assert!((t.off_target_share() - 0.1).abs() < 1e-12, "{}", t.off_target_share());
     t.measured[1] = 1.2; // 1.2 of 11.1 N: 10.8 %
     assert!(!t.on_pattern());
     t.measured[1] = 1.0; // 9.2 %
@@ -142,7 +142,7 @@ fn off_pattern_share_counts_the_force_on_channels_without_a_target() {
     t.measured[2] = 4.4; // -12 %
     assert!(!t.on_pattern());
     t.measured = [0.0; 18];
-    assert_eq!(t.off_pattern_share(), 0.0);
+    assert_eq!(t.off_target_share(), 0.0);
 }
 
 /// Known failures of force tracking in the hold trial (the loaded channels are not in

@@ -376,8 +376,46 @@ pub fn record_dataset(cfg: &RecordConfig, progress: &dyn RecordProgress) -> Resu
     if all.is_empty() {
         return Err(invalid("recording", "no grasp held: nothing to record".into()));
     }
-    let measured_max = all.iter().flat_map(|d| d.forces_n.iter().flatten()).fold(0.0f64, |a, &b| a.max(b));
-    let max_force_n = match cfg.max_force_n {
+    let ds = dataset_of(&all, cfg.max_force_n)?;
+
+    // 4. the summary
+    let types = quota
+        .iter()
+        .enumerate()
+        .map(|(t, &(grasp, q))| {
+            let mut objects: Vec<String> = kept[t].iter().map(|d| d.object.clone()).collect();
+            objects.sort();
+            objects.dedup();
+            TypeSummary {
+                grasp: grasp.into(),
+                quota: q,
+                recorded: kept[t].len(),
+                attempts: attempts[t],
+                dropped: dropped[t],
+                objects,
+                not_holding: not_holding.get(grasp).cloned().unwrap_or_default(),
+            }
+        })
+        .collect();
+    let summary = Summary {
+        seed: cfg.seed,
+        grasps: ds.len(),
+        dropped: dropped.iter().sum(),
+        max_force_n: ds.max_force_n,
+        wall_s: t0.elapsed().as_secs_f64(),
+        pilot: pilot_table,
+        types,
+    };
+    Ok(Recording { dataset: ds, summary, not_recordable: dead.iter().map(|s| s.to_string()).collect() })
+}
+
+/// The data set of `demos`, in their order: forces and targets normalised by `max_force_n`
+/// (default: the largest touch reading among them; one below it is an error), with seeds,
+/// durations, final contacts and their channels.
+pub fn dataset_of(demos: &[&Demonstration], max_force_n: Option<f64>) -> Result<Dataset> {
+    let objs = objects();
+    let measured_max = demos.iter().flat_map(|d| d.forces_n.iter().flatten()).fold(0.0f64, |a, &b| a.max(b));
+    let max_force_n = match max_force_n {
         Some(m) if m < measured_max => return Err(invalid("max_force_n", format!("{m} N is below the largest measured force {measured_max:.3} N"))),
         Some(m) => m,
         None => measured_max,
@@ -388,7 +426,7 @@ pub fn record_dataset(cfg: &RecordConfig, progress: &dyn RecordProgress) -> Resu
     let mut contacts = Vec::new();
     let mut channels = Vec::new();
     let mut targets = Vec::new();
-    for d in &all {
+    for d in demos {
         let mut t = [[0.0f32; NUM_CHANNELS]; NUM_STEPS];
         for (i, row) in d.targets_n.iter().enumerate() {
             for c in 0..NUM_CHANNELS {
@@ -425,36 +463,7 @@ pub fn record_dataset(cfg: &RecordConfig, progress: &dyn RecordProgress) -> Resu
     ds.duration_s = Some(durations);
     ds.final_contacts = Some(contacts);
     ds.final_contact_channel = Some(channels);
-
-    // 4. the summary
-    let types = quota
-        .iter()
-        .enumerate()
-        .map(|(t, &(grasp, q))| {
-            let mut objects: Vec<String> = kept[t].iter().map(|d| d.object.clone()).collect();
-            objects.sort();
-            objects.dedup();
-            TypeSummary {
-                grasp: grasp.into(),
-                quota: q,
-                recorded: kept[t].len(),
-                attempts: attempts[t],
-                dropped: dropped[t],
-                objects,
-                not_holding: not_holding.get(grasp).cloned().unwrap_or_default(),
-            }
-        })
-        .collect();
-    let summary = Summary {
-        seed: cfg.seed,
-        grasps: ds.len(),
-        dropped: dropped.iter().sum(),
-        max_force_n,
-        wall_s: t0.elapsed().as_secs_f64(),
-        pilot: pilot_table,
-        types,
-    };
-    Ok(Recording { dataset: ds, summary, not_recordable: dead.iter().map(|s| s.to_string()).collect() })
+    Ok(ds)
 }
 
 #[cfg(test)]
