@@ -5,8 +5,9 @@
 //! It shows which phalanx carries the force when a channel does not track.
 //!
 //! `cargo run --release -p synergrasp-env --example trace -- OBJECT GRASP [--coactivation |
-//! --extensors] [--qpos FILE]` (`--qpos` writes the final qpos, space-separated, for rendering
-//! the state in the scene that `synergrasp scene` writes).
+//! --extensors] [--qpos FILE]` (`--qpos` writes the qpos at every printed time, one
+//! space-separated line each, the last the final state, for rendering the states in the scene
+//! that `synergrasp scene` writes).
 use mujoco_rs::mujoco_c::mj_contactForce;
 use mujoco_rs::wrappers::mj_model::MjtObjBase as MjtObj;
 use synergrasp_env::World;
@@ -47,6 +48,7 @@ fn main() {
         println!("thumb pad normal . index pad normal = {:.2} (opposed pads: -1)", n[0] * ni[0] + n[1] * ni[1] + n[2] * ni[2]);
         println!("thumb pad lever arms (tau per N along the pad normal): {}", tau.join(" "));
     }
+    let mut frames: Vec<String> = Vec::new();
     for step in 0..(1.2 / dt) as usize {
         let ramp = (step as f64 * dt / 0.3).min(1.0);
         let now: [f64; 18] = std::array::from_fn(|i| ramp * target[i]);
@@ -54,6 +56,7 @@ fn main() {
         w.data.step();
         if step % 50 == 49 || step < 40 && step % 5 == 0 {
             let q = w.data.qpos();
+            frames.push(q.iter().map(|v| format!("{v}")).collect::<Vec<_>>().join(" "));
             let ang: Vec<String> = qa.iter().map(|&i| format!("{:.0}", q[i].to_degrees())).collect();
             let tf: Vec<String> = (0..18).filter(|&i| ctl.tendon_force[i] != 0.0).map(|i| format!("{}={:.1}", CHANNELS[i].name, ctl.tendon_force[i])).collect();
             let t = w.touch();
@@ -75,7 +78,6 @@ fn main() {
         }
     }
     if let Some(path) = qpos_out {
-        let q: Vec<String> = w.data.qpos().iter().map(|v| format!("{v}")).collect();
-        std::fs::write(path, q.join(" ")).unwrap();
+        std::fs::write(path, frames.join("\n") + "\n").unwrap();
     }
 }

@@ -295,6 +295,43 @@ pub fn compute(
             need[d] = -0.003;
         }
     }
+    // 4c. a sphere grasp: the thumb opposes the fingers, its pad onto the object's surface on
+    //     the far side from the fingers' pads, level with the centre, by inverse kinematics
+    //     (closing the fixed "around" posture it missed the ball, and the fingers alone pushed
+    //     it out of the hand: the tennis ball's precision sphere held from none of the
+    //     calibration's offsets, with this from 6 of 75; its power sphere then holds on its
+    //     own pattern)
+    if let GraspTarget::Around { center, radius, approach, .. } = *target
+        && g.family == Family::Sphere
+        && p.digits[0].iter().any(|(_, o, c)| o != c)
+    {
+        let c = v3(center) + rest;
+        let a = v3(approach).normalize();
+        let saved = data.qpos().to_vec();
+        for d in 1..5 {
+            for (j, _, closed) in &p.digits[d] {
+                data.qpos_mut()[qadr(&format!("{}_{j}", DIGITS[d]))] = closed.to_radians();
+            }
+        }
+        data.forward_kinematics();
+        let fingers: Vec<Vector3<f64>> = (1..5)
+            .filter(|&d| p.digits[d] != tucked())
+            .map(|d| site(&data, &format!("rh_{}_dp_site", DIGITS[d])))
+            .collect();
+        data.qpos_mut().copy_from_slice(&saved);
+        data.forward_kinematics();
+        let fmean = fingers.iter().sum::<Vector3<f64>>() / fingers.len().max(1) as f64;
+        let away = c - fmean;
+        let u = (away - a * a.dot(&away)).normalize();
+        let (q, n) = object.nearest_surface_point((c + u * 1.5 * radius - rest).into());
+        let n = v3(n);
+        let goal = v3(q) + rest + n * GAP;
+        let x = pad_ik(model, &mut data, &p.digits[0], 0, goal, -n, &qadr, (&ids.digit_geoms[0], &obstacles));
+        for (joint, v) in p.digits[0].iter_mut().zip(x) {
+            joint.2 = v.to_degrees();
+        }
+        need[0] = -0.003;
+    }
     for d in 0..5 {
         let (mut lo, mut hi) = (0.0, 1.0);
         let set_digit = |data: &mut MjData<&MjModel>, alpha: f64| {
