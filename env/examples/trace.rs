@@ -71,6 +71,28 @@ fn main() {
                 }
             }
             println!("  contacts {}", cs.join(" "));
+            // loaded channels: what the controller sees and asks (demand = target + kp e + integral)
+            // and the torque per N of its contact normal on each joint of the digit (mm)
+            let (pts, nrm) = ctl.contact_frames();
+            let m = w.data.model();
+            let nv = m.ffi().nv as usize;
+            let mut jac = vec![0.0; 3 * nv];
+            for i in (0..18).filter(|&i| now[i] > 0.0) {
+                let body = unsafe { *m.ffi().site_bodyid.add(m.name_to_id(MjtObj::mjOBJ_SITE, &format!("rh_{}_site", CHANNELS[i].name)).unwrap()) };
+                unsafe { mujoco_rs::mujoco_c::mj_jac(m.ffi(), w.data.ffi(), jac.as_mut_ptr(), std::ptr::null_mut(), &pts[i], body) };
+                let digit = CHANNELS[i].name.split('_').next().unwrap();
+                let levers: Vec<String> = (0..m.ffi().njnt as usize)
+                    .filter_map(|j| {
+                        let name = m.id_to_name(MjtObj::mjOBJ_JOINT, j)?;
+                        if !name.starts_with(&format!("rh_{digit}_")) { return None; }
+                        let v = unsafe { *m.ffi().jnt_dofadr.add(j) as usize };
+                        let l = jac[v] * nrm[i][0] + jac[nv + v] * nrm[i][1] + jac[2 * nv + v] * nrm[i][2];
+                        Some(format!("{}={:.1}", &name[3 + digit.len() + 1..], 1e3 * l))
+                    })
+                    .collect();
+                let e = now[i] - ctl.filtered()[i];
+                println!("  ctl {} filtered={:.2} demand={:.2} tendon={:.1} levers[mm] {}", CHANNELS[i].name, ctl.filtered()[i], now[i] + 0.3 * e + ctl.integral()[i], ctl.tendon_force[i], levers.join(" "));
+            }
             let obj = w.ids.object_geoms[0];
             let gids: Vec<(&str, usize)> = ["rh_thumb_dp_pad", "rh_thumb_dp", "rh_thumb_pp", "rh_index_dp_pad"].iter().map(|n| (*n, w.model().name_to_id(MjtObj::mjOBJ_GEOM, n).unwrap())).collect();
             let dist: Vec<String> = gids.iter().map(|(n, g)| format!("{n}={:.1}mm", 1e3 * w.data.geom_distance(*g, obj, 0.05, None))).collect();

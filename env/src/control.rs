@@ -200,6 +200,18 @@ impl ForceController {
         &self.filtered
     }
 
+    /// The feedback integrators (N), per channel.
+    pub fn integral(&self) -> &[f64; NUM_CHANNELS] {
+        &self.integral
+    }
+
+    /// Per channel, the contact point and normal (the direction the hand pushes) of the last
+    /// [`apply`](Self::apply): force-weighted over its contacts, or its site centre and palmar
+    /// direction when it touched nothing.
+    pub fn contact_frames(&self) -> (&[[f64; 3]; NUM_CHANNELS], &[[f64; 3]; NUM_CHANNELS]) {
+        (&self.point, &self.normal)
+    }
+
     /// Computes the tendon controls for the targets (N) and writes them into `data.ctrl`.
     /// Call once per physics step, before `mj_step`.
     pub fn apply<M: mujoco_rs::wrappers::mj_model::traits::ModelType>(&mut self, data: &mut MjData<M>, targets: &[f64; NUM_CHANNELS]) {

@@ -58,14 +58,26 @@ struct FingerGeom {
     radius: f64,
     /// Whether it sits on the ulnar half of the palm (moves with the palm arch).
     ulnar: bool,
+    /// Turn of the distal phalanx about its long axis, degrees towards the thumb (the pad then
+    /// faces the thumb partly), with the DIP still flexing about the middle phalanx's axis.
+    pad_twist: f64,
 }
 
 const FINGERS: [FingerGeom; 4] = [
-    FingerGeom { name: "index", mcp_x: 1.00, mcp_y: 0.70, pp: 0.245, mp: 0.143, dp: 0.097, radius: 0.047, ulnar: false },
-    FingerGeom { name: "middle", mcp_x: 1.02, mcp_y: 0.23, pp: 0.266, mp: 0.170, dp: 0.108, radius: 0.048, ulnar: false },
-    FingerGeom { name: "ring", mcp_x: 0.98, mcp_y: -0.23, pp: 0.244, mp: 0.165, dp: 0.107, radius: 0.045, ulnar: true },
-    FingerGeom { name: "little", mcp_x: 0.90, mcp_y: -0.68, pp: 0.204, mp: 0.117, dp: 0.093, radius: 0.040, ulnar: true },
+    FingerGeom { name: "index", mcp_x: 1.00, mcp_y: 0.70, pp: 0.245, mp: 0.143, dp: 0.097, radius: 0.047, ulnar: false, pad_twist: INDEX_PAD_TWIST },
+    FingerGeom { name: "middle", mcp_x: 1.02, mcp_y: 0.23, pp: 0.266, mp: 0.170, dp: 0.108, radius: 0.048, ulnar: false, pad_twist: 0.0 },
+    FingerGeom { name: "ring", mcp_x: 0.98, mcp_y: -0.23, pp: 0.244, mp: 0.165, dp: 0.107, radius: 0.045, ulnar: true, pad_twist: 0.0 },
+    FingerGeom { name: "little", mcp_x: 0.90, mcp_y: -0.68, pp: 0.204, mp: 0.117, dp: 0.093, radius: 0.040, ulnar: true, pad_twist: 0.0 },
 ];
+
+/// The index pad's turn towards the thumb (degrees, see `FingerGeom::pad_twist`). The human
+/// index pulp meets the thumb's in a pinch because the flexed index pronates and its pulp wraps
+/// round the tip. Without it no thumb posture could oppose its pad to the index pad in a
+/// human-like pinch posture (index MCP up to 60, PIP up to 70, DIP up to 40 degrees): the best
+/// pad normals made 120 to 130 degrees at 1.8 to 5 cm apart (a development search over the
+/// thumb's and the index's joints; the thumb pad faces back towards its base when it curls,
+/// and the untwisted index pad faces that base too); with 50 degrees they oppose exactly.
+pub const INDEX_PAD_TWIST: f64 = 50.0;
 
 /// Thumb lengths (fractions of hand length): metacarpal, proximal, distal phalanx.
 const THUMB_MC: f64 = 0.251;
@@ -335,8 +347,16 @@ fn finger(w: &mut String, fg: &FingerGeom, l: f64, pl: f64, hw: f64, ht: f64, in
     writeln!(w, r#"{i2}<body name="rh_{n}_mp" pos="{} 0 0">"#, f(lpp)).unwrap();
     writeln!(w, r#"{i3}<joint name="rh_{n}_pip" range="0 100"/>"#).unwrap();
     phalanx(w, &i3, &format!("{n}_mp"), lmp, 0.95 * r, Some(&format!("{n}_mp")), false);
-    writeln!(w, r#"{i3}<body name="rh_{n}_dp" pos="{} 0 0">"#, f(lmp)).unwrap();
-    writeln!(w, r#"{i4}<joint name="rh_{n}_dip" range="0 80"/>"#).unwrap();
+    if fg.pad_twist == 0.0 {
+        writeln!(w, r#"{i3}<body name="rh_{n}_dp" pos="{} 0 0">"#, f(lmp)).unwrap();
+        writeln!(w, r#"{i4}<joint name="rh_{n}_dip" range="0 80"/>"#).unwrap();
+    } else {
+        // turned about x (towards the thumb, +y, the pad is at -z); the DIP axis is the middle
+        // phalanx's y written in the turned frame
+        let t = fg.pad_twist.to_radians();
+        writeln!(w, r#"{i3}<body name="rh_{n}_dp" pos="{} 0 0" quat="{} {} 0 0">"#, f(lmp), f((t / 2.0).cos()), f((t / 2.0).sin())).unwrap();
+        writeln!(w, r#"{i4}<joint name="rh_{n}_dip" axis="0 {} {}" range="0 80"/>"#, f(t.cos()), f(-t.sin())).unwrap();
+    }
     phalanx(w, &i4, &format!("{n}_dp"), ldp, 0.9 * r, Some(&format!("{n}_dp")), true);
     writeln!(w, r#"{i4}<site name="rh_{n}_tip" pos="{} 0 0" size="0.002" type="sphere"/>"#, f(ldp)).unwrap();
     writeln!(w, "{i3}</body>").unwrap();

@@ -103,6 +103,15 @@ fn posture(g: &GraspType) -> Posture {
         Family::Pad => match g.name {
             "parallel_extension" => (thumb_tip, finger((-10.0, 50.0), (0.0, 10.0), (0.0, 0.0))),
             "tip_pinch" => (thumb_tip, finger((0.0, 40.0), (20.0, 60.0), (10.0, 40.0))),
+            // pulp to pulp: the thumb abducted in front of the palm, turned and nearly straight,
+            // its pad on the index pad (which the index's pad twist turns towards it), the
+            // index spread towards the ulnar side; closed: the pads opposed 3.5 cm apart (a
+            // development search over both digits' joints within a human pinch's index range,
+            // 5 degrees off the joint limits where it could)
+            "palmar_pinch" => {
+                set("index_mcp_abd", -15.0);
+                (thumb([77.0, -20.0, 40.0, -10.0, -15.0], [77.0, -14.0, 40.0, -4.0, -4.0]), finger((20.0, 54.0), (10.0, 29.0), (10.0, 32.0)))
+            }
             _ => (thumb_pinch, finger((0.0, 50.0), (10.0, 60.0), (0.0, 30.0))),
         },
         Family::Lateral => (thumb_over, finger((70.0, 70.0), (80.0, 80.0), (60.0, 60.0))),
