@@ -16,9 +16,10 @@ pub struct CheckArgs {
     /// Use the tendon actuators both ways (flexor-extensor pairs), see ForceControlConfig.
     #[arg(long)]
     pub extensors: bool,
-    /// Pulling only, let all tendons of a loaded digit pull (co-activation), see ForceControlConfig.
+    /// Without co-activation: only the loaded channels' tendons pull (the default before
+    /// co-activation), see ForceControlConfig.
     #[arg(long)]
-    pub coactivation: bool,
+    pub no_coactivation: bool,
     /// Only this object (default: all).
     #[arg(long)]
     pub object: Option<String>,
@@ -50,7 +51,7 @@ pub fn run(args: &CheckArgs) -> ExitCode {
             }
         };
         world.control.extensors = args.extensors;
-        world.control.coactivation = args.coactivation;
+        world.control.coactivation = !args.no_coactivation;
         if args.tracking {
             let (mut n, mut within) = (0, 0);
             for (g, _) in &o.affordances {

@@ -4,7 +4,7 @@
 //! force of every contact per geom pair; first the thumb pad's lever arm on each thumb joint.
 //! It shows which phalanx carries the force when a channel does not track.
 //!
-//! `cargo run --release -p synergrasp-env --example trace -- OBJECT GRASP [--coactivation |
+//! `cargo run --release -p synergrasp-env --example trace -- OBJECT GRASP [--no-coactivation |
 //! --extensors] [--qpos FILE]` (`--qpos` writes the qpos at every printed time, one
 //! space-separated line each, the last the final state, for rendering the states in the scene
 //! that `synergrasp scene` writes).
@@ -17,7 +17,7 @@ use synergrasp_synergies::CHANNELS;
 fn main() {
     let a: Vec<String> = std::env::args().collect();
     let mut w = World::new(&HandSpec::default(), &a[1]).unwrap();
-    w.control.coactivation = a.iter().any(|s| s == "--coactivation");
+    w.control.coactivation = !a.iter().any(|s| s == "--no-coactivation");
     w.control.extensors = a.iter().any(|s| s == "--extensors");
     let qpos_out = a.iter().position(|s| s == "--qpos").map(|i| a[i + 1].clone());
     w.reset_to(&a[2]).unwrap();

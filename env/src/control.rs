@@ -7,22 +7,31 @@
 //! this are tau = sum_k f_k J_k(p_k)^T n_k, plus the passive spring torque of each tendon-driven
 //! joint (gravity is compensated in the model, `gravcomp`). Each digit's tendons are then solved
 //! from tau by back-substitution from the distal joint, which only the distal tendon crosses, to
-//! the knuckle, using the tendon Jacobian (the fixed tendons' moment arms). By default the
-//! tendons only pull: a loaded channel's force is clipped to [0, max] and a channel without a
-//! target is slack. With `extensors`, every actuator acts both ways (a flexor-extensor pair):
-//! all of a digit's tendons take part and a channel without a target that touches is driven to
-//! zero force. Measured on the world check: extensors track a fixed object far better (158 of
-//! 181 channels in contact within 10 %, against 84 of 172 pulling only: `synergrasp check
-//! --tracking [--extensors]`) but hold fewer objects after their own calibration (10 instead
-//! of 20 of 41 grasps, on the calibration lattice of 18 offsets of the time: `synergrasp
-//! calibrate [--extensors]`), because the unloaded phalanges
-//! that help hold in the pull-only mode are held off the object; so pull-only is the default.
-//! With `coactivation` (pull-only still), every tendon of a digit that has a loaded channel
-//! pulls as much as the digit's balance needs, so a pad force comes from the distal, middle and
-//! proximal tendons together instead of curling the finger onto its other phalanges. Measured
-//! (`synergrasp check --tracking`, channels in contact within 10 %): pull-only 93 of 173,
-//! co-activation 133 of 184, extensors 156 of 180; held after their own calibration 24 of 41
-//! (pull-only) and 19 of 41 (co-activation).
+//! the knuckle, using the tendon Jacobian (the fixed tendons' moment arms). The tendons only
+//! pull: a tendon's force is clipped to [0, max]. By default (`coactivation`) every tendon of a
+//! digit that has a loaded channel pulls as much as the digit's balance needs, so a pad force
+//! comes from the distal, middle and proximal tendons together, as the flexors co-contract in a
+//! human pinch; a digit with no loaded channel is slack. Without co-activation only the loaded
+//! channels' tendons pull, and a fingertip target curls the finger until its other phalanges
+//! touch. With `extensors`, every actuator acts both ways (a flexor-extensor pair): all of a
+//! digit's tendons take part and a channel without a target that touches is driven to zero
+//! force. Measured on the world check, each mode after its own calibration (`synergrasp
+//! calibrate [--no-coactivation | --extensors]`, then `synergrasp check [--tracking]` with the
+//! same flag):
+//!
+//! | mode | fixed object: loaded channels in contact within 10 % | grasps held of 41 | held on their own pattern |
+//! |---|---|---|---|
+//! | co-activation (default) | 133 of 186 | 20 | 8 |
+//! | pull-only, no co-activation | 93 of 175 | 25 | 5 |
+//! | extensors | 153 of 183 | 18 | 9 |
+//!
+//! Co-activation is the default because it is the one mode in which 6 of the 7 analysed grasp
+//! types hold with every loaded channel in contact within 10 % (all but the lateral grasp);
+//! without it the palmar pinch does not track (on the box its thumb pad carries 34 % of the
+//! target, the index pad 25 %), with
+//! extensors neither the parallel extension nor the power disk does. The unloaded phalanges
+//! that the pull-only mode curls onto the object help it hold more pairs, at the price of force
+//! where the grasp type puts none.
 //!
 //! **Feedback.** A PI loop on each channel's touch sensor, low-pass filtered, corrects the
 //! commanded force: f_cmd = f* + Kp (f* - f) + Ki int (f* - f) dt. It integrates only while the
@@ -54,7 +63,7 @@ pub struct ForceControlConfig {
     /// others only pull.
     pub extensors: bool,
     /// Pulling only, let every tendon of a digit that has a loaded channel pull as much as
-    /// the digit's balance needs (default false): a pad force then comes from the distal,
+    /// the digit's balance needs (default true): a pad force then comes from the distal,
     /// middle and proximal tendons together, as the flexors co-contract in a human pinch.
     /// Off, only the loaded channels' tendons pull. Ignored with `extensors`.
     pub coactivation: bool,
@@ -62,7 +71,7 @@ pub struct ForceControlConfig {
 
 impl Default for ForceControlConfig {
     fn default() -> Self {
-        ForceControlConfig { kp: 0.3, ki: 15.0, filter_tau: 0.004, contact_threshold: 0.05, integral_limit: 10.0, extensors: false, coactivation: false }
+        ForceControlConfig { kp: 0.3, ki: 15.0, filter_tau: 0.004, contact_threshold: 0.05, integral_limit: 10.0, extensors: false, coactivation: true }
     }
 }
 

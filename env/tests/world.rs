@@ -83,15 +83,25 @@ fn analysed_grasps_hold_the_object_through_the_lift() {
 
 /// Force tracking in the hold trial (issue #2): on every channel that the pattern loads and
 /// that is in contact through the last second, the mean reading is within 10 % of its target.
-/// These analysed types meet it on the object named; see `synergrasp check` for the others.
+/// These analysed types meet it on the object named (6 of the 7; the lateral grasp does not,
+/// see `remaining_analysed_grasps_track_while_holding`); see `synergrasp check` for the others.
 #[test]
 fn analysed_grasps_track_their_targets_while_holding() {
-    let pairs = [("screwdriver", "small_diameter"), ("tennis_ball", "tripod"), ("tennis_ball", "prismatic_3_finger"), ("box", "parallel_extension")];
+    let pairs = [
+        ("screwdriver", "small_diameter"),
+        ("wood_block", "tripod"),
+        ("box", "parallel_extension"),
+        ("box", "palmar_pinch"),
+        ("wood_block", "palmar_pinch"),
+        ("wood_block", "prismatic_3_finger"),
+        ("jar_lid", "power_disk"),
+    ];
     for (object, grasp) in pairs {
         let t = world(object).hold_trial(grasp, synergrasp_env::world::TRIAL_FORCE_N).unwrap();
         assert!(t.held, "{object} {grasp}: displacement {:.4} m", t.displacement);
         let errors = t.tracking_errors();
-        assert!(errors.len() >= 3, "{object} {grasp}: only {} loaded channels in steady contact", errors.len());
+        // a pinch loads two pads: both must be in contact
+        assert!(errors.len() >= 2, "{object} {grasp}: only {} loaded channels in steady contact", errors.len());
         for (c, e) in errors {
             assert!(e.abs() < 0.10, "{object} {grasp}: {} tracks with error {:+.1} %", CHANNELS[c].name, 100.0 * e);
         }
@@ -101,11 +111,19 @@ fn analysed_grasps_track_their_targets_while_holding() {
 /// Where some calibration offset that is not a knife edge holds on the grasp's own pattern,
 /// the calibration chose one (`synergrasp calibrate`): the loaded channels in contact track
 /// within 10 % and less than 10 % of the force lands on channels without a target. These are
-/// the pairs whose lattice has such an offset with the default (pull-only) control (the tennis
-/// ball's power sphere has one too, but with a single holding neighbour).
+/// pairs whose lattice has such an offset with at least two holding neighbours, with the
+/// default control (co-activation).
 #[test]
 fn calibrated_pre_shapes_hold_on_their_own_pattern_where_one_does() {
-    for (object, grasp) in [("screwdriver", "small_diameter"), ("box", "parallel_extension"), ("jar_lid", "power_disk")] {
+    let pairs = [
+        ("marker", "small_diameter"),
+        ("screwdriver", "small_diameter"),
+        ("tennis_ball", "power_sphere"),
+        ("box", "palmar_pinch"),
+        ("wood_block", "palmar_pinch"),
+        ("jar_lid", "power_disk"),
+    ];
+    for (object, grasp) in pairs {
         let t = world(object).hold_trial(grasp, synergrasp_env::world::TRIAL_FORCE_N).unwrap();
         assert!(t.held, "{object} {grasp}: displacement {:.4} m", t.displacement);
         assert!(t.on_pattern(), "{object} {grasp}: {:.0} % of the force off the pattern, errors {:?}", 100.0 * t.off_target_share(), t.tracking_errors());
@@ -145,13 +163,13 @@ fn off_target_share_counts_the_force_on_channels_without_a_target() {
     assert_eq!(t.off_target_share(), 0.0);
 }
 
-/// Known failures of force tracking in the hold trial (the loaded channels are not in
-/// equilibrium on the object, or the thumb touches with the wrong phalanx): kept to show the
-/// gap, run with `--ignored`.
+/// Known failures of force tracking in the hold trial: in the lateral grasp the index's middle
+/// phalanx, the anvil, carries under half its target (the card rests on the index's other
+/// phalanges and knuckles too). Kept to show the gap, run with `--ignored`.
 #[test]
-#[ignore = "tracking within 10 % while holding is not met for these types yet; see issue #2"]
+#[ignore = "tracking within 10 % while holding is not met for the lateral grasp yet; see issue #2"]
 fn remaining_analysed_grasps_track_while_holding() {
-    for (object, grasp) in [("box", "palmar_pinch"), ("wood_block", "palmar_pinch"), ("card", "lateral")] {
+    for (object, grasp) in [("card", "lateral")] {
         let t = world(object).hold_trial(grasp, synergrasp_env::world::TRIAL_FORCE_N).unwrap();
         for (c, e) in t.tracking_errors() {
             assert!(e.abs() < 0.10, "{object} {grasp}: {} tracks with error {:+.1} %", CHANNELS[c].name, 100.0 * e);
@@ -275,10 +293,10 @@ fn out_of_range_hand_parameters_are_errors_naming_the_field_and_range() {
 /// Co-activation (`ForceControlConfig::coactivation`): with only a fingertip loaded, the
 /// finger's middle and proximal tendons pull too (never push), the digits without a loaded
 /// channel and the palm pads stay slack; without it only the loaded channels' tendons pull.
-/// On the fixed box, the prismatic grasps then track every loaded channel in contact within
-/// 10 % (pull-only they do not: the fingers curl onto their unloaded phalanges).
+/// On the fixed can, the prismatic grasps then track every loaded channel in contact within
+/// 10 % (without it they do not: the fingers curl onto their unloaded phalanges).
 #[test]
-fn coactivation_pulls_every_tendon_of_a_loaded_digit_and_tracks_the_box() {
+fn coactivation_pulls_every_tendon_of_a_loaded_digit_and_tracks_the_can() {
     use synergrasp_env::control::ForceController;
     let mut target = [0.0; 18];
     target[2] = 3.0; // index_dp
@@ -302,7 +320,7 @@ fn coactivation_pulls_every_tendon_of_a_loaded_digit_and_tracks_the_box() {
     for grasp in ["prismatic_4_finger", "prismatic_3_finger"] {
         let mut within = [0; 2];
         for (k, coactivation) in [false, true].into_iter().enumerate() {
-            let mut w = world("box");
+            let mut w = world("can");
             w.control.coactivation = coactivation;
             let errors = w.tracking_trial(grasp, 5.0).unwrap().tracking_errors();
             assert!(errors.len() >= 3, "{grasp}: {errors:?}");

@@ -54,8 +54,8 @@
           <joint name="rh_index_pip" range="0 100"/>
           <geom name="rh_index_mp" fromto="0 0 0 0.027027 0 0" size="0.008439"/>
           <site name="rh_index_mp_site" fromto="0.003243 0 0 0.023784 0 0" size="0.011439"/>
-          <body gravcomp="1" name="rh_index_dp" pos="0.027027 0 0">
-            <joint name="rh_index_dip" range="0 80"/>
+          <body gravcomp="1" name="rh_index_dp" pos="0.027027 0 0" quat="0.906308 0.422618 0 0">
+            <joint name="rh_index_dip" axis="0 0.642788 -0.766044" range="0 80"/>
             <geom name="rh_index_dp" fromto="0 0 0 0.010338 0 0" size="0.007995"/>
             <geom name="rh_index_dp_pad" type="ellipsoid" pos="0.005686 0 -0.002798" size="0.009167 0.006396 0.005596"/>
             <site name="rh_index_dp_site" fromto="0.0022 0 0 0.010338 0 0" size="0.010995"/>
