@@ -20,10 +20,11 @@ pub struct CalibrateArgs {
     /// Use the tendon actuators both ways (flexor-extensor pairs), see ForceControlConfig.
     #[arg(long)]
     pub extensors: bool,
-    /// Without co-activation: only the loaded channels' tendons pull (the default before
-    /// co-activation), see ForceControlConfig.
-    #[arg(long)]
-    pub no_coactivation: bool,
+    /// In which grasps the tendons of a loaded digit co-activate (pull together as the digit's
+    /// balance needs) instead of only the loaded channels' tendons pulling, see
+    /// ForceControlConfig. Ignored with `--extensors`.
+    #[arg(long, value_enum, default_value_t)]
+    pub coactivation: crate::CoactivationArg,
     /// Calibrate only this object's grasps (repeat for several); the other objects' entries are
     /// copied from the table the library embeds. Default: every object (in parallel: 3 min 18 s on 2 cores).
     #[arg(long = "object", value_name = "NAME")]
@@ -108,7 +109,7 @@ fn calibrate_object(args: &CalibrateArgs, object: &str) -> Vec<Calibrated> {
     let grid = calibration_grid();
     let mut world = World::new(&HandSpec::default(), object).expect("every object builds");
     world.control.extensors = args.extensors;
-    world.control.coactivation = !args.no_coactivation;
+    world.control.coactivation = args.coactivation.into();
     let affordances: Vec<String> = world.object.affordances.iter().map(|(g, _)| g.to_string()).collect();
     let mut out = Vec::new();
     for g in &affordances {

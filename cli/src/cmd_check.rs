@@ -16,10 +16,11 @@ pub struct CheckArgs {
     /// Use the tendon actuators both ways (flexor-extensor pairs), see ForceControlConfig.
     #[arg(long)]
     pub extensors: bool,
-    /// Without co-activation: only the loaded channels' tendons pull (the default before
-    /// co-activation), see ForceControlConfig.
-    #[arg(long)]
-    pub no_coactivation: bool,
+    /// In which grasps the tendons of a loaded digit co-activate (pull together as the digit's
+    /// balance needs) instead of only the loaded channels' tendons pulling, see
+    /// ForceControlConfig. Ignored with `--extensors`.
+    #[arg(long, value_enum, default_value_t)]
+    pub coactivation: crate::CoactivationArg,
     /// Only this object (default: all).
     #[arg(long)]
     pub object: Option<String>,
@@ -51,7 +52,7 @@ pub fn run(args: &CheckArgs) -> ExitCode {
             }
         };
         world.control.extensors = args.extensors;
-        world.control.coactivation = !args.no_coactivation;
+        world.control.coactivation = args.coactivation.into();
         if args.tracking {
             let (mut n, mut within) = (0, 0);
             for (g, _) in &o.affordances {

@@ -4,26 +4,31 @@
 //! force of every contact per geom pair; first the thumb pad's lever arm on each thumb joint.
 //! It shows which phalanx carries the force when a channel does not track.
 //!
-//! `cargo run --release -p synergrasp-env --example trace -- OBJECT GRASP [--no-coactivation |
+//! `cargo run --release -p synergrasp-env --example trace -- OBJECT GRASP [--coactivation always|never |
 //! --extensors] [--qpos FILE]` (`--qpos` writes the qpos at every printed time, one
 //! space-separated line each, the last the final state, for rendering the states in the scene
 //! that `synergrasp scene` writes).
 use mujoco_rs::mujoco_c::mj_contactForce;
 use mujoco_rs::wrappers::mj_model::MjtObjBase as MjtObj;
 use synergrasp_env::World;
+use synergrasp_env::control::Coactivation;
 use synergrasp_env::hand::HandSpec;
 use synergrasp_synergies::CHANNELS;
 
 fn main() {
     let a: Vec<String> = std::env::args().collect();
     let mut w = World::new(&HandSpec::default(), &a[1]).unwrap();
-    w.control.coactivation = !a.iter().any(|s| s == "--no-coactivation");
+    w.control.coactivation = match a.iter().position(|s| s == "--coactivation").map(|i| a[i + 1].as_str()) {
+        Some("always") => Coactivation::Always,
+        Some("never") => Coactivation::Never,
+        _ => Coactivation::PadGrasps,
+    };
     w.control.extensors = a.iter().any(|s| s == "--extensors");
     let qpos_out = a.iter().position(|s| s == "--qpos").map(|i| a[i + 1].clone());
     w.reset_to(&a[2]).unwrap();
     let g = synergrasp_env::world::find_grasp(&a[2]).unwrap();
     let target = synergrasp_env::world::trial_pattern(g.name, 5.0);
-    let mut ctl = synergrasp_env::control::ForceController::new(w.data.model(), w.control.clone());
+    let mut ctl = synergrasp_env::control::ForceController::new(w.data.model(), w.control.clone(), g);
     let m = w.model();
     let joints = ["rh_thumb_cmc_abd", "rh_thumb_cmc_flex", "rh_thumb_cmc_rot", "rh_thumb_mcp", "rh_thumb_ip", "rh_index_mcp", "rh_index_pip", "rh_index_dip"];
     let qa: Vec<usize> = joints.iter().map(|j| unsafe { *m.ffi().jnt_qposadr.add(m.name_to_id(MjtObj::mjOBJ_JOINT, j).unwrap()) as usize }).collect();

@@ -8,30 +8,37 @@
 //! joint (gravity is compensated in the model, `gravcomp`). Each digit's tendons are then solved
 //! from tau by back-substitution from the distal joint, which only the distal tendon crosses, to
 //! the knuckle, using the tendon Jacobian (the fixed tendons' moment arms). The tendons only
-//! pull: a tendon's force is clipped to [0, max]. By default (`coactivation`) every tendon of a
-//! digit that has a loaded channel pulls as much as the digit's balance needs, so a pad force
-//! comes from the distal, middle and proximal tendons together, as the flexors co-contract in a
-//! human pinch; a digit with no loaded channel is slack. Without co-activation only the loaded
-//! channels' tendons pull, and a fingertip target curls the finger until its other phalanges
-//! touch. With `extensors`, every actuator acts both ways (a flexor-extensor pair): all of a
-//! digit's tendons take part and a channel without a target that touches is driven to zero
-//! force. Measured on the world check, each mode after its own calibration (`synergrasp
-//! calibrate [--no-coactivation | --extensors]`, then `synergrasp check [--tracking]` with the
-//! same flag):
+//! pull: a tendon's force is clipped to [0, max]. With co-activation every tendon of a digit that
+//! has a loaded channel pulls as much as the digit's balance needs, so a pad force comes from
+//! the distal, middle and proximal tendons together, as the flexors co-contract in a human
+//! pinch; a digit with no loaded channel is slack. Without it only the loaded channels' tendons
+//! pull, and a fingertip target curls the finger until its other phalanges touch. By default
+//! ([`Coactivation::PadGrasps`]) the pad grasps co-activate and the grasps that wrap, hook or
+//! cup the object do not. With `extensors`, every actuator acts both ways (a flexor-extensor
+//! pair): all of a digit's tendons take part and a channel without a target that touches is
+//! driven to zero force. Measured on the world check: tracking a 5 N step on the fixed object
+//! from the shipped pre-shapes (`synergrasp check --tracking [--coactivation always|never |
+//! --extensors]`), and holding after each mode's own calibration (`synergrasp calibrate` with
+//! the flag, then `synergrasp check`):
 //!
 //! | mode | fixed object: loaded channels in contact within 10 % | grasps held of 41 | held on their own pattern |
 //! |---|---|---|---|
-//! | co-activation (default) | 133 of 186 | 20 | 8 |
-//! | pull-only, no co-activation | 93 of 175 | 25 | 5 |
-//! | extensors | 153 of 183 | 18 | 9 |
+//! | co-activation in pad grasps (default) | 122 of 190 | 21 | 8 |
+//! | co-activation always | 139 of 191 | 20 | 8 |
+//! | never | 96 of 180 | 25 | 5 |
+//! | extensors | 158 of 188 | 18 | 9 |
 //!
-//! Co-activation is the default because it is the one mode in which 6 of the 7 analysed grasp
-//! types hold with every loaded channel in contact within 10 % (all but the lateral grasp);
-//! without it the palmar pinch does not track (on the box its thumb pad carries 34 % of the
-//! target, the index pad 25 %), with
-//! extensors neither the parallel extension nor the power disk does. The unloaded phalanges
-//! that the pull-only mode curls onto the object help it hold more pairs, at the price of force
-//! where the grasp type puts none.
+//! Why the default: with co-activation in every grasp, 6 of the 7 analysed grasp types hold with
+//! every loaded channel in contact within 10 % (all but the lateral grasp); never, the palmar
+//! pinch does not track (on the box its thumb pad carries 34 % of the target, the index pad
+//! 25 %); with extensors neither the parallel extension nor the power disk does. But in the
+//! demonstrator's varied grasps (`synergrasp demos`) the jar lid's power disk and the tennis
+//! ball's precision sphere then hold in none of the pilot grasps, and the power grasps track as
+//! well without it; the unloaded phalanges that a wrap curls onto the object help it hold. With
+//! co-activation in the pad grasps only, the 6 types still track and the power disk is recorded:
+//! 11 grasp types, and 8 static synergies reproduce the demonstrations to 1.26 % of the largest
+//! force instead of 2.17 % (the pad grasps' fingers no longer press with their unloaded
+//! phalanges).
 //!
 //! **Feedback.** A PI loop on each channel's touch sensor, low-pass filtered, corrects the
 //! commanded force: f_cmd = f* + Kp (f* - f) + Ki int (f* - f) dt. It integrates only while the
@@ -42,6 +49,7 @@ use mujoco_rs::mujoco_c::{mj_contactForce, mj_jac};
 use mujoco_rs::prelude::*;
 use mujoco_rs::wrappers::mj_model::MjtObjBase as MjtObj;
 use synergrasp_synergies::channels::Region;
+use synergrasp_synergies::taxonomy::{Family, GraspType};
 use synergrasp_synergies::{CHANNELS, NUM_CHANNELS};
 
 /// Settings of the force controller.
@@ -62,16 +70,41 @@ pub struct ForceControlConfig {
     /// hold back to balance the loaded ones. Off, a channel with no target is slack and the
     /// others only pull.
     pub extensors: bool,
-    /// Pulling only, let every tendon of a digit that has a loaded channel pull as much as
-    /// the digit's balance needs (default true): a pad force then comes from the distal,
+    /// In which grasps every tendon of a digit that has a loaded channel pulls as much as the
+    /// digit's balance needs (default: pad grasps): a pad force then comes from the distal,
     /// middle and proximal tendons together, as the flexors co-contract in a human pinch.
-    /// Off, only the loaded channels' tendons pull. Ignored with `extensors`.
-    pub coactivation: bool,
+    /// Otherwise only the loaded channels' tendons pull. Ignored with `extensors`.
+    pub coactivation: Coactivation,
+}
+
+/// The grasps in which the tendons of a loaded digit co-activate (see the module docs).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Coactivation {
+    /// The pad grasps (the taxonomy's pad family: pinches, tripod, prismatic grasps, parallel
+    /// extension), not the grasps that wrap, hook or cup the object (the default).
+    #[default]
+    PadGrasps,
+    /// Every grasp.
+    Always,
+    /// No grasp: only the loaded channels' tendons pull.
+    Never,
+}
+
+impl Coactivation {
+    /// Whether the tendons co-activate in grasp type `g`.
+    pub fn applies_to(self, g: &GraspType) -> bool {
+        match self {
+            Coactivation::PadGrasps => g.family == Family::Pad,
+            Coactivation::Always => true,
+            Coactivation::Never => false,
+        }
+    }
 }
 
 impl Default for ForceControlConfig {
     fn default() -> Self {
-        ForceControlConfig { kp: 0.3, ki: 15.0, filter_tau: 0.004, contact_threshold: 0.05, integral_limit: 10.0, extensors: false, coactivation: true }
+        ForceControlConfig { kp: 0.3, ki: 15.0, filter_tau: 0.004, contact_threshold: 0.05, integral_limit: 10.0, extensors: false, coactivation: Coactivation::PadGrasps }
     }
 }
 
@@ -87,6 +120,8 @@ struct Solve {
 #[derive(Clone, Debug)]
 pub struct ForceController {
     cfg: ForceControlConfig,
+    /// Whether the tendons co-activate in the current grasp (`cfg.coactivation` applied to it).
+    coactivate: bool,
     /// Channel of each geom (or none): phalanx capsules and pads, palm pads.
     geom_channel: Vec<Option<u8>>,
     /// Body of each channel's site, the site id.
@@ -120,7 +155,7 @@ pub struct ForceController {
 
 impl ForceController {
     /// Builds the controller for a model made by the scene builder.
-    pub fn new(model: &MjModel, cfg: ForceControlConfig) -> ForceController {
+    pub fn new(model: &MjModel, cfg: ForceControlConfig, grasp: &GraspType) -> ForceController {
         let f = model.ffi();
         let id = |t: MjtObj, n: &str| model.name_to_id(t, n).unwrap_or_else(|| panic!("{t:?} {n} missing"));
         let mut geom_channel = vec![None; f.ngeom as usize];
@@ -175,6 +210,7 @@ impl ForceController {
         let a0 = actuator[0];
         let ctrl_max = unsafe { *f.actuator_ctrlrange.add(2 * a0 + 1) };
         ForceController {
+            coactivate: cfg.coactivation.applies_to(grasp),
             cfg,
             geom_channel,
             site_body,
@@ -197,8 +233,10 @@ impl ForceController {
         }
     }
 
-    /// Forgets the filter and integrator state (call at every episode start).
-    pub fn reset(&mut self) {
+    /// Forgets the filter and integrator state and takes the episode's grasp type (call at
+    /// every episode start).
+    pub fn reset(&mut self, grasp: &GraspType) {
+        self.coactivate = self.cfg.coactivation.applies_to(grasp);
         self.filtered = [0.0; NUM_CHANNELS];
         self.integral = [0.0; NUM_CHANNELS];
         self.tendon_force = [0.0; NUM_CHANNELS];
@@ -297,7 +335,7 @@ impl ForceController {
                 // every tendon of a digit takes part, loaded or not: the unloaded ones hold the
                 // proximal joints against the torques of the pressing ones
                 (t / arm).clamp(-self.ctrl_max, self.ctrl_max)
-            } else if targets[s.channel] > 0.0 || (self.cfg.coactivation && digit_loaded[CHANNELS[s.channel].region as usize]) {
+            } else if targets[s.channel] > 0.0 || (self.coactivate && digit_loaded[CHANNELS[s.channel].region as usize]) {
                 (t / arm).clamp(0.0, self.ctrl_max)
             } else {
                 0.0

@@ -3,6 +3,7 @@
 //! in the last third the mount lifts the object 10 cm (smoothstep), so the grasp must hold it.
 
 use synergrasp_synergies::NUM_CHANNELS;
+use synergrasp_synergies::taxonomy::GraspType;
 
 use crate::control::ForceController;
 use crate::error::Result;
@@ -50,20 +51,21 @@ impl GraspRun {
     /// Resets `world` to the pre-shape of `grasp` and starts an episode.
     pub fn start(world: &mut World, grasp: &str, protocol: Protocol) -> Result<GraspRun> {
         world.reset_to(grasp)?;
-        Ok(GraspRun::from_here(world, protocol))
+        Ok(GraspRun::from_here(world, crate::world::find_grasp(grasp)?, protocol))
     }
 
     /// Starts an episode from the world's current state (after `mj_forward`).
-    pub fn from_here(world: &World, protocol: Protocol) -> GraspRun {
-        let ctl = ForceController::new(world.data.model(), world.control.clone());
+    pub fn from_here(world: &World, grasp: &GraspType, protocol: Protocol) -> GraspRun {
+        let ctl = ForceController::new(world.data.model(), world.control.clone(), grasp);
         let mut run = GraspRun { protocol, ctl, step: 0, mount_z0: 0.0, object_z0: 0.0, reference: None, displacement: 0.0, current: 0.0, timing: None };
-        run.restart(world);
+        run.restart(world, grasp);
         run
     }
 
-    /// Starts a new episode from the world's current state, reusing the controller (allocation-free).
-    pub fn restart(&mut self, world: &World) {
-        self.ctl.reset();
+    /// Starts a new episode of grasp type `grasp` from the world's current state, reusing the
+    /// controller (allocation-free).
+    pub fn restart(&mut self, world: &World, grasp: &GraspType) {
+        self.ctl.reset(grasp);
         self.step = 0;
         self.mount_z0 = world.data.mocap_pos()[0][2];
         self.object_z0 = world.data.xipos()[world.ids.object_body][2];

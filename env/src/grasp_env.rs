@@ -448,7 +448,7 @@ impl GraspEnv {
             }
         }
         w.data.forward();
-        slot.run.restart(w);
+        slot.run.restart(w, s.grasp);
         self.actions.reset();
         self.prev_action.iter_mut().for_each(|v| *v = 0.0);
         self.phase = Phase::Running;
@@ -677,7 +677,9 @@ impl WorldSlot {
         let object_joint = m.name_to_id(mujoco_rs::wrappers::mj_model::MjtObjBase::mjOBJ_JOINT, "object_root").expect("looked up in Ids");
         let object_dof = unsafe { *f.jnt_dofadr.add(object_joint) } as usize;
         let spare = Some(Arc::new(m.clone()));
-        let run = GraspRun::from_here(&world, protocol);
+        // every reset takes its scenario's grasp type; until then the first pre-shape's
+        let first = crate::world::find_grasp(&world.keyframes[0].name)?;
+        let run = GraspRun::from_here(&world, first, protocol);
         Ok(WorldSlot { world, spare, nominal, joints, object_dof, lowest_z, run })
     }
 

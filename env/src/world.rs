@@ -417,7 +417,7 @@ impl World {
         self.reset_to(grasp)?;
         let fix = self.model().name_to_id(MjtObj::mjOBJ_EQUALITY, "object_fix").expect("scene has object_fix");
         self.data.eq_active_mut()[fix] = true;
-        let mut ctl = crate::control::ForceController::new(self.data.model(), self.control.clone());
+        let mut ctl = crate::control::ForceController::new(self.data.model(), self.control.clone(), g);
         let target: [f64; NUM_CHANNELS] = std::array::from_fn(|i| if g.channels.contains(i) { force } else { 0.0 });
         let dt = self.model().opt().timestep;
         let (n, window) = ((1.0 / dt).round() as usize, (0.3 / dt).round() as usize);
@@ -448,7 +448,7 @@ impl World {
     /// The hold trial from the current state (see [`World::hold_trial`]).
     pub fn hold_trial_from_here(&mut self, grasp: &str, force_per_channel: f64) -> Result<HoldTrial> {
         let g = find_grasp(grasp)?;
-        let mut ctl = crate::control::ForceController::new(self.data.model(), self.control.clone());
+        let mut ctl = crate::control::ForceController::new(self.data.model(), self.control.clone(), g);
         let target = trial_pattern(g.name, force_per_channel);
         let dt = self.model().opt().timestep;
         let z0 = self.data.mocap_pos()[0][2];

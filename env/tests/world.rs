@@ -297,15 +297,16 @@ fn out_of_range_hand_parameters_are_errors_naming_the_field_and_range() {
 /// 10 % (without it they do not: the fingers curl onto their unloaded phalanges).
 #[test]
 fn coactivation_pulls_every_tendon_of_a_loaded_digit_and_tracks_the_can() {
-    use synergrasp_env::control::ForceController;
+    use synergrasp_env::control::{Coactivation, ForceController};
     let mut target = [0.0; 18];
     target[2] = 3.0; // index_dp
     target[16] = 3.0; // palm_distal_radial
+    let grasp = synergrasp_env::world::find_grasp("prismatic_4_finger").unwrap();
     for coactivation in [false, true] {
         let mut w = world("box");
-        w.control.coactivation = coactivation;
+        w.control.coactivation = if coactivation { Coactivation::Always } else { Coactivation::Never };
         w.reset_to("prismatic_4_finger").unwrap();
-        let mut ctl = ForceController::new(w.data.model(), w.control.clone());
+        let mut ctl = ForceController::new(w.data.model(), w.control.clone(), grasp);
         ctl.apply(&mut w.data, &target);
         let t = ctl.tendon_force;
         assert!(t.iter().all(|&f| f >= 0.0), "a pull-only mode pushes: {t:?}");
@@ -321,7 +322,7 @@ fn coactivation_pulls_every_tendon_of_a_loaded_digit_and_tracks_the_can() {
         let mut within = [0; 2];
         for (k, coactivation) in [false, true].into_iter().enumerate() {
             let mut w = world("can");
-            w.control.coactivation = coactivation;
+            w.control.coactivation = if coactivation { Coactivation::Always } else { Coactivation::Never };
             let errors = w.tracking_trial(grasp, 5.0).unwrap().tracking_errors();
             assert!(errors.len() >= 3, "{grasp}: {errors:?}");
             within[k] = errors.iter().filter(|(_, e)| e.abs() < 0.10).count();

@@ -1,13 +1,14 @@
 //! A diagnostic: records a data set's demonstrations again (same object, grasp type and seed)
 //! and saves the ones that held as a new data set, with their commanded `targets`, so that
 //! `synergrasp evaluate --data OUT.npz` reports them (its `recording` block compares forces and
-//! targets). With `--no-coactivation` or `--extensors` they run under that control mode; without,
+//! targets). With `--coactivation always|never` or `--extensors` they run under that control mode; without,
 //! the recording is deterministic and the example checks that every held demonstration's forces
 //! come out bitwise the same as in DEMOS.npz.
 //!
-//! `cargo run --release -p synergrasp-policies --example replay_demos -- DEMOS.npz OUT.npz [--no-coactivation | --extensors]`
+//! `cargo run --release -p synergrasp-policies --example replay_demos -- DEMOS.npz OUT.npz [--coactivation always|never | --extensors]`
 use rayon::prelude::*;
 use synergrasp_env::World;
+use synergrasp_env::control::Coactivation;
 use synergrasp_env::hand::HandSpec;
 use synergrasp_env::objects::objects;
 use synergrasp_policies::record::dataset_of;
@@ -17,7 +18,12 @@ use synergrasp_synergies::taxonomy::grasp_by_feix_id;
 
 fn main() {
     let a: Vec<String> = std::env::args().collect();
-    let (coactivation, extensors) = (!a.iter().any(|s| s == "--no-coactivation"), a.iter().any(|s| s == "--extensors"));
+    let coactivation = match a.iter().position(|s| s == "--coactivation").map(|i| a[i + 1].as_str()) {
+        Some("always") => Coactivation::Always,
+        Some("never") => Coactivation::Never,
+        _ => Coactivation::PadGrasps,
+    };
+    let extensors = a.iter().any(|s| s == "--extensors");
     let ds = Dataset::load(&a[1]).unwrap_or_else(|e| panic!("{e}"));
     let seeds = ds.seed.clone().expect("a data set recorded by `synergrasp demos` (it has seeds)");
     let objs = objects();
@@ -32,7 +38,7 @@ fn main() {
         })
         .collect();
     let held: Vec<_> = demos.iter().filter(|d| d.held).collect();
-    let default_mode = coactivation && !extensors;
+    let default_mode = coactivation == Coactivation::default() && !extensors;
     let out = dataset_of(&held, default_mode.then_some(ds.max_force_n)).unwrap();
     if default_mode {
         assert_eq!(held.len(), ds.len(), "every recorded demonstration holds again");
