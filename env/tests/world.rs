@@ -112,7 +112,7 @@ fn analysed_grasps_track_their_targets_while_holding() {
 /// the calibration chose one (`synergrasp calibrate`): the loaded channels in contact track
 /// within 10 % and less than 10 % of the force lands on channels without a target. These are
 /// pairs whose lattice has such an offset with at least two holding neighbours, with the
-/// default control (co-activation).
+/// default control (co-activation in the pad grasps).
 #[test]
 fn calibrated_pre_shapes_hold_on_their_own_pattern_where_one_does() {
     let pairs = [
