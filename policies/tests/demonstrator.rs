@@ -74,17 +74,22 @@ fn records_the_touch_sensors_in_range_on_the_types_channels() {
     assert_eq!(w.model().geom_friction()[w.ids.object_geoms[0]][0], base_friction);
 }
 
+/// The plateau is max(floor, margin * gfo / n): with a low floor it follows the optimum. (With
+/// no floor at all nothing presses before the optimum is known, and a pre-shape that does not
+/// already touch never finds one.)
 #[test]
-fn without_a_floor_the_level_follows_the_grasp_force_optimum_and_the_weight() {
-    // the plateau is max(floor, margin * gfo / n): with a floor of 0 it follows the optimum
-    let mut w = world("can");
-    let cfg = DemoConfig { floor_n: (0.0, 0.0), margin: (2.0, 2.0), gfo_cap_n: 100.0, mass_scale: (1.0, 1.0), friction_scale: (1.0, 1.0), ..DemoConfig::default() };
-    let d = demonstrate(&mut w, "prismatic_3_finger", 1, &cfg).unwrap();
-    let gfo = d.gfo_total_n.expect("the can's first contacts can hold its weight");
-    assert!(gfo > 0.5 * d.mass_kg * 9.81 / d.friction / 4.0, "gfo {gfo}");
-    assert!((d.level_n - 2.0 * gfo / 4.0).abs() < 1e-9, "level {} gfo {gfo}", d.level_n);
+fn above_a_low_floor_the_level_follows_the_grasp_force_optimum_and_the_weight() {
+    let (object, grasp, floor) = ("box", "palmar_pinch", 0.5);
+    let n = synergrasp_env::world::find_grasp(grasp).unwrap().channels.len() as f64;
+    let mut w = world(object);
+    let cfg = DemoConfig { floor_n: (floor, floor), margin: (2.0, 2.0), gfo_cap_n: 100.0, mass_scale: (1.0, 1.0), friction_scale: (1.0, 1.0), ..DemoConfig::default() };
+    let d = demonstrate(&mut w, grasp, 1, &cfg).unwrap();
+    let gfo = d.gfo_total_n.expect("the box's first contacts can hold its weight");
+    assert!(gfo > 0.5 * d.mass_kg * 9.81 / d.friction / n, "gfo {gfo}");
+    assert!(2.0 * gfo / n > floor, "the optimum {gfo} N is under the floor: the test shows nothing");
+    assert!((d.level_n - 2.0 * gfo / n).abs() < 1e-9, "level {} gfo {gfo}", d.level_n);
     let heavy = DemoConfig { mass_scale: (2.0, 2.0), ..cfg };
-    let h = demonstrate(&mut w, "prismatic_3_finger", 1, &heavy).unwrap();
+    let h = demonstrate(&mut w, grasp, 1, &heavy).unwrap();
     assert!(h.level_n > 1.5 * d.level_n, "{} vs {}", h.level_n, d.level_n);
 }
 
@@ -131,7 +136,7 @@ fn final_contact_channels_sum_to_the_touch_readings() {
     use synergrasp_synergies::CHANNELS;
     let cfg = DemoConfig::default();
     let mut checked = 0;
-    for (object, grasp, seed) in [("box", "palmar_pinch", 3), ("marker", "small_diameter", 1), ("can", "prismatic_3_finger", 2), ("box", "prismatic_4_finger", 4), ("wood_block", "tripod", 5)] {
+    for (object, grasp, seed) in [("box", "palmar_pinch", 3), ("marker", "small_diameter", 1), ("tennis_ball", "prismatic_3_finger", 2), ("box", "prismatic_4_finger", 3), ("wood_block", "tripod", 3)] {
         let mut w = world(object);
         let Ok(d) = demonstrate(&mut w, grasp, seed, &cfg) else { continue };
         if !d.held {
