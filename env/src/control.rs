@@ -32,9 +32,8 @@
 //! every loaded channel in contact within 10 % (all but the lateral grasp); never, the palmar
 //! pinch does not track (on the box its thumb pad carries 34 % of the target, the index pad
 //! 25 %); with extensors neither the parallel extension nor the power disk does. But in the
-//! demonstrator's varied grasps (`synergrasp demos`) the jar lid's power disk and the tennis
-//! ball's precision sphere then hold in none of the pilot grasps, and the power grasps track as
-//! well without it; the unloaded phalanges that a wrap curls onto the object help it hold. With
+//! demonstrator's varied grasps (`synergrasp demos`) the jar lid's power disk then holds in none
+//! of the pilot grasps, and the power grasps track as well without it; the unloaded phalanges that a wrap curls onto the object help it hold. With
 //! co-activation in the pad grasps only, the 6 types still track and the power disk is recorded:
 //! 11 grasp types, and 8 static synergies reproduce the demonstrations to 1.26 % of the largest
 //! force instead of 2.17 % (the pad grasps' fingers no longer press with their unloaded

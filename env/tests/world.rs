@@ -130,6 +130,28 @@ fn calibrated_pre_shapes_hold_on_their_own_pattern_where_one_does() {
     }
 }
 
+/// The palmar pinch's pre-shape turns the thumb pad and the index pad towards each other (their
+/// normals, the distal bodies' -z, more than 100 degrees apart; now 170, 114 and 143 degrees on
+/// the marker, box and wood block) on every object that affords it: possible because the index
+/// pad is turned towards the thumb (`INDEX_PAD_TWIST`). With the thumb's former posture and an
+/// untwisted pad they made 55, 24 and 62 degrees, and the thumb's proximal phalanx carried the
+/// pinch.
+#[test]
+fn the_palmar_pinch_turns_the_pads_towards_each_other() {
+    for o in objects().iter().filter(|o| o.affordances.iter().any(|(g, _)| *g == "palmar_pinch")) {
+        let mut w = world(o.name);
+        w.reset_to("palmar_pinch").unwrap();
+        let normal = |body: &str| {
+            let b = w.model().name_to_id(mujoco_rs::wrappers::mj_model::MjtObjBase::mjOBJ_BODY, body).unwrap();
+            let m = w.data.xmat()[b];
+            [-m[2], -m[5], -m[8]]
+        };
+        let (t, i) = (normal("rh_thumb_dp"), normal("rh_index_dp"));
+        let dot = t[0] * i[0] + t[1] * i[1] + t[2] * i[2];
+        assert!(dot < 100f64.to_radians().cos(), "{}: pad normals at {:.0} degrees", o.name, dot.acos().to_degrees());
+    }
+}
+
 /// The off-target share and the on-pattern rule on hand-made readings.
 #[test]
 fn off_target_share_counts_the_force_on_channels_without_a_target() {
