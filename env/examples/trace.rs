@@ -18,11 +18,7 @@ use synergrasp_synergies::CHANNELS;
 fn main() {
     let a: Vec<String> = std::env::args().collect();
     let mut w = World::new(&HandSpec::default(), &a[1]).unwrap();
-    w.control.coactivation = match a.iter().position(|s| s == "--coactivation").map(|i| a[i + 1].as_str()) {
-        Some("always") => Coactivation::Always,
-        Some("never") => Coactivation::Never,
-        _ => Coactivation::PadGrasps,
-    };
+    w.control.coactivation = a.iter().position(|s| s == "--coactivation").map_or(Ok(Coactivation::default()), |i| a[i + 1].parse()).unwrap();
     w.control.extensors = a.iter().any(|s| s == "--extensors");
     let qpos_out = a.iter().position(|s| s == "--qpos").map(|i| a[i + 1].clone());
     w.reset_to(&a[2]).unwrap();

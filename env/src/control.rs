@@ -90,6 +90,20 @@ pub enum Coactivation {
     Never,
 }
 
+impl std::str::FromStr for Coactivation {
+    type Err = String;
+
+    /// `pad_grasps`, `always` or `never` (also with `-` for `_`).
+    fn from_str(s: &str) -> Result<Self, String> {
+        match s.replace('-', "_").as_str() {
+            "pad_grasps" => Ok(Coactivation::PadGrasps),
+            "always" => Ok(Coactivation::Always),
+            "never" => Ok(Coactivation::Never),
+            _ => Err(format!("unknown co-activation {s:?}; valid: pad_grasps, always, never")),
+        }
+    }
+}
+
 impl Coactivation {
     /// Whether the tendons co-activate in grasp type `g`.
     pub fn applies_to(self, g: &GraspType) -> bool {

@@ -74,9 +74,10 @@ const FINGERS: [FingerGeom; 4] = [
 /// index pulp meets the thumb's in a pinch because the flexed index pronates and its pulp wraps
 /// round the tip. Without it no thumb posture could oppose its pad to the index pad in a
 /// human-like pinch posture (index MCP up to 60, PIP up to 70, DIP up to 40 degrees): the best
-/// pad normals made 120 to 130 degrees at 1.8 to 5 cm apart (a development search over the
-/// thumb's and the index's joints; the thumb pad faces back towards its base when it curls,
-/// and the untwisted index pad faces that base too); with 50 degrees they oppose exactly.
+/// pad normals made 121 to 129 degrees at 1.8 to 5 cm apart (the thumb pad faces back towards
+/// its base when it curls, and the untwisted index pad faces that base too); with 20 degrees
+/// 153 to 156, with 35 and 50 degrees they oppose exactly (a search over the thumb's and the
+/// index's joints: `scripts/pinch_opposition.py` prints the table).
 pub const INDEX_PAD_TWIST: f64 = 50.0;
 
 /// Thumb lengths (fractions of hand length): metacarpal, proximal, distal phalanx.

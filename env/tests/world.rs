@@ -312,7 +312,8 @@ fn out_of_range_hand_parameters_are_errors_naming_the_field_and_range() {
     }
 }
 
-/// Co-activation (`ForceControlConfig::coactivation`): with only a fingertip loaded, the
+/// Co-activation (`ForceControlConfig::coactivation`; by default in the pad grasps only, and
+/// parsed from its names): with only a fingertip loaded, the
 /// finger's middle and proximal tendons pull too (never push), the digits without a loaded
 /// channel and the palm pads stay slack; without it only the loaded channels' tendons pull.
 /// On the fixed can, the prismatic grasps then track every loaded channel in contact within
@@ -323,7 +324,18 @@ fn coactivation_pulls_every_tendon_of_a_loaded_digit_and_tracks_the_can() {
     let mut target = [0.0; 18];
     target[2] = 3.0; // index_dp
     target[16] = 3.0; // palm_distal_radial
-    let grasp = synergrasp_env::world::find_grasp("prismatic_4_finger").unwrap();
+    // the default rule: pad grasps co-activate, the grasps that wrap, hook or cup do not
+    let find = |g: &str| synergrasp_env::world::find_grasp(g).unwrap();
+    for g in ["palmar_pinch", "tripod", "prismatic_3_finger", "parallel_extension", "tip_pinch"] {
+        assert!(Coactivation::default().applies_to(find(g)), "{g}");
+    }
+    for g in ["small_diameter", "power_disk", "power_sphere", "precision_sphere", "precision_disk", "fixed_hook", "lateral"] {
+        assert!(!Coactivation::default().applies_to(find(g)), "{g}");
+    }
+    assert_eq!("pad-grasps".parse::<Coactivation>(), Ok(Coactivation::PadGrasps));
+    assert_eq!("never".parse::<Coactivation>(), Ok(Coactivation::Never));
+    assert!("sometimes".parse::<Coactivation>().unwrap_err().contains("valid: pad_grasps, always, never"));
+    let grasp = find("prismatic_4_finger");
     for coactivation in [false, true] {
         let mut w = world("box");
         w.control.coactivation = if coactivation { Coactivation::Always } else { Coactivation::Never };

@@ -18,11 +18,7 @@ use synergrasp_synergies::taxonomy::grasp_by_feix_id;
 
 fn main() {
     let a: Vec<String> = std::env::args().collect();
-    let coactivation = match a.iter().position(|s| s == "--coactivation").map(|i| a[i + 1].as_str()) {
-        Some("always") => Coactivation::Always,
-        Some("never") => Coactivation::Never,
-        _ => Coactivation::PadGrasps,
-    };
+    let coactivation = a.iter().position(|s| s == "--coactivation").map_or(Ok(Coactivation::default()), |i| a[i + 1].parse()).unwrap();
     let extensors = a.iter().any(|s| s == "--extensors");
     let ds = Dataset::load(&a[1]).unwrap_or_else(|e| panic!("{e}"));
     let seeds = ds.seed.clone().expect("a data set recorded by `synergrasp demos` (it has seeds)");
