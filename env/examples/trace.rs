@@ -92,7 +92,7 @@ fn main() {
                     })
                     .collect();
                 let e = now[i] - ctl.filtered()[i];
-                println!("  ctl {} filtered={:.2} demand={:.2} tendon={:.1} levers[mm] {}", CHANNELS[i].name, ctl.filtered()[i], now[i] + 0.3 * e + ctl.integral()[i], ctl.tendon_force[i], levers.join(" "));
+                println!("  ctl {} filtered={:.2} demand={:.2} tendon={:.1} levers[mm] {}", CHANNELS[i].name, ctl.filtered()[i], now[i] + w.control.kp * e + ctl.integral()[i], ctl.tendon_force[i], levers.join(" "));
             }
             let obj = w.ids.object_geoms[0];
             let gids: Vec<(&str, usize)> = ["rh_thumb_dp_pad", "rh_thumb_dp", "rh_thumb_pp", "rh_index_dp_pad"].iter().map(|n| (*n, w.model().name_to_id(MjtObj::mjOBJ_GEOM, n).unwrap())).collect();

@@ -19,7 +19,8 @@
 //! driven to zero force. Measured on the world check: tracking a 5 N step on the fixed object
 //! from the shipped pre-shapes (`synergrasp check --tracking [--coactivation always|never |
 //! --extensors]`), and holding after each mode's own calibration (`synergrasp calibrate` with
-//! the flag, then `synergrasp check`):
+//! the flag `--out env/assets/preshapes.json`, a rebuild, which embeds the table, then
+//! `synergrasp check` with the flag):
 //!
 //! | mode | fixed object: loaded channels in contact within 10 % | grasps held of 41 | held on their own pattern |
 //! |---|---|---|---|
@@ -31,10 +32,11 @@
 //! Why the default: with co-activation in every grasp, 6 of the 7 analysed grasp types hold with
 //! every loaded channel in contact within 10 % (all but the lateral grasp); never, the palmar
 //! pinch does not track (on the box its thumb pad carries 34 % of the target, the index pad
-//! 25 %); with extensors neither the parallel extension nor the power disk does. But in the
-//! demonstrator's varied grasps (`synergrasp demos`) the jar lid's power disk then holds in none
-//! of the pilot grasps, and the power grasps track as well without it; the unloaded phalanges that a wrap curls onto the object help it hold. With
-//! co-activation in the pad grasps only, the 6 types still track and the power disk is recorded:
+//! 25 %, after the `never` calibration); with extensors neither the parallel extension nor the
+//! power disk does. But in the demonstrator's varied grasps the jar lid's power disk then holds
+//! in none of the pilot grasps (`synergrasp demos` at commit 3519e72, where co-activation in
+//! every grasp was the default), and the power grasps track as well without it; the unloaded
+//! phalanges that a wrap curls onto the object help it hold. With co-activation in the pad grasps only, the 6 types still track and the power disk is recorded:
 //! 11 grasp types, and 8 static synergies reproduce the demonstrations to 1.26 % of the largest
 //! force instead of 2.17 % (the pad grasps' fingers no longer press with their unloaded
 //! phalanges).
