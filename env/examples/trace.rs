@@ -2,10 +2,12 @@
 //! trial pattern at 5 N, its 0.3 s ramp, no lift), printed every 10 ms for 0.2 s then every
 //! 0.1 s: thumb and index joint angles, the tendon forces, the touch readings and the normal
 //! force of every contact per geom pair; first the thumb pad's lever arm on each thumb joint.
-//! It shows which phalanx carries the force when a channel does not track.
+//! It shows which phalanx carries the force when a channel does not track. With `--lift` it
+//! runs the whole hold trial instead (close, lift 10 cm, hold 2 s; printed every 0.5 s after
+//! the first 1.2 s).
 //!
 //! `cargo run --release -p synergrasp-env --example trace -- OBJECT GRASP [--coactivation always|never |
-//! --extensors] [--qpos FILE]` (`--qpos` writes the qpos at every printed time, one
+//! --extensors] [--lift] [--qpos FILE]` (`--qpos` writes the qpos at every printed time, one
 //! space-separated line each, the last the final state, for rendering the states in the scene
 //! that `synergrasp scene` writes).
 use mujoco_rs::mujoco_c::mj_contactForce;
@@ -13,6 +15,7 @@ use mujoco_rs::wrappers::mj_model::MjtObjBase as MjtObj;
 use synergrasp_env::World;
 use synergrasp_env::control::Coactivation;
 use synergrasp_env::hand::HandSpec;
+use synergrasp_env::world::{TRIAL_CLOSE_S, TRIAL_HOLD_S, TRIAL_LIFT_M, TRIAL_LIFT_S};
 use synergrasp_synergies::CHANNELS;
 
 fn main() {
@@ -49,13 +52,21 @@ fn main() {
         println!("thumb pad normal . index pad normal = {:.2} (opposed pads: -1)", n[0] * ni[0] + n[1] * ni[1] + n[2] * ni[2]);
         println!("thumb pad lever arms (tau per N along the pad normal): {}", tau.join(" "));
     }
+    let lift = a.iter().any(|s| s == "--lift");
+    let (n_close, n_lift, n_hold) = [TRIAL_CLOSE_S, TRIAL_LIFT_S, TRIAL_HOLD_S].map(|s| (s / dt).round() as usize).into();
+    let n_steps = if lift { n_close + n_lift + n_hold } else { (1.2 / dt) as usize };
+    let z0 = w.data.mocap_pos()[0][2];
     let mut frames: Vec<String> = Vec::new();
-    for step in 0..(1.2 / dt) as usize {
+    for step in 0..n_steps {
+        if lift && step >= n_close {
+            let s = ((step - n_close) as f64 / n_lift as f64).min(1.0);
+            w.data.mocap_pos_mut()[0][2] = z0 + TRIAL_LIFT_M * s * s * (3.0 - 2.0 * s);
+        }
         let ramp = (step as f64 * dt / 0.3).min(1.0);
         let now: [f64; 18] = std::array::from_fn(|i| ramp * target[i]);
         ctl.apply(&mut w.data, &now);
         w.data.step();
-        if step % 50 == 49 || step < 40 && step % 5 == 0 {
+        if step % 50 == 49 && (step < 600 || step % 250 == 249) || step < 40 && step % 5 == 0 {
             let q = w.data.qpos();
             frames.push(q.iter().map(|v| format!("{v}")).collect::<Vec<_>>().join(" "));
             let ang: Vec<String> = qa.iter().map(|&i| format!("{:.0}", q[i].to_degrees())).collect();
