@@ -325,11 +325,16 @@ fn phalanx(w: &mut String, ind: &str, name: &str, len: f64, r: f64, channel: Opt
             f(0.55 * reach), f(-0.35 * r), f(0.5 * len), f(0.8 * r), f(0.7 * r)).unwrap();
     }
     if let Some(ch) = channel {
-        // the site covers the phalanx but stops short of the joints, so that a contact at a
-        // knuckle is not counted by two channels
-        let (a, b) = (0.12 * len, if tip { reach } else { 0.88 * len });
+        // the site encloses the capsule with its rounded ends (the knuckles) and the pad: a
+        // touch sensor counts only the contacts of its own body's geoms, so no contact is
+        // counted by two channels, and none on a knuckle is lost (sites that stopped short of
+        // the joints missed 3.9 N on the index's PIP knuckle in the card's lateral grasp and
+        // 3.4 N on the ring's in the bowl's precision disk). A distal site still starts 12 %
+        // in, so that its centre, the pad's reference point in the pre-shapes, stays: its
+        // 3 mm margin reaches back round the joint's end, on the long thumb tip to 0.6 mm of it
+        let a = if tip { 0.12 * len } else { 0.0 };
         writeln!(w, r#"{ind}<site name="rh_{ch}_site" fromto="{} 0 0 {} 0 0" size="{}"/>"#,
-            f(a), f(b), f(r + 0.003)).unwrap();
+            f(a), f(reach), f(r + 0.003)).unwrap();
     }
 }
 

@@ -152,6 +152,39 @@ fn the_palmar_pinch_turns_the_pads_towards_each_other() {
     }
 }
 
+
+/// Each touch sensor reads the whole normal force on its phalanx, knuckles included: at the end
+/// of the hold trials in which a knuckle carries the load (the card's lateral grasp rests on the
+/// index's PIP knuckle, the bowl's precision disk on the ring's), the reading of every finger
+/// channel equals the summed normal force of its geoms' contacts.
+#[test]
+fn touch_sensors_read_the_force_on_the_knuckles_too() {
+    use mujoco_rs::mujoco_c::mj_contactForce;
+    for (object, grasp, knuckle) in [("card", "lateral", "index_pp"), ("bowl", "precision_disk", "ring_pp")] {
+        let mut w = world(object);
+        w.hold_trial(grasp, 5.0).unwrap();
+        let m = w.model();
+        let mut on_geoms = [0.0; 18];
+        for (i, c) in w.data.contact().iter().enumerate() {
+            let mut f = [0.0; 6];
+            // SAFETY: i < ncon; f has 6 entries
+            unsafe { mj_contactForce(m.ffi(), w.data.ffi(), i as i32, &mut f) };
+            for g in c.geom {
+                let name = m.id_to_name(MjtObj::mjOBJ_GEOM, g as usize).unwrap_or("");
+                let base = name.strip_prefix("rh_").map(|n| n.trim_end_matches("_pad")).unwrap_or("");
+                if let Some(ch) = CHANNELS.iter().position(|c| c.name == base) {
+                    on_geoms[ch] += f[0];
+                }
+            }
+        }
+        let touch = w.touch();
+        let k = CHANNELS.iter().position(|c| c.name == knuckle).unwrap();
+        assert!(on_geoms[k] > 1.0, "{object} {grasp}: {knuckle} carries {:.2} N", on_geoms[k]);
+        for (ch, c) in CHANNELS.iter().enumerate().filter(|(_, c)| !c.name.starts_with("palm")) {
+            assert!((touch[ch] - on_geoms[ch]).abs() < 0.01 + 0.01 * on_geoms[ch], "{object} {grasp} {}: touch {:.3} N, contacts {:.3} N", c.name, touch[ch], on_geoms[ch]);
+        }
+    }
+}
 /// The off-target share and the on-pattern rule on hand-made readings.
 #[test]
 fn off_target_share_counts_the_force_on_channels_without_a_target() {

@@ -35,7 +35,7 @@
         <body gravcomp="1" name="rh_thumb_pp" pos="0.047439 0 0">
           <joint name="rh_thumb_mcp" range="-10 60"/>
           <geom name="rh_thumb_pp" fromto="0 0 0 0.037044 0 0" size="0.009828"/>
-          <site name="rh_thumb_pp_site" fromto="0.004445 0 0 0.032599 0 0" size="0.012828"/>
+          <site name="rh_thumb_pp_site" fromto="0 0 0 0.037044 0 0" size="0.012828"/>
           <body gravcomp="1" name="rh_thumb_dp" pos="0.037044 0 0">
             <joint name="rh_thumb_ip" range="-15 85"/>
             <geom name="rh_thumb_dp" fromto="0 0 0 0.020525 0 0" size="0.009337"/>
@@ -49,11 +49,11 @@
         <joint name="rh_index_mcp_abd" axis="0 0 1" range="-20 20"/>
         <joint name="rh_index_mcp" range="-10 90"/>
         <geom name="rh_index_pp" fromto="0 0 0 0.046305 0 0" size="0.008883"/>
-        <site name="rh_index_pp_site" fromto="0.005557 0 0 0.040748 0 0" size="0.011883"/>
+        <site name="rh_index_pp_site" fromto="0 0 0 0.046305 0 0" size="0.011883"/>
         <body gravcomp="1" name="rh_index_mp" pos="0.046305 0 0">
           <joint name="rh_index_pip" range="0 100"/>
           <geom name="rh_index_mp" fromto="0 0 0 0.027027 0 0" size="0.008439"/>
-          <site name="rh_index_mp_site" fromto="0.003243 0 0 0.023784 0 0" size="0.011439"/>
+          <site name="rh_index_mp_site" fromto="0 0 0 0.027027 0 0" size="0.011439"/>
           <body gravcomp="1" name="rh_index_dp" pos="0.027027 0 0" quat="0.906308 0.422618 0 0">
             <joint name="rh_index_dip" axis="0 0.642788 -0.766044" range="0 80"/>
             <geom name="rh_index_dp" fromto="0 0 0 0.010338 0 0" size="0.007995"/>
@@ -67,11 +67,11 @@
         <joint name="rh_middle_mcp_abd" axis="0 0 1" range="-20 20"/>
         <joint name="rh_middle_mcp" range="-10 90"/>
         <geom name="rh_middle_pp" fromto="0 0 0 0.050274 0 0" size="0.009072"/>
-        <site name="rh_middle_pp_site" fromto="0.006033 0 0 0.044241 0 0" size="0.012072"/>
+        <site name="rh_middle_pp_site" fromto="0 0 0 0.050274 0 0" size="0.012072"/>
         <body gravcomp="1" name="rh_middle_mp" pos="0.050274 0 0">
           <joint name="rh_middle_pip" range="0 100"/>
           <geom name="rh_middle_mp" fromto="0 0 0 0.03213 0 0" size="0.008618"/>
-          <site name="rh_middle_mp_site" fromto="0.003856 0 0 0.028274 0 0" size="0.011618"/>
+          <site name="rh_middle_mp_site" fromto="0 0 0 0.03213 0 0" size="0.011618"/>
           <body gravcomp="1" name="rh_middle_dp" pos="0.03213 0 0">
             <joint name="rh_middle_dip" range="0 80"/>
             <geom name="rh_middle_dp" fromto="0 0 0 0.012247 0 0" size="0.008165"/>
@@ -98,11 +98,11 @@
           <joint name="rh_ring_mcp_abd" axis="0 0 1" range="-20 20"/>
           <joint name="rh_ring_mcp" range="-10 90"/>
           <geom name="rh_ring_pp" fromto="0 0 0 0.046116 0 0" size="0.008505"/>
-          <site name="rh_ring_pp_site" fromto="0.005534 0 0 0.040582 0 0" size="0.011505"/>
+          <site name="rh_ring_pp_site" fromto="0 0 0 0.046116 0 0" size="0.011505"/>
           <body gravcomp="1" name="rh_ring_mp" pos="0.046116 0 0">
             <joint name="rh_ring_pip" range="0 100"/>
             <geom name="rh_ring_mp" fromto="0 0 0 0.031185 0 0" size="0.00808"/>
-            <site name="rh_ring_mp_site" fromto="0.003742 0 0 0.027443 0 0" size="0.01108"/>
+            <site name="rh_ring_mp_site" fromto="0 0 0 0.031185 0 0" size="0.01108"/>
             <body gravcomp="1" name="rh_ring_dp" pos="0.031185 0 0">
               <joint name="rh_ring_dip" range="0 80"/>
               <geom name="rh_ring_dp" fromto="0 0 0 0.012568 0 0" size="0.007655"/>
@@ -116,11 +116,11 @@
           <joint name="rh_little_mcp_abd" axis="0 0 1" range="-20 20"/>
           <joint name="rh_little_mcp" range="-10 90"/>
           <geom name="rh_little_pp" fromto="0 0 0 0.038556 0 0" size="0.00756"/>
-          <site name="rh_little_pp_site" fromto="0.004627 0 0 0.033929 0 0" size="0.01056"/>
+          <site name="rh_little_pp_site" fromto="0 0 0 0.038556 0 0" size="0.01056"/>
           <body gravcomp="1" name="rh_little_mp" pos="0.038556 0 0">
             <joint name="rh_little_pip" range="0 100"/>
             <geom name="rh_little_mp" fromto="0 0 0 0.022113 0 0" size="0.007182"/>
-            <site name="rh_little_mp_site" fromto="0.002654 0 0 0.019459 0 0" size="0.010182"/>
+            <site name="rh_little_mp_site" fromto="0 0 0 0.022113 0 0" size="0.010182"/>
             <body gravcomp="1" name="rh_little_dp" pos="0.022113 0 0">
               <joint name="rh_little_dip" range="0 80"/>
               <geom name="rh_little_dp" fromto="0 0 0 0.010773 0 0" size="0.006804"/>
