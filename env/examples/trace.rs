@@ -7,9 +7,10 @@
 //! the first 1.2 s).
 //!
 //! `cargo run --release -p synergrasp-env --example trace -- OBJECT GRASP [--coactivation always|never |
-//! --extensors] [--lift] [--qpos FILE]` (`--qpos` writes the qpos at every printed time, one
-//! space-separated line each, the last the final state, for rendering the states in the scene
-//! that `synergrasp scene` writes).
+//! --extensors] [--lift] [--offset X,Y,Z] [--qpos FILE]`: `--offset` starts from the pre-shape
+//! with that palm offset (hand frame, m; a calibration candidate) instead of the calibrated one;
+//! `--qpos` writes the qpos at every printed time, one space-separated line each, the last the
+//! final state, for rendering the states in the scene that `synergrasp scene` writes.
 use mujoco_rs::mujoco_c::mj_contactForce;
 use mujoco_rs::wrappers::mj_model::MjtObjBase as MjtObj;
 use synergrasp_env::World;
@@ -24,7 +25,14 @@ fn main() {
     w.control.coactivation = a.iter().position(|s| s == "--coactivation").map_or(Ok(Coactivation::default()), |i| a[i + 1].parse()).unwrap();
     w.control.extensors = a.iter().any(|s| s == "--extensors");
     let qpos_out = a.iter().position(|s| s == "--qpos").map(|i| a[i + 1].clone());
-    w.reset_to(&a[2]).unwrap();
+    match a.iter().position(|s| s == "--offset") {
+        Some(i) => {
+            let o: Vec<f64> = a[i + 1].split(',').map(|v| v.parse().expect("--offset x,y,z in m")).collect();
+            let key = w.preshape_with_offset(&a[2], [o[0], o[1], o[2]]).unwrap();
+            w.set_state(&key);
+        }
+        None => w.reset_to(&a[2]).unwrap(),
+    }
     let g = synergrasp_env::world::find_grasp(&a[2]).unwrap();
     let target = synergrasp_env::world::trial_pattern(g.name, 5.0);
     let mut ctl = synergrasp_env::control::ForceController::new(w.data.model(), w.control.clone(), g);
