@@ -24,8 +24,8 @@ pub struct DemosArgs {
     /// Total number of grasps (default 466, the study's); the per-type quotas are scaled.
     #[arg(long, default_value_t = 466)]
     pub grasps: usize,
-    /// Pilot grasps per (object, grasp type) pair.
-    #[arg(long, default_value_t = 3)]
+    /// Pilot grasps per (object, grasp type) pair: a pair whose pilot grasps never hold is not recorded.
+    #[arg(long, default_value_t = 8)]
     pub pilot: usize,
     /// Attempts per type at most this times its quota (plus 8).
     #[arg(long, default_value_t = 4)]

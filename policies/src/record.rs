@@ -78,7 +78,9 @@ pub struct RecordConfig {
     pub seed: u64,
     /// Total number of grasps (default 466, the study's); the per-type quotas are scaled.
     pub grasps: usize,
-    /// Pilot grasps per (object, grasp type) pair (default 3).
+    /// Pilot grasps per (object, grasp type) pair (default 8). Why 8: with 3 the tennis ball's
+    /// precision sphere (a hold in 1 of 8 pilot grasps) and the box's prismatic 3 finger (3 of
+    /// 8) held in none, so the precision sphere went unrecorded; 8 costs 5 s more.
     pub pilot: usize,
     /// Attempts per type at most this times its quota, plus 8 (default 4).
     pub max_attempts_factor: usize,
@@ -93,7 +95,7 @@ pub struct RecordConfig {
 
 impl Default for RecordConfig {
     fn default() -> Self {
-        RecordConfig { seed: 0, grasps: 466, pilot: 3, max_attempts_factor: 4, max_force_n: None, demo: DemoConfig::default(), threads: None }
+        RecordConfig { seed: 0, grasps: 466, pilot: 8, max_attempts_factor: 4, max_force_n: None, demo: DemoConfig::default(), threads: None }
     }
 }
 
