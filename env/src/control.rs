@@ -24,10 +24,14 @@
 //!
 //! | mode | fixed object: loaded channels in contact within 10 % | grasps held of 41 | held on their own pattern |
 //! |---|---|---|---|
-//! | co-activation in pad grasps (default) | 122 of 190 | 21 | 8 |
-//! | co-activation always | 139 of 191 | 20 | 8 |
-//! | never | 96 of 180 | 25 | 5 |
-//! | extensors | 158 of 188 | 18 | 9 |
+//! | co-activation in pad grasps (default) | 122 of 192 | 21 | 8 |
+//! | co-activation always | 139 of 193 | 20 | 8 |
+//! | never | 96 of 182 | 25 | 5 |
+//! | extensors | 158 of 191 | 18 | 9 |
+//!
+//! (The held columns of the three other modes were measured before the touch sites covered the
+//! knuckles, at commit 5b2180a; since then the knuckles add 2 or 3 channels in contact on the
+//! fixed objects, none within 10 %, and the default's calibration and holds are unchanged.)
 //!
 //! Why the default: with co-activation in every grasp, 6 of the 7 analysed grasp types hold with
 //! every loaded channel in contact within 10 % (all but the lateral grasp); never, the palmar

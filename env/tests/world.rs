@@ -152,7 +152,6 @@ fn the_palmar_pinch_turns_the_pads_towards_each_other() {
     }
 }
 
-
 /// Each touch sensor reads the whole normal force on its phalanx, knuckles included: at the end
 /// of the hold trials in which a knuckle carries the load (the card's lateral grasp rests on the
 /// index's PIP knuckle, the bowl's precision disk on the ring's), the reading of every finger
@@ -185,6 +184,7 @@ fn touch_sensors_read_the_force_on_the_knuckles_too() {
         }
     }
 }
+
 /// The off-target share and the on-pattern rule on hand-made readings.
 #[test]
 fn off_target_share_counts_the_force_on_channels_without_a_target() {
