@@ -54,7 +54,7 @@ use synergrasp_env::quality::gfo::{optimal_forces, weight_wrench};
 use synergrasp_env::quality::mujoco::{HandContact, object_contacts};
 use synergrasp_env::quality::Contact;
 use synergrasp_env::world::find_grasp;
-use synergrasp_synergies::NUM_CHANNELS;
+use synergrasp_synergies::{CHANNELS, NUM_CHANNELS};
 
 use crate::error::{PolicyError, Result};
 
@@ -126,9 +126,6 @@ impl Default for DemoConfig {
     }
 }
 
-/// Digit of each channel: 0 thumb .. 4 little, 5 palm.
-pub const CHANNEL_DIGIT: [usize; NUM_CHANNELS] = [0, 0, 1, 1, 1, 2, 2, 2, 3, 3, 3, 4, 4, 4, 5, 5, 5, 5];
-
 /// Segment of each channel within its digit: 0 distal, 1 middle, 2 proximal (palm pads: 0).
 pub const CHANNEL_SEGMENT: [usize; NUM_CHANNELS] = [0, 2, 0, 1, 2, 0, 1, 2, 0, 1, 2, 0, 1, 2, 0, 0, 0, 0];
 
@@ -181,11 +178,13 @@ impl DemoParams {
                 1 => u((0.0, 1.5)),
                 _ => u((0.5, 2.5)),
             };
-            let r = digit_rise[CHANNEL_DIGIT[c]] * u(cfg.channel_rise_factor);
+            // the channel's hand region, `Region` order: thumb .. little, palm
+            let digit = CHANNELS[c].region as usize;
+            let r = digit_rise[digit] * u(cfg.channel_rise_factor);
             let w = u(cfg.channel_factor);
-            onset[c] = (digit_onset[CHANNEL_DIGIT[c]] + seg) / speed;
+            onset[c] = (digit_onset[digit] + seg) / speed;
             rise[c] = r / speed;
-            weight[c] = if g.channels.contains(c) { digit_factor[CHANNEL_DIGIT[c]] * w } else { 0.0 };
+            weight[c] = if g.channels.contains(c) { digit_factor[digit] * w } else { 0.0 };
         }
         Ok(DemoParams { onset, rise, weight, margin, floor_n, lift_boost, mass_scale, friction_scale })
     }

@@ -2,10 +2,10 @@
 //! the grasp type's channels, staggered onsets, the world's model restored.
 use synergrasp_env::World;
 use synergrasp_env::hand::HandSpec;
-use synergrasp_policies::demonstrator::{CHANNEL_DIGIT, DemoParams};
+use synergrasp_policies::demonstrator::DemoParams;
 use synergrasp_policies::{DemoConfig, PolicyError, demonstrate};
 use synergrasp_synergies::taxonomy::grasp_by_name;
-use synergrasp_synergies::NUM_CHANNELS;
+use synergrasp_synergies::{CHANNELS, NUM_CHANNELS};
 
 fn world(object: &str) -> World {
     World::new(&HandSpec::default(), object).unwrap()
@@ -99,7 +99,7 @@ fn thumb_and_index_start_first_and_draws_vary() {
     let mut onsets = Vec::new();
     for seed in 0..50 {
         let p = DemoParams::draw("small_diameter", seed, &cfg).unwrap();
-        let first = |d: usize| (0..NUM_CHANNELS).filter(|&c| CHANNEL_DIGIT[c] == d).map(|c| p.onset[c]).fold(f64::MAX, f64::min);
+        let first = |d: usize| (0..NUM_CHANNELS).filter(|&c| CHANNELS[c].region as usize == d).map(|c| p.onset[c]).fold(f64::MAX, f64::min);
         for late in [3, 4, 5] {
             assert!(first(0) < first(late) && first(1) < first(late), "seed {seed}: {:?}", p.onset);
         }
