@@ -41,9 +41,11 @@
 //! in none of the pilot grasps (`synergrasp demos` at commit 3519e72, where co-activation in
 //! every grasp was the default), and the power grasps track as well without it; the unloaded
 //! phalanges that a wrap curls onto the object help it hold. With co-activation in the pad
-//! grasps only, the 6 types still track and the power disk is recorded: 11 grasp types, and 8
-//! static synergies reproduce the demonstrations to 1.26 % of the largest force instead of
-//! 2.17 % (the pad grasps' fingers no longer press with their unloaded phalanges).
+//! grasps only, the 6 types still track and the power disk is recorded; at commit 5b2180a (3
+//! pilot grasps, the touch sites short of the knuckles) that gave 11 grasp types, and 8 static
+//! synergies reproduced the demonstrations to 1.26 % of the largest force instead of 2.17 %
+//! with pull-only control (the pad grasps' fingers no longer press with their unloaded
+//! phalanges). The shipped models' figures are in `env/assets/models/README.md`.
 //!
 //! **Feedback.** A PI loop on each channel's touch sensor, low-pass filtered, corrects the
 //! commanded force: f_cmd = f* + Kp (f* - f) + Ki int (f* - f) dt. It integrates only while the

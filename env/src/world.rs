@@ -418,7 +418,7 @@ impl World {
         let fix = self.model().name_to_id(MjtObj::mjOBJ_EQUALITY, "object_fix").expect("scene has object_fix");
         self.data.eq_active_mut()[fix] = true;
         let mut ctl = crate::control::ForceController::new(self.data.model(), self.control.clone(), g);
-        let target: [f64; NUM_CHANNELS] = std::array::from_fn(|i| if g.channels.contains(i) { force } else { 0.0 });
+        let target = trial_pattern_uniform(g.name, force);
         let dt = self.model().opt().timestep;
         let (n, window) = ((1.0 / dt).round() as usize, (0.3 / dt).round() as usize);
         let mut measured = [0.0; NUM_CHANNELS];
