@@ -7,7 +7,9 @@
 //! 2. the palm is placed from the object's [`GraspTarget`]: for a wrap, the palm faces the
 //!    part's axis at its radius; for a round part, the palm lies on it (power) or above it
 //!    (precision); for a pinch, the hand is turned so that the thumb-to-fingers direction of the
-//!    closed posture is the target's opposition axis and the pads' meeting point is its centre;
+//!    closed posture is the target's opposition axis and the pads' meeting point is its centre
+//!    (the calibration also tries the place where the pads miss their targets least,
+//!    [`ik_place`]);
 //! 3. each digit closes from open towards closed (bisection) until its geoms come within
 //!    [`GAP`] of the object or the table.
 //!
@@ -143,6 +145,22 @@ pub fn compute(
     target: &GraspTarget,
     offset: [f64; 3],
 ) -> Result<Keyframe> {
+    compute_scored(model, ids, hand, object, g, target, offset).map(|(k, _)| k)
+}
+
+/// [`compute`], with the summed inverse-kinematics cost of the digits whose pads it puts on
+/// contact targets (0 where there are none): how far the pads miss their targets.
+#[allow(clippy::too_many_arguments)]
+pub fn compute_scored(
+    model: &MjModel,
+    ids: &Ids,
+    hand: &HandSpec,
+    object: &ObjectSpec,
+    g: &GraspType,
+    target: &GraspTarget,
+    offset: [f64; 3],
+) -> Result<(Keyframe, f64)> {
+    let mut ik_cost = 0.0;
     let mut data = MjData::new(model);
     let qadr = |name: &str| -> usize {
         let j = model.name_to_id(MjtObj::mjOBJ_JOINT, &format!("rh_{name}")).unwrap_or_else(|| panic!("joint rh_{name}"));
@@ -297,7 +315,8 @@ pub fn compute(
             // between the wrong phalanges; with more digits the IK keeps to the pads alone
             // (measured: the clearance term loses the 3- and 4-finger holds).
             let keep_clear: &[usize] = if fingers.len() <= 2 { &obstacles } else { &[] };
-            let x = pad_ik(model, &mut data, &p.digits[d], d, goal, normal, &qadr, (&ids.digit_geoms[d], keep_clear));
+            let (x, cost) = pad_ik(model, &mut data, &p.digits[d], d, goal, normal, &qadr, (&ids.digit_geoms[d], keep_clear));
+            ik_cost += cost;
             for (joint, v) in p.digits[d].iter_mut().zip(x) {
                 joint.2 = v.to_degrees();
             }
@@ -335,7 +354,8 @@ pub fn compute(
         let (q, n) = object.nearest_surface_point((c + u * 1.5 * radius - rest).into());
         let n = v3(n);
         let goal = v3(q) + rest + n * GAP;
-        let x = pad_ik(model, &mut data, &p.digits[0], 0, goal, -n, &qadr, (&ids.digit_geoms[0], &obstacles));
+        let (x, cost) = pad_ik(model, &mut data, &p.digits[0], 0, goal, -n, &qadr, (&ids.digit_geoms[0], &obstacles));
+        ik_cost += cost;
         for (joint, v) in p.digits[0].iter_mut().zip(x) {
             joint.2 = v.to_degrees();
         }
@@ -369,13 +389,28 @@ pub fn compute(
         }
         c
     };
-    Ok(Keyframe {
-        name: g.name.to_string(),
-        qpos: data.qpos().to_vec(),
-        mocap_pos: [pos.x, pos.y, pos.z],
-        mocap_quat: q4,
-        ctrl,
-    })
+    Ok((
+        Keyframe { name: g.name.to_string(), qpos: data.qpos().to_vec(), mocap_pos: [pos.x, pos.y, pos.z], mocap_quat: q4, ctrl },
+        ik_cost,
+    ))
+}
+
+/// The palm offset (hand frame, m) at which the pads that [`compute`] puts on contact targets
+/// miss them least (summed inverse-kinematics cost, Nelder-Mead from the rule-based place, within
+/// 4 cm of it); `[0; 3]` for a grasp type without such targets. The rule-based place puts the
+/// pads' meeting point of the closed posture at the target's centre, which a finger whose pad
+/// moves only in its flexion plane may not reach.
+pub fn ik_place(model: &MjModel, ids: &Ids, hand: &HandSpec, object: &ObjectSpec, g: &GraspType, target: &GraspTarget) -> Result<[f64; 3]> {
+    let score = |x: &[f64]| -> f64 {
+        let o = [x[0].clamp(-0.04, 0.04), x[1].clamp(-0.04, 0.04), x[2].clamp(-0.04, 0.04)];
+        compute_scored(model, ids, hand, object, g, target, o).map_or(f64::INFINITY, |(_, c)| c)
+    };
+    if score(&[0.0; 3]) == 0.0 {
+        return Ok([0.0; 3]);
+    }
+    let (_, x) = nelder_mead(score, vec![0.0; 3], 0.01, 60);
+    // to the millimetre: the calibration's lattice steps are 5 to 15 mm
+    Ok(std::array::from_fn(|i| (x[i].clamp(-0.04, 0.04) * 1e3).round() / 1e3))
 }
 
 /// The rotation that maps hand-frame direction `a` onto world direction `wa` exactly and
@@ -391,7 +426,9 @@ fn frame(a: Vector3<f64>, b: Vector3<f64>, wa: Vector3<f64>, wb: Vector3<f64>) -
 
 /// Moves digit `d`'s distal pad (the skin point under its distal touch site) onto `goal` with
 /// its normal along `normal`, over the joints of its posture (Nelder-Mead within the joint
-/// ranges, started from the closed and the open posture).
+/// ranges, started from the closed and the open posture). Returns the joint angles and their
+/// cost: the squared miss in cm², plus 0.3 x (1 - cos) of the normals' angle, plus penalties
+/// for leaving the joint ranges and for proximal phalanges within [`GAP`] of `obstacles`.
 #[allow(clippy::too_many_arguments)]
 fn pad_ik(
     model: &MjModel,
@@ -402,7 +439,7 @@ fn pad_ik(
     normal: Vector3<f64>,
     qadr: &dyn Fn(&str) -> usize,
     (geoms, obstacles): (&[usize], &[usize]),
-) -> Vec<f64> {
+) -> (Vec<f64>, f64) {
     let f = model.ffi();
     let joints: Vec<(usize, f64, f64)> = posture
         .iter()
@@ -446,7 +483,7 @@ fn pad_ik(
             best = (fx, x);
         }
     }
-    best.1.iter().zip(&joints).map(|(v, &(_, lo, hi))| v.clamp(lo, hi)).collect()
+    (best.1.iter().zip(&joints).map(|(v, &(_, lo, hi))| v.clamp(lo, hi)).collect(), best.0)
 }
 
 /// Minimises `f` from `x0` by the Nelder-Mead simplex method (initial step `step`, at most

@@ -205,13 +205,33 @@ impl World {
     /// The pre-shape of `grasp` with the palm shifted by `offset` (hand frame, m) from its
     /// rule-based place (the calibration's candidates).
     pub fn preshape_with_offset(&self, grasp: &str, offset: [f64; 3]) -> Result<Keyframe> {
+        self.preshape_scored(grasp, offset).map(|(k, _)| k)
+    }
+
+    /// [`preshape_with_offset`](Self::preshape_with_offset), with how far its pads miss their
+    /// contact targets (the summed inverse-kinematics cost, see [`preshape::compute_scored`]).
+    pub fn preshape_scored(&self, grasp: &str, offset: [f64; 3]) -> Result<(Keyframe, f64)> {
+        let (g, target) = self.afforded(grasp)?;
+        preshape::compute_scored(&self.bare, &self.ids, &self.hand, &self.object, g, target, offset)
+    }
+
+    /// The palm offset at which the pre-shape's pads miss their contact targets least (see
+    /// [`preshape::ik_place`]); the calibration searches a lattice round it too.
+    pub fn ik_place(&self, grasp: &str) -> Result<[f64; 3]> {
+        let (g, target) = self.afforded(grasp)?;
+        preshape::ik_place(&self.bare, &self.ids, &self.hand, &self.object, g, target)
+    }
+
+    /// The grasp type `grasp` and its target on this world's object, or an error naming the
+    /// grasps the object affords.
+    fn afforded(&self, grasp: &str) -> Result<(&'static taxonomy::GraspType, &crate::objects::GraspTarget)> {
         let g = find_grasp(grasp)?;
         let target = self.object.target(grasp).ok_or_else(|| EnvError::NotAfforded {
             object: self.object.name.into(),
             grasp: grasp.into(),
             valid: self.keyframes.iter().map(|k| k.name.as_str()).collect::<Vec<_>>().join(", "),
         })?;
-        preshape::compute(&self.bare, &self.ids, &self.hand, &self.object, g, target, offset)
+        Ok((g, target))
     }
 
     /// Sets the state to a keyframe (velocities zero) and runs `mj_forward`.
@@ -392,6 +412,13 @@ impl HoldTrial {
     /// channels without a target.
     pub fn on_pattern(&self) -> bool {
         self.tracking_errors().iter().all(|(_, e)| e.abs() < 0.10) && self.off_target_share() < 0.10
+    }
+
+    /// Whether the grasp tracks its targets (issue #2's measure): some channel with a target is
+    /// in steady contact, and every such channel is within 10 % of its target.
+    pub fn tracks(&self) -> bool {
+        let errors = self.tracking_errors();
+        !errors.is_empty() && errors.iter().all(|(_, e)| e.abs() < 0.10)
     }
 
     /// The channel with the largest relative steady-state tracking error, and that error.

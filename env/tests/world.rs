@@ -119,6 +119,10 @@ fn calibrated_pre_shapes_hold_on_their_own_pattern_where_one_does() {
         ("marker", "small_diameter"),
         ("screwdriver", "small_diameter"),
         ("tennis_ball", "power_sphere"),
+        ("tennis_ball", "precision_sphere"),
+        ("tennis_ball", "prismatic_3_finger"),
+        ("box", "parallel_extension"),
+        ("box", "prismatic_3_finger"),
         ("box", "palmar_pinch"),
         ("wood_block", "palmar_pinch"),
         ("jar_lid", "power_disk"),
@@ -399,4 +403,34 @@ fn coactivation_pulls_every_tendon_of_a_loaded_digit_and_tracks_the_can() {
         }
         assert!(within[0] < within[1], "{grasp}: pull-only {} vs co-activation {} channels within 10 %", within[0], within[1]);
     }
+}
+
+/// The calibration's second lattice lies round the place where the pads miss their contact
+/// targets least (`World::ik_place`): there the summed inverse-kinematics cost is under 0.8 of
+/// the rule-based place's (which puts the closed posture's pad meeting point at the target's
+/// centre; measured 0.52 on the marker's tripod, 0.0 to 0.63 on the others) on pinches and
+/// sphere grasps of objects of 1.8 to 7.6 cm, and a grasp type whose
+/// pre-shape puts no pad on a target keeps the rule-based place.
+#[test]
+fn the_pads_place_brings_the_pads_closer_to_their_targets() {
+    let pairs = [
+        ("marker", "tripod"),
+        ("wood_block", "tripod"),
+        ("tennis_ball", "prismatic_3_finger"),
+        ("tennis_ball", "precision_sphere"),
+        ("apple", "tripod"),
+        ("can", "prismatic_4_finger"),
+    ];
+    for (object, grasp) in pairs {
+        let w = world(object);
+        let place = w.ik_place(grasp).unwrap();
+        let (_, at_rule) = w.preshape_scored(grasp, [0.0; 3]).unwrap();
+        let (_, at_place) = w.preshape_scored(grasp, place).unwrap();
+        assert!(at_rule > 0.0, "{object} {grasp}: no inverse kinematics");
+        assert!(at_place < 0.8 * at_rule, "{object} {grasp}: cost {at_place:.2} at {place:?} against {at_rule:.2} at the rule-based place");
+        assert!(place.iter().all(|v| v.abs() <= 0.04), "{place:?}");
+    }
+    let w = world("marker");
+    assert_eq!(w.ik_place("small_diameter").unwrap(), [0.0; 3]);
+    assert_eq!(w.preshape_scored("small_diameter", [0.0; 3]).unwrap().1, 0.0);
 }
