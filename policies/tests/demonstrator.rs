@@ -76,10 +76,12 @@ fn records_the_touch_sensors_in_range_on_the_types_channels() {
 
 /// The plateau is max(floor, margin * gfo / n): with a low floor it follows the optimum. (With
 /// no floor at all nothing presses before the optimum is known, and a pre-shape that does not
-/// already touch never finds one.)
+/// already touch never finds one.) On the box's parallel extension, whose first contacts are
+/// the same in the light and the heavy run (on its palmar pinch they are not: seed 1's light run
+/// took its optimum from first contacts that needed 24 N, the heavy run 9.4 N).
 #[test]
 fn above_a_low_floor_the_level_follows_the_grasp_force_optimum_and_the_weight() {
-    let (object, grasp, floor) = ("box", "palmar_pinch", 0.5);
+    let (object, grasp, floor) = ("box", "parallel_extension", 0.5);
     let n = synergrasp_env::world::find_grasp(grasp).unwrap().channels.len() as f64;
     let mut w = world(object);
     let cfg = DemoConfig { floor_n: (floor, floor), margin: (2.0, 2.0), gfo_cap_n: 100.0, mass_scale: (1.0, 1.0), friction_scale: (1.0, 1.0), ..DemoConfig::default() };
@@ -136,7 +138,19 @@ fn final_contact_channels_sum_to_the_touch_readings() {
     use synergrasp_synergies::CHANNELS;
     let cfg = DemoConfig::default();
     let mut checked = 0;
-    for (object, grasp, seed) in [("box", "palmar_pinch", 3), ("marker", "small_diameter", 1), ("tennis_ball", "prismatic_3_finger", 2), ("box", "prismatic_4_finger", 3), ("wood_block", "tripod", 3)] {
+    let grasps = [
+        ("box", "palmar_pinch", 3),
+        ("marker", "small_diameter", 1),
+        ("tennis_ball", "prismatic_3_finger", 2),
+        ("box", "prismatic_4_finger", 3),
+        ("wood_block", "tripod", 3),
+        ("box", "parallel_extension", 1),
+        ("screwdriver", "small_diameter", 1),
+        ("wood_block", "tip_pinch", 1),
+        ("card", "lateral", 1),
+        ("apple", "precision_sphere", 1),
+    ];
+    for (object, grasp, seed) in grasps {
         let mut w = world(object);
         let Ok(d) = demonstrate(&mut w, grasp, seed, &cfg) else { continue };
         if !d.held {
@@ -164,5 +178,5 @@ fn final_contact_channels_sum_to_the_touch_readings() {
             assert!((sum[c] - touch[c]).abs() <= 1e-9 * touch[c].max(1.0), "{object}/{grasp} {}: contacts {} N, touch {} N", CHANNELS[c].name, sum[c], touch[c]);
         }
     }
-    assert!(checked >= 4, "only {checked} of the grasps held");
+    assert!(checked >= 6, "only {checked} of the grasps held");
 }
