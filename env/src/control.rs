@@ -24,14 +24,15 @@
 //!
 //! | mode | fixed object: loaded channels in contact within 10 % | grasps held of 41 | held on their own pattern |
 //! |---|---|---|---|
-//! | co-activation in pad grasps (default) | 122 of 192 | 21 | 8 |
+//! | co-activation in pad grasps (default) | 120 of 189 | 25 | 11 |
 //! | co-activation always | 139 of 193 | 20 | 8 |
 //! | never | 96 of 182 | 25 | 5 |
 //! | extensors | 158 of 191 | 18 | 9 |
 //!
-//! (The held columns of the three other modes were measured before the touch sites covered the
-//! knuckles, at commit 5b2180a; since then the knuckles add 2 or 3 channels in contact on the
-//! fixed objects, none within 10 %, and the default's calibration and holds are unchanged.)
+//! (The default's row is measured with the shipped calibration, which also searches round the
+//! place where the pads miss their targets least (`synergrasp calibrate`); before it, 122 of
+//! 192, 21 and 8. The three other modes' held columns were measured with the one-lattice
+//! calibration, before the touch sites covered the knuckles, at commit 5b2180a.)
 //!
 //! Why the default: with co-activation in every grasp, 6 of the 7 analysed grasp types hold with
 //! every loaded channel in contact within 10 % (all but the lateral grasp); never, the palmar
