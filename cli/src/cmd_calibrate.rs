@@ -26,7 +26,7 @@ pub struct CalibrateArgs {
     #[arg(long, value_enum, default_value_t)]
     pub coactivation: crate::CoactivationArg,
     /// Calibrate only this object's grasps (repeat for several); the other objects' entries are
-    /// copied from the table the library embeds. Default: every object (in parallel: 3 min 18 s on 2 cores).
+    /// copied from the table the library embeds. Default: every object (in parallel: 4 min 40 s on 2 cores).
     #[arg(long = "object", value_name = "NAME")]
     pub objects: Vec<String>,
 }
@@ -39,8 +39,8 @@ pub struct CalibrateArgs {
 /// their flexion planes, may not reach; measured with `synergrasp check` against the table of
 /// one lattice: 25 instead of 21 of the 41 pairs hold, the apple's precision sphere, the can's
 /// prismatic 4 finger and the marker's tripod and prismatic 2 finger among them; 20 instead of
-/// 15 track, 11 instead of 8 on their own pattern). Among the offsets whose trial holds, the winner is,
-/// in this order ([`Candidate::better_than`]): one that tracks its targets
+/// 15 track, 11 instead of 8 on their own pattern). Among the offsets whose trial holds, the
+/// winner is, in this order ([`Candidate::better_than`]): one that tracks its targets
 /// (`HoldTrial::tracks`: the loaded channels in steady contact within 10 %, what issue #2
 /// asks of the hold trial); one that is not a knife edge (at least [`MIN_SUPPORT`] holding
 /// neighbours in its lattice: an offset that holds alone is one that the demonstrator's

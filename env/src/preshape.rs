@@ -130,28 +130,15 @@ fn posture(g: &GraspType) -> Posture {
     Posture { digits, fixed }
 }
 
-/// Computes the pre-shape of grasp type `g` on the object of the (keyframe-less) `model`.
+/// Computes the pre-shape of grasp type `g` on the object of the (keyframe-less) `model`, with
+/// the summed inverse-kinematics cost of the digits whose pads it puts on contact targets (0
+/// where there are none): how far the pads miss their targets (see [`ik_place`]).
 ///
 /// `offset` shifts the palm from its rule-based place, in the hand frame (m): the calibration
 /// (`synergrasp calibrate`, stored in `env/assets/preshapes.json`) picks it per object and grasp
 /// type by simulation.
 #[allow(clippy::too_many_arguments)]
 pub fn compute(
-    model: &MjModel,
-    ids: &Ids,
-    hand: &HandSpec,
-    object: &ObjectSpec,
-    g: &GraspType,
-    target: &GraspTarget,
-    offset: [f64; 3],
-) -> Result<Keyframe> {
-    compute_scored(model, ids, hand, object, g, target, offset).map(|(k, _)| k)
-}
-
-/// [`compute`], with the summed inverse-kinematics cost of the digits whose pads it puts on
-/// contact targets (0 where there are none): how far the pads miss their targets.
-#[allow(clippy::too_many_arguments)]
-pub fn compute_scored(
     model: &MjModel,
     ids: &Ids,
     hand: &HandSpec,
@@ -403,7 +390,7 @@ pub fn compute_scored(
 pub fn ik_place(model: &MjModel, ids: &Ids, hand: &HandSpec, object: &ObjectSpec, g: &GraspType, target: &GraspTarget) -> Result<[f64; 3]> {
     let score = |x: &[f64]| -> f64 {
         let o = [x[0].clamp(-0.04, 0.04), x[1].clamp(-0.04, 0.04), x[2].clamp(-0.04, 0.04)];
-        compute_scored(model, ids, hand, object, g, target, o).map_or(f64::INFINITY, |(_, c)| c)
+        compute(model, ids, hand, object, g, target, o).map_or(f64::INFINITY, |(_, c)| c)
     };
     if score(&[0.0; 3]) == 0.0 {
         return Ok([0.0; 3]);

@@ -167,7 +167,7 @@ impl World {
             .iter()
             .map(|(g, target)| {
                 let offset = preshape::calibrated_offset(object.name, g);
-                preshape::compute(&bare, &ids, hand, &object, find_grasp(g)?, target, offset)
+                preshape::compute(&bare, &ids, hand, &object, find_grasp(g)?, target, offset).map(|(k, _)| k)
             })
             .collect::<Result<Vec<_>>>()?;
         let xml = scene_xml(hand, &object, &keyframes);
@@ -209,10 +209,10 @@ impl World {
     }
 
     /// [`preshape_with_offset`](Self::preshape_with_offset), with how far its pads miss their
-    /// contact targets (the summed inverse-kinematics cost, see [`preshape::compute_scored`]).
+    /// contact targets (the summed inverse-kinematics cost, see [`preshape::compute`]).
     pub fn preshape_scored(&self, grasp: &str, offset: [f64; 3]) -> Result<(Keyframe, f64)> {
         let (g, target) = self.afforded(grasp)?;
-        preshape::compute_scored(&self.bare, &self.ids, &self.hand, &self.object, g, target, offset)
+        preshape::compute(&self.bare, &self.ids, &self.hand, &self.object, g, target, offset)
     }
 
     /// The palm offset at which the pre-shape's pads miss their contact targets least (see
