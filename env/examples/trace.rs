@@ -16,7 +16,7 @@ use mujoco_rs::wrappers::mj_model::MjtObjBase as MjtObj;
 use synergrasp_env::World;
 use synergrasp_env::control::Coactivation;
 use synergrasp_env::hand::HandSpec;
-use synergrasp_env::world::{TRIAL_CLOSE_S, TRIAL_HOLD_S, TRIAL_LIFT_M, TRIAL_LIFT_S};
+use synergrasp_env::world::{TRIAL_CLOSE_S, TRIAL_HOLD_S, TRIAL_LIFT_M, TRIAL_LIFT_S, TRIAL_RAMP_S, mount_lift};
 use synergrasp_synergies::CHANNELS;
 
 fn main() {
@@ -68,9 +68,9 @@ fn main() {
     for step in 0..n_steps {
         if lift && step >= n_close {
             let s = ((step - n_close) as f64 / n_lift as f64).min(1.0);
-            w.data.mocap_pos_mut()[0][2] = z0 + TRIAL_LIFT_M * s * s * (3.0 - 2.0 * s);
+            w.data.mocap_pos_mut()[0][2] = z0 + mount_lift(TRIAL_LIFT_M, s);
         }
-        let ramp = (step as f64 * dt / 0.3).min(1.0);
+        let ramp = (step as f64 * dt / TRIAL_RAMP_S).min(1.0);
         let now: [f64; 18] = std::array::from_fn(|i| ramp * target[i]);
         ctl.apply(&mut w.data, &now);
         w.data.step();

@@ -94,7 +94,7 @@ impl GraspRun {
             let lift_start = p.lift_from_step * p.frame_skip;
             if physics >= lift_start {
                 let s = ((physics - lift_start + 1) as f64 / lift_steps as f64).min(1.0);
-                world.data.mocap_pos_mut()[0][2] = self.mount_z0 + p.lift_height_m * s * s * (3.0 - 2.0 * s);
+                world.data.mocap_pos_mut()[0][2] = self.mount_z0 + crate::world::mount_lift(p.lift_height_m, s);
             }
             self.ctl.apply(&mut world.data, targets);
             match &mut self.timing {

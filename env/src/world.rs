@@ -362,6 +362,12 @@ pub const TRIAL_HOLD_S: f64 = 2.0;
 /// Lift height (m).
 pub const TRIAL_LIFT_M: f64 = 0.10;
 
+/// How far the mount has risen (m) at fraction `s` (0..1) of a lift of `height_m`: the
+/// smoothstep, which starts and ends at rest. The hold trial and the episode protocol lift by it.
+pub fn mount_lift(height_m: f64, s: f64) -> f64 {
+    height_m * s * s * (3.0 - 2.0 * s)
+}
+
 /// The outcome of a force-tracking measurement on a fixed object.
 #[derive(Clone, Debug, serde::Serialize)]
 pub struct TrackingTrial {
@@ -491,7 +497,7 @@ impl World {
         for step in 0..n_close + n_lift + n_hold {
             if step >= n_close {
                 let s = ((step - n_close) as f64 / n_lift as f64).min(1.0);
-                self.data.mocap_pos_mut()[0][2] = z0 + TRIAL_LIFT_M * s * s * (3.0 - 2.0 * s);
+                self.data.mocap_pos_mut()[0][2] = z0 + mount_lift(TRIAL_LIFT_M, s);
             }
             let ramp = (step as f64 * dt / TRIAL_RAMP_S).min(1.0);
             let now: [f64; NUM_CHANNELS] = std::array::from_fn(|i| ramp * target[i]);
