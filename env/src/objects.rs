@@ -428,7 +428,11 @@ pub fn objects() -> Vec<ObjectSpec> {
             rest_xy: [0.0, 0.0], stand: None,
             affordances: vec![
                 ("medium_wrap", side_wrap(0.09, 0.035)),
-                ("small_diameter", side_wrap(0.19, 0.014)),
+                // round the neck (z 0.17 to 0.22), the hand's centre 4 cm above the shoulder so
+                // that its ulnar side (3.6 cm below the centre) clears it: centred at 0.19, the
+                // ulnar half of the palm stood 2 cm deep in the shoulder, the palm was backed off
+                // and no calibration offset held; at 0.21, 11 of 75 hold
+                ("small_diameter", side_wrap(0.21, 0.014)),
             ],
         },
         ObjectSpec {

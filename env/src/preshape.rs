@@ -66,7 +66,7 @@ fn posture(g: &GraspType) -> Posture {
     };
     let mut fixed: Vec<(String, f64)> = Vec::new();
     let mut set = |j: &str, v: f64| fixed.push((j.to_string(), v));
-    // thumb pad onto the index's middle phalanx (wraps, lateral)
+    // thumb pad onto the index's middle phalanx (lateral; a wrap closes to the same posture)
     let thumb_over = thumb([40.0, -10.0, 21.0, 0.0, 0.0], [0.0, 50.0, 21.0, 53.0, 27.0]);
     // thumb pad against the index pad in a pinch
     let thumb_pinch = thumb([35.0, -10.0, 0.0, 0.0, -10.0], [35.0, 36.0, 0.0, 29.0, 0.0]);
@@ -75,7 +75,13 @@ fn posture(g: &GraspType) -> Posture {
     let thumb_around = thumb([60.0, -15.0, -10.0, 0.0, 0.0], [60.0, 30.0, -10.0, 20.0, 10.0]);
     let thumb_away = thumb([0.0, -15.0, 0.0, 0.0, 0.0], [0.0, -15.0, 0.0, 0.0, 0.0]);
     let (thumb, fingers): (DigitPosture, DigitPosture) = match g.family {
-        Family::Wrap => (thumb_over, finger((0.0, 90.0), (0.0, 100.0), (0.0, 80.0))),
+        // a wrap's thumb opens in the palm plane, spread radially, and closes over the fingers
+        // as `thumb_over`: opened as `thumb_over` (40 degrees in front of the palm) it stood in
+        // the object, 22 mm deep in the bottle and 20 mm in the hammer's handle, and the palm was
+        // backed off 2 to 2.4 cm, so that only the fingertips reached the object and pushed it
+        // out of the hand (measured at the rule-based place; with it the hammer's two wraps hold
+        // from 34 and 43 of the calibration's 75 offsets, none before)
+        Family::Wrap => (thumb([0.0, -20.0, 21.0, 0.0, 0.0], [0.0, 50.0, 21.0, 53.0, 27.0]), finger((0.0, 90.0), (0.0, 100.0), (0.0, 80.0))),
         Family::Hook => (thumb_away.clone(), finger((0.0, 60.0), (0.0, 100.0), (0.0, 80.0))),
         Family::Sphere | Family::Disk => {
             for (f, a) in [("index", 12.0), ("middle", 3.0), ("ring", -6.0), ("little", -15.0)] {
