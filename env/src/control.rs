@@ -24,14 +24,16 @@
 //!
 //! | mode | fixed object: loaded channels in contact within 10 % | grasps held of 41 | held on their own pattern |
 //! |---|---|---|---|
-//! | co-activation in pad grasps (default) | 120 of 189 | 25 | 11 |
+//! | co-activation in pad grasps (default) | 133 of 209 | 28 | 15 |
 //! | co-activation always | 139 of 193 | 20 | 8 |
 //! | never | 96 of 182 | 25 | 5 |
 //! | extensors | 158 of 191 | 18 | 9 |
 //!
 //! (The default's row is measured with the shipped calibration, which also searches round the
-//! place where the pads miss their targets least (`synergrasp calibrate`); before it, 122 of
-//! 192, 21 and 8. The three other modes' held columns were measured with the one-lattice
+//! place where the pads miss their targets least (`synergrasp calibrate`), and with the wraps'
+//! thumb opening in the palm plane (before that, 120 of 189, 25 held, 13 on their own pattern,
+//! `HoldTrial::on_pattern` counted on `synergrasp check --json`; before the second lattice, 122
+//! of 192, 21 and 8). The three other modes' held columns were measured with the one-lattice
 //! calibration, before the touch sites covered the knuckles, at commit 5b2180a.)
 //!
 //! Why the default: with co-activation in every grasp, 6 of the 7 analysed grasp types hold with

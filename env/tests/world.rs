@@ -118,6 +118,8 @@ fn calibrated_pre_shapes_hold_on_their_own_pattern_where_one_does() {
     let pairs = [
         ("marker", "small_diameter"),
         ("screwdriver", "small_diameter"),
+        ("hammer", "small_diameter"),
+        ("hammer", "medium_wrap"),
         ("tennis_ball", "power_sphere"),
         ("tennis_ball", "precision_sphere"),
         ("tennis_ball", "prismatic_3_finger"),
@@ -433,4 +435,29 @@ fn the_pads_place_brings_the_pads_closer_to_their_targets() {
     let w = world("marker");
     assert_eq!(w.ik_place("small_diameter").unwrap(), [0.0; 3]);
     assert_eq!(w.preshape_scored("small_diameter", [0.0; 3]).unwrap().1, 0.0);
+}
+
+/// A wrap's pre-shape puts the palm on the part: the open hand is backed off from the rule-based
+/// place only as far as the palm pads stand out of the palm (4.4 mm). Its thumb opens in the palm
+/// plane; opened 40 degrees in front of the palm it stood 22 mm deep in the bottle and 20 mm in
+/// the hammer's handle, the palm was backed off 2 to 2.4 cm, and only the fingertips reached the
+/// part (measured: palm 24 mm from the bottle).
+#[test]
+fn wrap_pre_shapes_put_the_palm_on_the_part() {
+    use synergrasp_synergies::taxonomy::Family;
+    for object in objects() {
+        let mut w = world(object.name);
+        for (grasp, _) in &object.affordances {
+            if synergrasp_env::world::find_grasp(grasp).unwrap().family != Family::Wrap {
+                continue;
+            }
+            let key = w.preshape_with_offset(grasp, [0.0; 3]).unwrap();
+            w.set_state(&key);
+            w.data.forward_kinematics();
+            let (palm, part) = (w.ids.palm_geoms.clone(), w.ids.object_geoms.clone());
+            let gap = palm.iter().flat_map(|&a| part.iter().map(move |&b| (a, b))).map(|(a, b)| w.data.geom_distance(a, b, 0.1, None)).fold(f64::INFINITY, f64::min);
+            eprintln!("{} {grasp}: palm {:.1} mm from the part", object.name, 1e3 * gap);
+            assert!(gap < 0.005, "{} {grasp}: the palm is {:.1} mm from the part", object.name, 1e3 * gap);
+        }
+    }
 }
