@@ -375,9 +375,12 @@ fn thumb(w: &mut String, l: f64, pl: f64, hw: f64, ht: f64) {
     let r = THUMB_RADIUS * l;
     let (lmc, lpp, ldp) = (THUMB_MC * l, THUMB_PP * l, THUMB_DP * l);
     // The thumb base frame: x along the metacarpal at rest (in the palm plane, 35 degrees
-    // radial of the palm's long axis), turned 70 degrees about that axis so that the pad faces
-    // the index (ulnar and a little palmar), as a relaxed human thumb's does; its flexion (about
-    // local y) then closes towards the fingers.
+    // radial of the palm's long axis), turned 38 degrees about that axis. With every thumb joint
+    // at 0 the pad (the distal phalanx's -z) faces (-0.35, 0.50, -0.79) in the palm frame,
+    // palmar and radial; the CMC's palmar abduction and axial rotation (pronation) turn it
+    // towards the fingers: (0.07, -0.77, -0.63) at 45 and 45 degrees. The MCP and IP flex about
+    // local y, towards the pad. (Measured on the compiled model; the key pinch would need more
+    // pronation than the 45 degrees, see the lateral grasp in the model card.)
     let q = UnitQuaternion::from_axis_angle(&Vector3::z_axis(), 35f64.to_radians())
         * UnitQuaternion::from_axis_angle(&Vector3::x_axis(), 38f64.to_radians());
     writeln!(w, r#"      <body name="rh_thumb_mc" pos="{} {} {}" quat="{} {} {} {}">"#,
