@@ -30,6 +30,15 @@ use crate::world::{DIGITS, Ids};
 /// Clearance (m) between every digit and the object (or the table) in a pre-shape.
 pub const GAP: f64 = 0.002;
 
+/// Turn of the hand in the lateral grasp about the index's middle phalanx, degrees, the outer
+/// side of the curled index up. Level (0), the stiff card rests on the proximal phalanx's end at
+/// the PIP knuckle (its radius 5 % larger) and on the middle phalanx's DIP end, and the thumb
+/// pressing between them loads the middle phalanx with only its lever's share (1.4 of 5 N,
+/// `synergrasp check`). Turned 15 degrees, the calibrated card holds with both loaded channels
+/// in contact within 10 % (3 holding neighbours); 5, 10, 20, 25 and 30 degrees found no such
+/// offset (`synergrasp calibrate --object card` per turn, a development build).
+pub const LATERAL_TILT_DEG: f64 = 15.0;
+
 /// Joint angles of one digit, open and closed, in degrees: (joint suffix, open, closed).
 type DigitPosture = Vec<(&'static str, f64, f64)>;
 
@@ -66,8 +75,9 @@ fn posture(g: &GraspType) -> Posture {
     };
     let mut fixed: Vec<(String, f64)> = Vec::new();
     let mut set = |j: &str, v: f64| fixed.push((j.to_string(), v));
-    // thumb pad onto the index's middle phalanx (lateral; a wrap closes to the same posture)
-    let thumb_over = thumb([40.0, -10.0, 21.0, 0.0, 0.0], [0.0, 50.0, 21.0, 53.0, 27.0]);
+    // thumb pad onto the index's middle phalanx (lateral, and closed over the fingers in a wrap)
+    let over_closed = [0.0, 50.0, 21.0, 53.0, 27.0];
+    let thumb_over = thumb([40.0, -10.0, 21.0, 0.0, 0.0], over_closed);
     // thumb pad against the index pad in a pinch
     let thumb_pinch = thumb([35.0, -10.0, 0.0, 0.0, -10.0], [35.0, 36.0, 0.0, 29.0, 0.0]);
     // thumb tip against the index tip
@@ -81,7 +91,7 @@ fn posture(g: &GraspType) -> Posture {
         // backed off 2 to 2.4 cm, so that only the fingertips reached the object and pushed it
         // out of the hand (measured at the rule-based place; with it the hammer's two wraps hold
         // from 34 and 43 of the calibration's 75 offsets, none before)
-        Family::Wrap => (thumb([0.0, -20.0, 21.0, 0.0, 0.0], [0.0, 50.0, 21.0, 53.0, 27.0]), finger((0.0, 90.0), (0.0, 100.0), (0.0, 80.0))),
+        Family::Wrap => (thumb([0.0, -20.0, 21.0, 0.0, 0.0], over_closed), finger((0.0, 90.0), (0.0, 100.0), (0.0, 80.0))),
         Family::Hook => (thumb_away.clone(), finger((0.0, 60.0), (0.0, 100.0), (0.0, 80.0))),
         Family::Sphere | Family::Disk => {
             for (f, a) in [("index", 12.0), ("middle", 3.0), ("ring", -6.0), ("little", -15.0)] {
@@ -218,12 +228,27 @@ pub fn compute(
         }
         GraspTarget::Pinch { center, opposition, width, approach } if g.family == Family::Lateral => {
             // key grip: the index curled, its radial side up under the object, the palm facing
-            // sideways; the thumb pad will press from above
+            // sideways, turned [`LATERAL_TILT_DEG`] about the index's middle phalanx so that the
+            // outer side of the curl rises; the thumb pad will press from above
             let up = -v3(opposition).normalize();
-            let r = frame(Vector3::y(), Vector3::x(), up, v3(approach));
+            let body = |name: &str| {
+                let b = model.name_to_id(MjtObj::mjOBJ_BODY, name).unwrap_or_else(|| panic!("body {name}"));
+                (Vector3::from(data.xpos()[b]), data.xmat()[b])
+            };
+            let ((pip, m), (dip, _), (mcp, _)) = (body("rh_index_mp"), body("rh_index_dp"), body("rh_index_pp"));
+            let along = (dip - pip).normalize();
+            // the middle phalanx's y (its radial side) and the direction away from the curl
+            let radial = Vector3::new(m[1], m[4], m[7]);
+            let mut outward = along.cross(&radial).normalize();
+            if outward.dot(&((pip + dip) / 2.0 - mcp)) < 0.0 {
+                outward = -outward;
+            }
+            let t = LATERAL_TILT_DEG.to_radians();
+            let side = radial * t.cos() + outward * t.sin();
+            let r = frame(side, Vector3::x(), up, v3(approach));
             let index_mp = site(&data, "rh_index_mp_site");
             let radius = 0.95 * 0.047 * dims.hand_length;
-            (r, index_mp + Vector3::y() * radius, v3(center) + rest - up * (width / 2.0 + GAP))
+            (r, index_mp + side * radius, v3(center) + rest - up * (width / 2.0 + GAP))
         }
         GraspTarget::Pinch { center, opposition, width: _, approach } => {
             let thumb = site(&data, "rh_thumb_dp_site");

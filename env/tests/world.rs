@@ -83,12 +83,15 @@ fn analysed_grasps_hold_the_object_through_the_lift() {
 
 /// Force tracking in the hold trial (issue #2): on every channel that the pattern loads and
 /// that is in contact through the last second, the mean reading is within 10 % of its target.
-/// These analysed types meet it on the object named (6 of the 7; the lateral grasp does not,
-/// see `remaining_analysed_grasps_track_while_holding`); see `synergrasp check` for the others.
+/// Each of the 7 analysed types meets it on the object named; see `synergrasp check` for the
+/// others. (The lateral grasp met it only once the hand was turned about the index's middle
+/// phalanx, [`LATERAL_TILT_DEG`](synergrasp_env::preshape::LATERAL_TILT_DEG): level, the middle
+/// phalanx carried 28 % of its target.)
 #[test]
 fn analysed_grasps_track_their_targets_while_holding() {
     let pairs = [
         ("screwdriver", "small_diameter"),
+        ("card", "lateral"),
         ("wood_block", "tripod"),
         ("box", "parallel_extension"),
         ("box", "palmar_pinch"),
@@ -159,8 +162,8 @@ fn the_palmar_pinch_turns_the_pads_towards_each_other() {
 }
 
 /// Each touch sensor reads the whole normal force on its phalanx, knuckles included: at the end
-/// of the hold trials in which a knuckle carries the load (the card's lateral grasp rests on the
-/// index's PIP knuckle, the bowl's precision disk on the ring's), the reading of every finger
+/// of the hold trials in which a knuckle carries load (the card's lateral grasp rests partly on
+/// the index's PIP knuckle, the bowl's precision disk on the ring's), the reading of every finger
 /// channel equals the summed normal force of its geoms' contacts.
 #[test]
 fn touch_sensors_read_the_force_on_the_knuckles_too() {
@@ -222,20 +225,6 @@ fn off_target_share_counts_the_force_on_channels_without_a_target() {
     assert!(!t.on_pattern());
     t.measured = [0.0; 18];
     assert_eq!(t.off_target_share(), 0.0);
-}
-
-/// Known failures of force tracking in the hold trial: in the lateral grasp the index's middle
-/// phalanx, the anvil, carries under half its target (the card rests on the index's other
-/// phalanges and knuckles too). Kept to show the gap, run with `--ignored`.
-#[test]
-#[ignore = "tracking within 10 % while holding is not met for the lateral grasp yet; see issue #2"]
-fn remaining_analysed_grasps_track_while_holding() {
-    for (object, grasp) in [("card", "lateral")] {
-        let t = world(object).hold_trial(grasp, synergrasp_env::world::TRIAL_FORCE_N).unwrap();
-        for (c, e) in t.tracking_errors() {
-            assert!(e.abs() < 0.10, "{object} {grasp}: {} tracks with error {:+.1} %", CHANNELS[c].name, 100.0 * e);
-        }
-    }
 }
 
 /// The power disk's hold trial presses the jar lid's face with half the force on the palm pads
@@ -441,7 +430,7 @@ fn the_pads_place_brings_the_pads_closer_to_their_targets() {
 /// place only as far as the palm pads stand out of the palm (4.4 mm). Its thumb opens in the palm
 /// plane; opened 40 degrees in front of the palm it stood 22 mm deep in the bottle and 20 mm in
 /// the hammer's handle, the palm was backed off 2 to 2.4 cm, and only the fingertips reached the
-/// part (measured: palm 24 mm from the bottle).
+/// part (with that thumb this test fails on the pitcher's handle first: 6.8 mm).
 #[test]
 fn wrap_pre_shapes_put_the_palm_on_the_part() {
     use synergrasp_synergies::taxonomy::Family;
