@@ -30,16 +30,17 @@
 //! | extensors | 158 of 191 | 18 | 9 |
 //!
 //! (The default's row is measured with the shipped calibration, which also searches round the
-//! place where the pads miss their targets least (`synergrasp calibrate`), and with the wraps'
-//! thumb opening in the palm plane (before that, 120 of 189, 25 held, 13 on their own pattern,
-//! `HoldTrial::on_pattern` counted on `synergrasp check --json`; before the second lattice, 122
-//! of 192, 21 and 8). The three other modes' held columns were measured with the one-lattice
-//! calibration, before the touch sites covered the knuckles, at commit 5b2180a.)
+//! place where the pads miss their targets least (`synergrasp calibrate`), with the wraps' thumb
+//! opening in the palm plane and the lateral grasp's turn; 24 of the 28 track. Before those two,
+//! 120 of 189, 25 held and 13 on their own pattern (`HoldTrial::on_pattern`, counted on
+//! `synergrasp check --json`); before the second lattice, 122 of 192, 21 and 8. The three other
+//! modes' held columns were measured with the one-lattice calibration, before the touch sites
+//! covered the knuckles, at commit 5b2180a.)
 //!
 //! Why the default: with co-activation in every grasp, 6 of the 7 analysed grasp types hold with
-//! every loaded channel in contact within 10 % (all but the lateral grasp); never, the palmar
-//! pinch does not track (on the box its thumb pad carries 34 % of the target, the index pad
-//! 25 %, after the `never` calibration); with extensors neither the parallel extension nor the
+//! every loaded channel in contact within 10 % (all but the lateral grasp, before its turn);
+//! never, the palmar pinch does not track (on the box its thumb pad carries 34 % of the target,
+//! the index pad 25 %, after the `never` calibration); with extensors neither the parallel extension nor the
 //! power disk does. But in the demonstrator's varied grasps the jar lid's power disk then holds
 //! in none of the pilot grasps (`synergrasp demos` at commit 3519e72, where co-activation in
 //! every grasp was the default), and the power grasps track as well without it; the unloaded
