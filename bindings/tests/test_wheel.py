@@ -1,6 +1,7 @@
 """The installed native module finds the mujoco wheel's libmujoco through its rpath alone."""
 import os
 import pathlib
+import shutil
 import subprocess
 import sys
 
@@ -50,3 +51,13 @@ def test_package_files():
     pkg = pathlib.Path(synergrasp.__file__).parent
     assert (pkg / "py.typed").exists() and (pkg / "_native.pyi").exists()
     assert NATIVE.name.endswith(".abi3.so")
+
+
+def test_import_without_the_mujoco_wheel_beside_it_says_to_run_setup(tmp_path):
+    # the package copied where no mujoco wheel lies beside it: its rpath finds no libmujoco
+    shutil.copytree(pathlib.Path(synergrasp.__file__).parent, tmp_path / "synergrasp")
+    code = "import sys; sys.path.insert(0, sys.argv[1]); import synergrasp"
+    r = subprocess.run([sys.executable, "-c", code, str(tmp_path)], capture_output=True, text=True, env=clean_env(), cwd="/")
+    assert r.returncode != 0
+    assert "Run scripts/setup" in r.stderr, r.stderr
+    assert "libmujoco.so.3.17.0" in r.stderr, r.stderr

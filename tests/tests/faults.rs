@@ -588,3 +588,20 @@ fn replay_the_fixed_quality_findings() {
         assert!(t.as_secs_f64() < 20.0, "{} took {t:?}", p.display());
     }
 }
+
+/// Without the MuJoCo library the build stops with "run scripts/setup": cargo runs every rustc
+/// through `scripts/rustc-wrapper` (`.cargo/config.toml`), which checks for the library first;
+/// with it, the wrapper runs the compiler it was given.
+#[test]
+fn a_missing_mujoco_library_says_to_run_scripts_setup() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+    let wrapper = root.join("scripts/rustc-wrapper");
+    let empty = scratch("no-mujoco");
+    let out = std::process::Command::new(&wrapper).arg("true").env("MUJOCO_DYNAMIC_LINK_DIR", &empty).output().unwrap();
+    assert!(!out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("run scripts/setup") && err.contains("libmujoco.so"), "{err}");
+    let lib = root.join(".deps/mujoco/lib");
+    let out = std::process::Command::new(&wrapper).arg("true").env("MUJOCO_DYNAMIC_LINK_DIR", &lib).output().unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+}

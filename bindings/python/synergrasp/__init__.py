@@ -19,7 +19,18 @@ from typing import TYPE_CHECKING, Any
 
 import gymnasium
 
-from . import _native
+try:
+    from . import _native
+except ImportError as e:
+    # the loader found no libmujoco.so.3.17.0 at the rpath: the mujoco wheel is not beside us
+    if "libmujoco" not in str(e):
+        raise
+    raise ImportError(
+        "synergrasp's native module needs MuJoCo 3.17.0's shared library, which it loads from the "
+        "mujoco==3.17.0 wheel installed beside this package (the rpath $ORIGIN/../mujoco). Run "
+        "scripts/setup, or `pip install mujoco==3.17.0` into this Python environment. The loader "
+        f"said: {e}"
+    ) from e
 from ._config import CONFIG_KEYWORDS, DEFAULTS
 from .env import GraspEnv
 from .errors import (
