@@ -112,15 +112,17 @@ fn record(args: &DemosArgs) -> Result<(), String> {
     let ds = &rec.dataset;
     ds.save(&args.out).map_err(|e| e.to_string())?;
     let s = &rec.summary;
-    println!("{:<20} {:>5} {:>8} {:>8} {:>7}  objects", "grasp type", "quota", "recorded", "attempts", "dropped");
+    println!("{:<20} {:>5} {:>8} {:>8} {:>7} {:>8}  objects", "grasp type", "quota", "recorded", "attempts", "dropped", "unstable");
     for t in &s.types {
         let nh = if t.not_holding.is_empty() { String::new() } else { format!("  (not holding: {})", t.not_holding.join(", ")) };
-        println!("{:<20} {:>5} {:>8} {:>8} {:>7}  {}{nh}", t.grasp, t.quota, t.recorded, t.attempts, t.dropped, t.objects.join(", "));
+        println!("{:<20} {:>5} {:>8} {:>8} {:>7} {:>8}  {}{nh}", t.grasp, t.quota, t.recorded, t.attempts, t.dropped, t.unstable, t.objects.join(", "));
     }
     println!(
-        "{} grasps recorded, {} dropped (object not held); max_force_n {:.3} N; {} in {:.1} s",
+        "{} grasps recorded, {} dropped (object not held: {} fell, {} with unstable physics); max_force_n {:.3} N; {} in {:.1} s",
         ds.len(),
         s.dropped,
+        s.dropped - s.unstable,
+        s.unstable,
         s.max_force_n,
         args.out.display(),
         s.wall_s

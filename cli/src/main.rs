@@ -18,6 +18,7 @@ mod cmd_scene;
 mod cmd_train_dynamic;
 mod fonts;
 mod grasp_quality;
+mod mujoco_warnings;
 mod report;
 
 pub use fonts::plot_font;
@@ -120,7 +121,8 @@ fn main() -> ExitCode {
         libc::signal(libc::SIGPIPE, libc::SIG_DFL);
     }
     let cli = Cli::parse();
-    match cli.cmd {
+    mujoco_warnings::install();
+    let code = match cli.cmd {
         Cmd::List { what, json } => cmd_list::run(what, json),
         Cmd::Scene(args) => cmd_scene::run(&args),
         Cmd::Quality(args) => cmd_quality::run(&args),
@@ -134,5 +136,7 @@ fn main() -> ExitCode {
         Cmd::Bench(args) => cmd_bench::run(&args),
         Cmd::Ablate(args) => cmd_ablate::run_cmd(&args),
         Cmd::Reproduce(args) => cmd_reproduce::run(&args),
-    }
+    };
+    mujoco_warnings::report();
+    code
 }

@@ -209,6 +209,9 @@ pub struct Demonstration {
     /// Whether the object was held through the lift ([`GraspRun::held`]) with stable physics
     /// (no MuJoCo warning).
     pub held: bool,
+    /// Whether the physics stayed stable: MuJoCo raised no warning (on an unstable state it
+    /// warns and resets the state, so the rest of the recording is not the grasp).
+    pub stable: bool,
     /// Largest displacement of the object in the palm after the lift's start, m.
     pub displacement_m: f64,
     /// The step after which the plateau was planned (the grasp-force optimisation found a
@@ -474,6 +477,7 @@ fn run_episode(
         forces_n,
         targets_n,
         held,
+        stable,
         displacement_m: run.displacement(),
         plan_step: planned.unwrap_or(steps),
         gfo_total_n,

@@ -126,6 +126,9 @@ pub struct TypeSummary {
     pub attempts: usize,
     /// Attempts dropped (object not held).
     pub dropped: usize,
+    /// Of the dropped attempts, those whose physics went unstable (MuJoCo warned and reset the
+    /// state, [`Demonstration::stable`]); the others let the object fall.
+    pub unstable: usize,
     /// Objects that contributed.
     pub objects: Vec<String>,
     /// Afforded objects whose pilot grasps never held.
@@ -141,6 +144,8 @@ pub struct Summary {
     pub grasps: usize,
     /// Grasps dropped (pilot not counted).
     pub dropped: usize,
+    /// Of the dropped grasps, those whose physics went unstable (the others let the object fall).
+    pub unstable: usize,
     /// max_force_n of the data set.
     pub max_force_n: f64,
     /// Wall time of the recording, s.
@@ -321,6 +326,7 @@ pub fn record_dataset(cfg: &RecordConfig, progress: &dyn RecordProgress) -> Resu
     let mut attempts = vec![0usize; quota.len()];
     let mut exhausted: Vec<&str> = Vec::new();
     let mut dropped = vec![0usize; quota.len()];
+    let mut unstable = vec![0usize; quota.len()];
     loop {
         let mut jobs = Vec::new();
         let mut owner = Vec::new();
@@ -367,6 +373,7 @@ pub fn record_dataset(cfg: &RecordConfig, progress: &dyn RecordProgress) -> Resu
                 kept[t].push(d);
             } else if !d.held {
                 dropped[t] += 1;
+                unstable[t] += !d.stable as usize;
             }
         }
         progress.kept(kept.iter().map(Vec::len).sum());
@@ -394,6 +401,7 @@ pub fn record_dataset(cfg: &RecordConfig, progress: &dyn RecordProgress) -> Resu
                 recorded: kept[t].len(),
                 attempts: attempts[t],
                 dropped: dropped[t],
+                unstable: unstable[t],
                 objects,
                 not_holding: not_holding.get(grasp).cloned().unwrap_or_default(),
             }
@@ -403,6 +411,7 @@ pub fn record_dataset(cfg: &RecordConfig, progress: &dyn RecordProgress) -> Resu
         seed: cfg.seed,
         grasps: ds.len(),
         dropped: dropped.iter().sum(),
+        unstable: unstable.iter().sum(),
         max_force_n: ds.max_force_n,
         wall_s: t0.elapsed().as_secs_f64(),
         pilot: pilot_table,

@@ -180,3 +180,34 @@ fn final_contact_channels_sum_to_the_touch_readings() {
     }
     assert!(checked >= 6, "only {checked} of the grasps held");
 }
+
+unsafe extern "C" fn quiet(_msg: *const std::ffi::c_char) {}
+
+#[test]
+fn a_demonstration_whose_physics_goes_unstable_is_marked_so_and_not_held() {
+    // MuJoCo's own handler would print every warning and write MUJOCO_LOG.TXT here
+    // SAFETY: a handler that does nothing; set before this test's MuJoCo calls (other tests of
+    // this binary raise no warning)
+    unsafe { mujoco_rs::mujoco_c::mju_user_warning = Some(quiet) };
+    let cfg = DemoConfig::default();
+    let mut w = world("marker");
+    let d = demonstrate(&mut w, "palmar_pinch", 3, &cfg).unwrap();
+    assert!(
+        d.stable && d.held,
+        "the default marker pinch is stable and holds"
+    );
+    // a marker of a milligram, squeezed with newtons: MuJoCo warns and resets the state
+    let mut m = w.data.model().clone();
+    let b = w.ids.object_body;
+    m.body_mass_mut()[b] = 1e-6;
+    for v in m.body_inertia_mut()[b].iter_mut() {
+        *v = 1e-14;
+    }
+    w.data.swap_model(std::sync::Arc::new(m));
+    let d = demonstrate(&mut w, "palmar_pinch", 3, &cfg).unwrap();
+    assert!(!d.stable, "a milligram marker pinched with newtons");
+    assert!(
+        !d.held,
+        "an unstable demonstration is not held, whatever the object did after"
+    );
+}
