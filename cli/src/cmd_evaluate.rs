@@ -30,7 +30,14 @@
 //! "off_target_share", "loaded_within_10pct"}}}`: how much of the recorded force lands on
 //! channels without a target, how often a loaded channel in contact is within 10 % of its target,
 //! and the static error the data set would have without the untargeted force (see
-//! [`RecordingReport`]).
+//! [`RecordingReport`]), and the commanded targets' own static error (`"rmse_pct_targets"`,
+//! `"components_95_targets"`).
+//!
+//! `"pair_means": {"pairs", "rmse_pct", "components_95", "within_pair_variance_share"}`: the
+//! static k error and the components for 95 % of the data set with every grasp replaced by the
+//! mean pattern of its (object, grasp type) pair, and the share of the variance that lies
+//! within the pairs (see [`PairMeansReport`]): how much of the error comes from the pairs' mean
+//! patterns differing, how much from the grasps of one pair differing.
 //!
 //! Plots of Fig. 11: `fig11_grasp_quality_simox.png` and `fig11b_grasp_quality_exact.png`.
 //!
@@ -173,8 +180,29 @@ pub struct RecordingReport {
     /// forces with every channel without a target set to zero, a PCA fitted on them: what the
     /// static error would be if those phalanges carried nothing.
     pub rmse_pct_off_target_zeroed: f64,
+    /// The static k error (% of max force) of the commanded targets themselves, a PCA fitted
+    /// on them: what the demonstrator asked for compresses this well.
+    pub rmse_pct_targets: f64,
+    /// Components for 95 % of the targets' variance.
+    pub components_95_targets: usize,
     /// Per grasp type (sorted by name): grasps, `off_target_share`, `loaded_within_10pct`.
     pub per_type: BTreeMap<String, RecordingType>,
+}
+
+/// The data set with every grasp replaced by the mean pattern of its (object, grasp type)
+/// pair: the part of the static error that no within-pair consistency of the demonstrations
+/// could remove.
+#[derive(Clone, Debug, Serialize)]
+pub struct PairMeansReport {
+    /// (object, grasp type) pairs in the data set.
+    pub pairs: usize,
+    /// Static k reproduction RMSE (% of max force) of the pair means, a PCA fitted on them.
+    pub rmse_pct: f64,
+    /// Components for 95 % of the pair means' variance.
+    pub components_95: usize,
+    /// Share of the data set's variance (the squared deviations of every frame from the mean
+    /// frame) that lies between the grasps and their pair's mean pattern.
+    pub within_pair_variance_share: f64,
 }
 
 /// [`RecordingReport`] of one grasp type.
@@ -231,14 +259,64 @@ fn recording_report(ds: &Dataset, cfg: &StaticConfig) -> Result<Option<Recording
         .zip(targets)
         .map(|(p, t)| std::array::from_fn(|s| std::array::from_fn(|c| if t[s][c] == 0.0 { 0.0 } else { p[s][c] })))
         .collect();
-    let pca = synergrasp_synergies::pca::Pca::fit(zeroed.iter().flatten(), cfg.k).map_err(|e| e.to_string())?;
-    let rmse = mean(&zeroed.iter().map(|p| pattern_rmse(p, &pca.reconstruct(p)) * ds.max_force_n).collect::<Vec<_>>());
+    let (rmse_pct_off_target_zeroed, _) = static_figures(&zeroed, cfg.k)?;
+    let (rmse_pct_targets, components_95_targets) = static_figures(targets, cfg.k)?;
     Ok(Some(RecordingReport {
         off_target_share: ratio(off, all),
         loaded_within_10pct: ratio(within as f64, touching as f64),
-        rmse_pct_off_target_zeroed: 100.0 * rmse / ds.max_force_n,
+        rmse_pct_off_target_zeroed,
+        rmse_pct_targets,
+        components_95_targets,
         per_type,
     }))
+}
+
+/// The static k reproduction RMSE (% of max force, the mean over patterns) and the components
+/// for 95 % of the variance of `patterns`, a PCA fitted on them.
+fn static_figures(patterns: &[Pattern], k: usize) -> Result<(f64, usize), String> {
+    let pca = synergrasp_synergies::pca::Pca::fit(patterns.iter().flatten(), k).map_err(|e| e.to_string())?;
+    // pattern_rmse is in units of max force, so x 100 is the percentage
+    Ok((100.0 * mean(&patterns.iter().map(|p| pattern_rmse(p, &pca.reconstruct(p))).collect::<Vec<_>>()), pca.components_for(0.95)))
+}
+
+/// [`PairMeansReport`] of the data set.
+fn pair_means_report(ds: &Dataset, k: usize) -> Result<PairMeansReport, String> {
+    let mut pairs: BTreeMap<(u8, usize), Vec<usize>> = BTreeMap::new();
+    for i in 0..ds.len() {
+        pairs.entry((ds.grasp_type[i], ds.object_id[i])).or_default().push(i);
+    }
+    let mut means: Vec<Pattern> = ds.forces.clone();
+    for idx in pairs.values() {
+        let mut m = [[0.0f64; NUM_CHANNELS]; NUM_STEPS];
+        for &i in idx {
+            for (ms, fs) in m.iter_mut().zip(&ds.forces[i]) {
+                for (a, &b) in ms.iter_mut().zip(fs) {
+                    *a += b as f64 / idx.len() as f64;
+                }
+            }
+        }
+        for &i in idx {
+            means[i] = m.map(|s| s.map(|v| v as f32));
+        }
+    }
+    let frames = (ds.len() * NUM_STEPS) as f64;
+    let mut mean_frame = [0.0f64; NUM_CHANNELS];
+    for f in ds.forces.iter().flatten() {
+        for (a, &b) in mean_frame.iter_mut().zip(f) {
+            *a += b as f64 / frames;
+        }
+    }
+    let (mut within, mut total) = (0.0f64, 0.0f64);
+    for (p, m) in ds.forces.iter().zip(&means) {
+        for (f, mf) in p.iter().zip(m) {
+            for c in 0..NUM_CHANNELS {
+                within += (f[c] as f64 - mf[c] as f64).powi(2);
+                total += (f[c] as f64 - mean_frame[c]).powi(2);
+            }
+        }
+    }
+    let (rmse_pct, components_95) = static_figures(&means, k)?;
+    Ok(PairMeansReport { pairs: pairs.len(), rmse_pct, components_95, within_pair_variance_share: if total > 0.0 { within / total } else { 0.0 } })
 }
 
 #[derive(Serialize)]
@@ -247,6 +325,7 @@ struct Report {
     static_: StaticReport,
     #[serde(skip_serializing_if = "Option::is_none")]
     recording: Option<RecordingReport>,
+    pair_means: PairMeansReport,
     #[serde(skip_serializing_if = "Option::is_none")]
     dynamic: Option<DynamicReport>,
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -399,7 +478,17 @@ fn evaluate(args: &EvaluateArgs) -> Result<(), String> {
             cfg.k,
             r.rmse_pct_off_target_zeroed
         );
+        println!("commanded targets: static k = {} RMSE {:.3} %, {} components for 95 %", cfg.k, r.rmse_pct_targets, r.components_95_targets);
     }
+    let pair_means = pair_means_report(&ds, cfg.k)?;
+    println!(
+        "pair means ({} (object, grasp type) pairs, each grasp replaced by its pair's mean pattern): static k = {} RMSE {:.3} %, {} components for 95 %; {:.1} % of the variance lies within the pairs",
+        pair_means.pairs,
+        cfg.k,
+        pair_means.rmse_pct,
+        pair_means.components_95,
+        100.0 * pair_means.within_pair_variance_share
+    );
     let dyn_report = match &dynamic {
         Some((m, _)) => {
             let d = dynamic_report(&ds, m)?;
@@ -427,7 +516,7 @@ fn evaluate(args: &EvaluateArgs) -> Result<(), String> {
             args.data.display()
         ),
     }
-    let json = serde_json::to_string_pretty(&Report { static_: report.clone(), recording: recording.clone(), dynamic: dyn_report.clone(), grasp_quality: quality.clone() }).expect("plain values");
+    let json = serde_json::to_string_pretty(&Report { static_: report.clone(), recording: recording.clone(), pair_means, dynamic: dyn_report.clone(), grasp_quality: quality.clone() }).expect("plain values");
     std::fs::write(&args.json, json).map_err(|e| format!("cannot write {}: {e}", args.json.display()))?;
     if let Some(p) = &args.model {
         model.save(p).map_err(|e| e.to_string())?;

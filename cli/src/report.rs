@@ -176,15 +176,32 @@ pub fn write(out: &Path, quick: bool, timings: &[(String, f64, bool)], wall_s: f
     if rec.is_object() {
         writeln!(
             w,
-            "How the recording relates to what the demonstrator commanded (the data set's `targets`): {:.1} % of the recorded force lands on channels without a target (phalanges pressed onto the object without being loaded), and a loaded channel in contact is within 10 % of its target {:.1} % of the time. With the untargeted channels set to zero, the static k = 8 error would be {:.2} % of F_max instead of {:.2} %. Per grasp type, the share off target / within 10 %: {}.\n",
+            "How the recording relates to what the demonstrator commanded (the data set's `targets`): {:.1} % of the recorded force lands on channels without a target (phalanges pressed onto the object without being loaded), and a loaded channel in contact is within 10 % of its target {:.1} % of the time. With the untargeted channels set to zero, the static k = 8 error would be {:.2} % of F_max instead of {:.2} %; the commanded targets themselves reproduce to {:.2} % and need {} components for 95 % of their variance. Per grasp type, the share off target / within 10 %: {}.\n",
             100.0 * f(rec, "off_target_share"),
             100.0 * f(rec, "loaded_within_10pct"),
             f(rec, "rmse_pct_off_target_zeroed"),
             f(st, "rmse_pct"),
+            f(rec, "rmse_pct_targets"),
+            rec["components_95_targets"],
             rec["per_type"]
                 .as_object()
                 .map(|m| m.iter().map(|(g, v)| format!("{g} {:.0} % / {:.0} %", 100.0 * f(v, "off_target_share"), 100.0 * f(v, "loaded_within_10pct"))).collect::<Vec<_>>().join(", "))
                 .unwrap_or_default()
+        )
+        .unwrap();
+    }
+    let pm = &ev["pair_means"];
+    if pm.is_object() {
+        writeln!(
+            w,
+            "Where the rest of the error lies: with every grasp replaced by the mean pattern of its (object, grasp type) pair ({} pairs), the static k = 8 error is {:.2} % of F_max ({:.0} % of the data set's {:.2} %) with {} components for 95 %, and {:.1} % of the data set's variance lies within the pairs (grasps of one pair differing): the pairs' mean patterns alone, which phalanges press in each pair, {} the paper's 0.98 %.\n",
+            pm["pairs"],
+            f(pm, "rmse_pct"),
+            100.0 * f(pm, "rmse_pct") / f(st, "rmse_pct").max(1e-12),
+            f(st, "rmse_pct"),
+            pm["components_95"],
+            100.0 * f(pm, "within_pair_variance_share"),
+            if f(pm, "rmse_pct") > 0.98 { "already miss" } else { "are within" }
         )
         .unwrap();
     }

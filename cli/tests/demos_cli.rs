@@ -107,6 +107,21 @@ fn short_demos_run_is_a_valid_data_set_deterministic_across_threads_and_evaluate
     let np_zeroed: f64 = String::from_utf8_lossy(&out.stdout).trim().parse().unwrap();
     let zeroed = rec["rmse_pct_off_target_zeroed"].as_f64().unwrap();
     assert!((zeroed - np_zeroed).abs() < 1e-4 * np_zeroed.max(1e-3), "zeroed k = 8 error {zeroed} % vs numpy {np_zeroed} %");
+    // the targets' own k = 8 error and the pair means' (every grasp replaced by the mean
+    // pattern of its object and grasp type) with the share of the variance within the pairs,
+    // all by numpy
+    let code = "import numpy, sys\nd = numpy.load(sys.argv[1])\ndef err(F):\n    X = F.reshape(-1, 18)\n    mu = X.mean(0)\n    s, V = numpy.linalg.svd(X - mu, full_matrices=False)[1:]\n    R = (X - mu) @ V[:8].T @ V[:8] + mu\n    c = numpy.cumsum(s ** 2) / numpy.sum(s ** 2)\n    return 100 * numpy.sqrt(((R - X) ** 2).reshape(len(F), -1).mean(1)).mean(), int(numpy.searchsorted(c, 0.95) + 1)\nF = d['forces'].astype(numpy.float64)\nkey = d['grasp_type'] * 1000 + d['object_id']\nM = F.copy()\nfor k in numpy.unique(key):\n    M[key == k] = F[key == k].mean(0)\nX = F.reshape(-1, 18)\nw = ((F - M) ** 2).sum() / ((X - X.mean(0)) ** 2).sum()\nt, tc = err(d['targets'].astype(numpy.float64))\npm, pc = err(M)\nprint(t, tc, pm, pc, w, len(numpy.unique(key)))";
+    let out = Command::new(python()).arg("-c").arg(code).arg(&a).output().unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let np: Vec<f64> = String::from_utf8_lossy(&out.stdout).split_whitespace().map(|v| v.parse().unwrap()).collect();
+    let close = |a: f64, b: f64| (a - b).abs() < 1e-4 * b.abs().max(1e-3);
+    assert!(close(rec["rmse_pct_targets"].as_f64().unwrap(), np[0]), "targets' k = 8 error {} vs numpy {}", rec["rmse_pct_targets"], np[0]);
+    assert_eq!(rec["components_95_targets"].as_f64().unwrap(), np[1]);
+    let pm = &v["pair_means"];
+    assert!(close(pm["rmse_pct"].as_f64().unwrap(), np[2]), "pair means' k = 8 error {} vs numpy {}", pm["rmse_pct"], np[2]);
+    assert_eq!(pm["components_95"].as_f64().unwrap(), np[3]);
+    assert!(close(pm["within_pair_variance_share"].as_f64().unwrap(), np[4]), "within-pair share {} vs numpy {}", pm["within_pair_variance_share"], np[4]);
+    assert_eq!(pm["pairs"].as_f64().unwrap(), np[5]);
     // Fig. 11: grasp quality of demonstrated vs decoded forces on the recorded final contacts
     let chans = ds.final_contact_channel.as_ref().expect("demos record the contacts' channels");
     assert!(chans.iter().flatten().any(Option::is_some), "some final contact is on a touch sensor");
