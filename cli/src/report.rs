@@ -194,7 +194,7 @@ pub fn write(out: &Path, quick: bool, timings: &[(String, f64, bool)], wall_s: f
     if pm.is_object() {
         writeln!(
             w,
-            "Where the rest of the error lies: with every grasp replaced by the mean pattern of its (object, grasp type) pair ({} pairs), the static k = 8 error is {:.2} % of F_max ({:.0} % of the data set's {:.2} %) with {} components for 95 %, and {:.1} % of the data set's variance lies within the pairs (grasps of one pair differing): the pairs' mean patterns alone, which phalanges press in each pair, {} the paper's 0.98 %.\n",
+            "Where the error lies, by (object, grasp type) pair: with every grasp replaced by the mean pattern of its pair ({} pairs), the static k = 8 error is {:.2} % of F_max ({:.0} % of the data set's {:.2} %) with {} components for 95 %, and {:.1} % of the data set's variance lies within the pairs (grasps of one pair differing): the pairs' mean patterns alone, which phalanges press in each pair, {} the paper's 0.98 %.\n",
             pm["pairs"],
             f(pm, "rmse_pct"),
             100.0 * f(pm, "rmse_pct") / f(st, "rmse_pct").max(1e-12),
