@@ -118,10 +118,9 @@ fn record(args: &DemosArgs) -> Result<(), String> {
         println!("{:<20} {:>5} {:>8} {:>8} {:>7} {:>8}  {}{nh}", t.grasp, t.quota, t.recorded, t.attempts, t.dropped, t.unstable, t.objects.join(", "));
     }
     println!(
-        "{} grasps recorded, {} dropped (object not held: {} fell, {} with unstable physics); max_force_n {:.3} N; {} in {:.1} s",
+        "{} grasps recorded, {} dropped (object not held; in {} of them the physics went unstable too); max_force_n {:.3} N; {} in {:.1} s",
         ds.len(),
         s.dropped,
-        s.dropped - s.unstable,
         s.unstable,
         s.max_force_n,
         args.out.display(),

@@ -7,7 +7,8 @@
 //! demonstration (`synergrasp demos` counts them) or ends the episode (`info.sim_unstable`), so
 //! the messages are expected. The default recording raised 25 of them, in 20 grasps (5 of the
 //! pilot's, 15 of the 825 recorded attempts; light objects pinched: the marker, the tennis ball,
-//! the apple), which flooded the progress bar and left the log file behind. This handler counts
+//! the apple; in 19 of them no touch sensor had read the object for 2 to 36 control steps
+//! before, so it had left the hand), which flooded the progress bar and left the log file behind. This handler counts
 //! them per kind instead, and [`report`] prints one line per kind on stderr when the command
 //! ends.
 

@@ -138,10 +138,9 @@ pub fn write(out: &Path, quick: bool, timings: &[(String, f64, bool)], wall_s: f
     .unwrap();
     writeln!(
         w,
-        "Demonstrations (`synergrasp demos`): {} grasps recorded, {} attempts dropped ({} where the object fell, {} where the physics went unstable), F_max = {:.2} N (the paper's glove data: 32.4 N).",
+        "Demonstrations (`synergrasp demos`): {} grasps recorded, {} attempts dropped (the object fell; in {} of them MuJoCo then reported unstable physics), F_max = {:.2} N (the paper's glove data: 32.4 N).",
         demos["grasps"],
         demos["dropped"],
-        demos["dropped"].as_u64().unwrap_or(0).saturating_sub(demos["unstable"].as_u64().unwrap_or(0)),
         demos["unstable"],
         f(&demos, "max_force_n")
     )

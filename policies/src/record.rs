@@ -126,8 +126,9 @@ pub struct TypeSummary {
     pub attempts: usize,
     /// Attempts dropped (object not held).
     pub dropped: usize,
-    /// Of the dropped attempts, those whose physics went unstable (MuJoCo warned and reset the
-    /// state, [`Demonstration::stable`]); the others let the object fall.
+    /// Of the dropped attempts, those whose physics went unstable as well (MuJoCo warned and
+    /// reset the state, [`Demonstration::stable`]). In the default recording that happened, in
+    /// 19 of 20 such grasps, after the object had left the hand.
     pub unstable: usize,
     /// Objects that contributed.
     pub objects: Vec<String>,
@@ -144,7 +145,7 @@ pub struct Summary {
     pub grasps: usize,
     /// Grasps dropped (pilot not counted).
     pub dropped: usize,
-    /// Of the dropped grasps, those whose physics went unstable (the others let the object fall).
+    /// Of the dropped grasps, those whose physics went unstable as well ([`TypeSummary::unstable`]).
     pub unstable: usize,
     /// max_force_n of the data set.
     pub max_force_n: f64,
