@@ -192,10 +192,7 @@ fn a_demonstration_whose_physics_goes_unstable_is_marked_so_and_not_held() {
     let cfg = DemoConfig::default();
     let mut w = world("marker");
     let d = demonstrate(&mut w, "palmar_pinch", 3, &cfg).unwrap();
-    assert!(
-        d.stable && d.held,
-        "the default marker pinch is stable and holds"
-    );
+    assert!(d.stable && d.held, "the default marker pinch is stable and holds");
     // a marker of a milligram, squeezed with newtons: MuJoCo warns and resets the state
     let mut m = w.data.model().clone();
     let b = w.ids.object_body;
@@ -206,8 +203,5 @@ fn a_demonstration_whose_physics_goes_unstable_is_marked_so_and_not_held() {
     w.data.swap_model(std::sync::Arc::new(m));
     let d = demonstrate(&mut w, "palmar_pinch", 3, &cfg).unwrap();
     assert!(!d.stable, "a milligram marker pinched with newtons");
-    assert!(
-        !d.held,
-        "an unstable demonstration is not held, whatever the object did after"
-    );
+    assert!(!d.held, "an unstable demonstration is not held, whatever the object did after");
 }
