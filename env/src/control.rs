@@ -24,15 +24,17 @@
 //!
 //! | mode | fixed object: loaded channels in contact within 10 % | grasps held of 41 | held on their own pattern |
 //! |---|---|---|---|
-//! | co-activation in pad grasps (default) | 133 of 209 | 28 | 15 |
+//! | co-activation in pad grasps (default) | 133 of 208 | 29 | 15 |
 //! | co-activation always | 139 of 193 | 20 | 8 |
 //! | never | 96 of 182 | 25 | 5 |
 //! | extensors | 158 of 191 | 18 | 9 |
 //!
 //! (The default's row is measured with the shipped calibration, which also searches round the
 //! place where the pads miss their targets least (`synergrasp calibrate`), with the wraps' thumb
-//! opening in the palm plane and the lateral grasp's turn; 24 of the 28 track. Before those two,
-//! 120 of 189, 25 held and 13 on their own pattern (`HoldTrial::on_pattern`, counted on
+//! opening in the palm plane, the lateral grasp's turn and the precision disk's pads put on the
+//! rim, with the distal touch sites reaching round the whole knuckle; 24 of the 29 track. Before
+//! the last two, 133 of 206, 28 and 15 (the table said 209, a count from an earlier commit);
+//! before the first two, 120 of 189, 25 held and 13 on their own pattern (`HoldTrial::on_pattern`, counted on
 //! `synergrasp check --json`); before the second lattice, 122 of 192, 21 and 8. The three other
 //! modes' held columns were measured with the one-lattice calibration, before the touch sites
 //! covered the knuckles, at commit 5b2180a.)

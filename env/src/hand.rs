@@ -330,11 +330,13 @@ fn phalanx(w: &mut String, ind: &str, name: &str, len: f64, r: f64, channel: Opt
         // counted by two channels, and none on a knuckle is lost (sites that stopped short of
         // the joints missed 3.9 N on the index's PIP knuckle in the card's lateral grasp and
         // 3.4 N on the ring's in the bowl's precision disk). A distal site still starts 12 %
-        // in, so that its centre, the pad's reference point in the pre-shapes, stays: its
-        // 3 mm margin reaches back round the joint's end, on the long thumb tip to 0.6 mm of it
+        // in, so that its centre, the pad's reference point in the pre-shapes, stays; its
+        // radius is larger by as much, so that its rounded end still reaches 3 mm round the
+        // joint's end (with the 3 mm margin alone, a contact on the back of the thumb tip's
+        // knuckle cap, 0.28 N in the wood block's tip pinch, was counted by no channel)
         let a = if tip { 0.12 * len } else { 0.0 };
         writeln!(w, r#"{ind}<site name="rh_{ch}_site" fromto="{} 0 0 {} 0 0" size="{}"/>"#,
-            f(a), f(reach), f(r + 0.003)).unwrap();
+            f(a), f(reach), f(r + 0.003 + a)).unwrap();
     }
 }
 

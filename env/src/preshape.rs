@@ -341,18 +341,8 @@ pub fn compute(
             need[d] = -0.003;
         }
     }
-    // 4c. a sphere grasp: the thumb opposes the fingers, its pad onto the object's surface on
-    //     the far side from the fingers' pads, level with the centre, by inverse kinematics
-    //     (closing the fixed "around" posture it missed the ball, and the fingers alone pushed
-    //     it out of the hand: the tennis ball's precision sphere held from none of the
-    //     calibration's offsets, with this from 6 of 75; its power sphere then holds on its
-    //     own pattern)
-    if let GraspTarget::Around { center, radius, approach, .. } = *target
-        && g.family == Family::Sphere
-        && p.digits[0].iter().any(|(_, o, c)| o != c)
-    {
-        let c = v3(center) + rest;
-        let a = v3(approach).normalize();
+    // the loaded fingers' distal pad sites in their closed posture (the state is restored)
+    let closed_finger_pads = |data: &mut MjData<&MjModel>, p: &Posture| -> Vec<(usize, Vector3<f64>)> {
         let saved = data.qpos().to_vec();
         for d in 1..5 {
             for (j, _, closed) in &p.digits[d] {
@@ -360,12 +350,49 @@ pub fn compute(
             }
         }
         data.forward_kinematics();
-        let fingers: Vec<Vector3<f64>> = (1..5)
-            .filter(|&d| p.digits[d] != tucked())
-            .map(|d| site(&data, &format!("rh_{}_dp_site", DIGITS[d])))
-            .collect();
+        let pads = (1..5).filter(|&d| p.digits[d] != tucked()).map(|d| (d, site(data, &format!("rh_{}_dp_site", DIGITS[d])))).collect();
         data.qpos_mut().copy_from_slice(&saved);
         data.forward_kinematics();
+        pads
+    };
+    // 4b. a precision disk: each loaded finger's pad onto the rim, level with the disk's
+    //     middle, facing its axis, by inverse kinematics; the thumb then opposes them (4c).
+    //     Closing the fixed posture, the fingertips reached down past the jar lid's 2.5 cm rim
+    //     onto the jar and the can's precision disk held from none of the calibration's offsets;
+    //     with this the can's and the jar lid's hold (`synergrasp check`: 29 of 41 held instead
+    //     of 28; the bowl's, which held with one phalanx off its pattern, no longer does)
+    let precision_disk = g.family == Family::Disk && g.class == synergrasp_synergies::taxonomy::GraspClass::Precision;
+    if let GraspTarget::Around { center, radius, approach, .. } = *target
+        && precision_disk
+    {
+        let c = v3(center) + rest;
+        let a = v3(approach).normalize();
+        for (d, s) in closed_finger_pads(&mut data, &p) {
+            let out = s - c;
+            let u = (out - a * a.dot(&out)).normalize();
+            let (q, n) = object.nearest_surface_point((c + u * 1.5 * radius - rest).into());
+            let n = v3(n);
+            let (x, cost) = pad_ik(model, &mut data, &p.digits[d], d, v3(q) + rest + n * GAP, -n, &qadr, (&ids.digit_geoms[d], &[]));
+            ik_cost += cost;
+            for (joint, v) in p.digits[d].iter_mut().zip(x) {
+                joint.2 = v.to_degrees();
+            }
+            need[d] = -0.003;
+        }
+    }
+    // 4c. a sphere grasp: the thumb opposes the fingers, its pad onto the object's surface on
+    //     the far side from the fingers' pads, level with the centre, by inverse kinematics
+    //     (closing the fixed "around" posture it missed the ball, and the fingers alone pushed
+    //     it out of the hand: the tennis ball's precision sphere held from none of the
+    //     calibration's offsets, with this from 6 of 75; its power sphere then holds on its
+    //     own pattern)
+    if let GraspTarget::Around { center, radius, approach, .. } = *target
+        && (g.family == Family::Sphere || precision_disk)
+        && p.digits[0].iter().any(|(_, o, c)| o != c)
+    {
+        let c = v3(center) + rest;
+        let a = v3(approach).normalize();
+        let fingers: Vec<Vector3<f64>> = closed_finger_pads(&mut data, &p).into_iter().map(|(_, s)| s).collect();
         let fmean = fingers.iter().sum::<Vector3<f64>>() / fingers.len().max(1) as f64;
         let away = c - fmean;
         let u = (away - a * a.dot(&away)).normalize();

@@ -163,12 +163,13 @@ fn the_palmar_pinch_turns_the_pads_towards_each_other() {
 
 /// Each touch sensor reads the whole normal force on its phalanx, knuckles included: at the end
 /// of the hold trials in which a knuckle carries load (the card's lateral grasp rests partly on
-/// the index's PIP knuckle, the bowl's precision disk on the ring's), the reading of every finger
-/// channel equals the summed normal force of its geoms' contacts.
+/// the index's PIP knuckle, the wood block's tip pinch on the thumb's IP knuckle, the end of its
+/// proximal phalanx), the reading of every finger channel equals the summed normal force of its
+/// geoms' contacts.
 #[test]
 fn touch_sensors_read_the_force_on_the_knuckles_too() {
     use mujoco_rs::mujoco_c::mj_contactForce;
-    for (object, grasp, knuckle) in [("card", "lateral", "index_pp"), ("bowl", "precision_disk", "ring_pp")] {
+    for (object, grasp, knuckle) in [("card", "lateral", "index_pp"), ("wood_block", "tip_pinch", "thumb_pp")] {
         let mut w = world(object);
         w.hold_trial(grasp, 5.0).unwrap();
         let m = w.model();

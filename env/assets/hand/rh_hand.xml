@@ -40,7 +40,7 @@
             <joint name="rh_thumb_ip" range="-15 85"/>
             <geom name="rh_thumb_dp" fromto="0 0 0 0.020525 0 0" size="0.009337"/>
             <geom name="rh_thumb_dp_pad" type="ellipsoid" pos="0.011289 0 -0.003268" size="0.014931 0.007469 0.006536"/>
-            <site name="rh_thumb_dp_site" fromto="0.003583 0 0 0.020525 0 0" size="0.012337"/>
+            <site name="rh_thumb_dp_site" fromto="0.003583 0 0 0.020525 0 0" size="0.01592"/>
             <site name="rh_thumb_tip" pos="0.029862 0 0" size="0.002" type="sphere"/>
           </body>
         </body>
@@ -58,7 +58,7 @@
             <joint name="rh_index_dip" axis="0 0.642788 -0.766044" range="0 80"/>
             <geom name="rh_index_dp" fromto="0 0 0 0.010338 0 0" size="0.007995"/>
             <geom name="rh_index_dp_pad" type="ellipsoid" pos="0.005686 0 -0.002798" size="0.009167 0.006396 0.005596"/>
-            <site name="rh_index_dp_site" fromto="0.0022 0 0 0.010338 0 0" size="0.010995"/>
+            <site name="rh_index_dp_site" fromto="0.0022 0 0 0.010338 0 0" size="0.013195"/>
             <site name="rh_index_tip" pos="0.018333 0 0" size="0.002" type="sphere"/>
           </body>
         </body>
@@ -76,7 +76,7 @@
             <joint name="rh_middle_dip" range="0 80"/>
             <geom name="rh_middle_dp" fromto="0 0 0 0.012247 0 0" size="0.008165"/>
             <geom name="rh_middle_dp_pad" type="ellipsoid" pos="0.006736 0 -0.002858" size="0.010206 0.006532 0.005715"/>
-            <site name="rh_middle_dp_site" fromto="0.002449 0 0 0.012247 0 0" size="0.011165"/>
+            <site name="rh_middle_dp_site" fromto="0.002449 0 0 0.012247 0 0" size="0.013614"/>
             <site name="rh_middle_tip" pos="0.020412 0 0" size="0.002" type="sphere"/>
           </body>
         </body>
@@ -107,7 +107,7 @@
               <joint name="rh_ring_dip" range="0 80"/>
               <geom name="rh_ring_dp" fromto="0 0 0 0.012568 0 0" size="0.007655"/>
               <geom name="rh_ring_dp_pad" type="ellipsoid" pos="0.006913 0 -0.002679" size="0.010112 0.006124 0.005358"/>
-              <site name="rh_ring_dp_site" fromto="0.002427 0 0 0.012568 0 0" size="0.010655"/>
+              <site name="rh_ring_dp_site" fromto="0.002427 0 0 0.012568 0 0" size="0.013081"/>
               <site name="rh_ring_tip" pos="0.020223 0 0" size="0.002" type="sphere"/>
             </body>
           </body>
@@ -125,7 +125,7 @@
               <joint name="rh_little_dip" range="0 80"/>
               <geom name="rh_little_dp" fromto="0 0 0 0.010773 0 0" size="0.006804"/>
               <geom name="rh_little_dp_pad" type="ellipsoid" pos="0.005925 0 -0.002381" size="0.008788 0.005443 0.004763"/>
-              <site name="rh_little_dp_site" fromto="0.002109 0 0 0.010773 0 0" size="0.009804"/>
+              <site name="rh_little_dp_site" fromto="0.002109 0 0 0.010773 0 0" size="0.011913"/>
               <site name="rh_little_tip" pos="0.017577 0 0" size="0.002" type="sphere"/>
             </body>
           </body>
