@@ -15,10 +15,16 @@
 //! to 0..1 outside 0..1, `lift` the protocol's first lift step (31) and b the grip force increase
 //! during the lift (humans couple grip force to load force).
 //!
-//! * **Onsets** are staggered by digit, thumb and index first: thumb and index in 0..1.5 steps,
-//!   middle 1..3.5, ring 2..5, little 2.5..6, palm 2..6; within a digit the middle phalanx
-//!   starts 0..1.5 steps and the proximal one 0.5..2.5 steps after the distal one. All onsets
-//!   and rise times are divided by a speed factor.
+//! * **Onsets** are staggered by digit, thumb and index first: thumb and index in 0..0.75 steps,
+//!   middle 0.5..1.75, ring 1..2.5, little 1.25..3, palm 1..3 ([`DIGIT_ONSET`]: the little
+//!   finger up to 120 ms after the thumb); within a digit the middle phalanx starts 0..1.5
+//!   steps and the proximal one 0.5..2.5 steps after the distal one. All onsets and rise times
+//!   are divided by a speed factor. With twice these windows (up to 240 ms), the first digits
+//!   pushed a light ball or disk out of the hand before the last ones arrived: measured with the
+//!   `onset_sweep` example (8 seeds per pair), the 41 pairs held in 142 of 328 grasps instead
+//!   of 170, the tennis ball's precision sphere in 3 of 8 instead of 8, the jar lid's precision
+//!   disk in 1 instead of 4 and the can's prismatic 4 finger in none instead of 6; only the
+//!   box's prismatic 4 finger held more often with them (5 instead of 4).
 //! * **Plateau** P_c = min(L * w_c, `max_target_n`) with per-channel weights w_c = digit factor x
 //!   channel factor (each drawn around 1) and the level
 //!   `L = max(floor, margin * F_gfo / n)`: F_gfo is the smallest sum of normal
@@ -71,6 +77,9 @@ pub struct DemoConfig {
     pub max_target_n: f64,
     /// Speed factor: onsets and rise times are divided by it (default 0.8..1.3).
     pub speed: (f64, f64),
+    /// Onset window per digit (thumb, index, middle, ring, little, palm), control steps at
+    /// speed 1 (default [`DIGIT_ONSET`]).
+    pub digit_onset: [(f64, f64); 6],
     /// Rise time of a channel from onset to plateau at speed 1, control steps (default 10..16).
     pub rise_steps: (f64, f64),
     /// Per-digit force factor (default 0.75..1.25).
@@ -111,6 +120,7 @@ impl Default for DemoConfig {
             floor_n: (4.0, 8.0),
             max_target_n: 16.0,
             speed: (0.8, 1.3),
+            digit_onset: DIGIT_ONSET,
             rise_steps: (10.0, 16.0),
             digit_factor: (0.75, 1.25),
             channel_factor: (0.9, 1.1),
@@ -130,7 +140,7 @@ impl Default for DemoConfig {
 pub const CHANNEL_SEGMENT: [usize; NUM_CHANNELS] = [0, 2, 0, 1, 2, 0, 1, 2, 0, 1, 2, 0, 1, 2, 0, 0, 0, 0];
 
 /// Onset window per digit (thumb, index, middle, ring, little, palm), control steps at speed 1.
-pub const DIGIT_ONSET: [(f64, f64); 6] = [(0.0, 1.5), (0.0, 1.5), (1.0, 3.5), (2.0, 5.0), (2.5, 6.0), (2.0, 6.0)];
+pub const DIGIT_ONSET: [(f64, f64); 6] = [(0.0, 0.75), (0.0, 0.75), (0.5, 1.75), (1.0, 2.5), (1.25, 3.0), (1.0, 3.0)];
 
 /// The parameters drawn for one demonstration.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -165,7 +175,7 @@ impl DemoParams {
         let lift_boost = u(cfg.lift_boost);
         let mass_scale = u(cfg.mass_scale);
         let friction_scale = u(cfg.friction_scale);
-        let digit_onset: [f64; 6] = std::array::from_fn(|d| u(DIGIT_ONSET[d]));
+        let digit_onset: [f64; 6] = std::array::from_fn(|d| u(cfg.digit_onset[d]));
         let digit_factor: [f64; 6] = std::array::from_fn(|_| u(cfg.digit_factor));
         let digit_rise: [f64; 6] = std::array::from_fn(|_| u(cfg.rise_steps));
         let mut onset = [0.0; NUM_CHANNELS];
