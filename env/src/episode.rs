@@ -120,10 +120,14 @@ impl GraspRun {
     }
 
     /// Whether the object is held: after the lift's start it stayed within the tolerance of
-    /// its place in the palm, and it rose at least half the lift height.
+    /// its place in the palm, it rose at least half the lift height, and the touch sensors read
+    /// at least its weight now ([`World::touch_carries_the_weight`]).
     pub fn held(&self, world: &World) -> bool {
         let lift = world.data.xipos()[world.ids.object_body][2] - self.object_z0;
-        self.reference.is_some() && self.displacement < self.protocol.hold_tolerance_m && lift > 0.5 * self.protocol.lift_height_m * self.lift_fraction()
+        self.reference.is_some()
+            && self.displacement < self.protocol.hold_tolerance_m
+            && lift > 0.5 * self.protocol.lift_height_m * self.lift_fraction()
+            && world.touch_carries_the_weight()
     }
 
     /// Starts (or stops, `false`) timing the `mj_step` calls, from zero.

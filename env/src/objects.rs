@@ -2,7 +2,7 @@
 //!
 //! Sizes and masses follow the YCB object set where it has the object (marker, pitcher, bowl,
 //! mug, tennis ball, soup can, wood block, ...). Concave shapes are compound bodies: a bowl is a
-//! base and a ring of wall segments, a mug and a pitcher carry a handle of three capsules.
+//! base and a closed wall of tilted plates, a mug and a pitcher carry a handle of three capsules.
 //!
 //! Object frame: the origin is on the support surface under the object, z up; an object rests
 //! there as built. Each object declares its centre of mass and its characteristic radius (the
@@ -18,8 +18,9 @@ use crate::hand::f;
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[allow(missing_docs)] // the fields are named after the MJCF attributes they become
 pub enum Part {
-    /// Box with centre, half sizes and rotation about z (rad).
-    Box { center: [f64; 3], half: [f64; 3], yaw: f64 },
+    /// Box with centre, half sizes and orientation: turned by `tilt` about its own x axis, then
+    /// by `yaw` about z (rad).
+    Box { center: [f64; 3], half: [f64; 3], yaw: f64, tilt: f64 },
     /// Cylinder along z with centre, radius and half height.
     Cylinder { center: [f64; 3], radius: f64, half_height: f64 },
     /// Sphere.
@@ -86,9 +87,8 @@ impl Part {
                     }
                 }
             }
-            Part::Box { center, half, yaw } => {
-                let (c, s) = (yaw.cos(), yaw.sin());
-                let rot = |v: [f64; 3]| [c * v[0] - s * v[1], s * v[0] + c * v[1], v[2]];
+            Part::Box { center, half, yaw, tilt } => {
+                let rot = |v| box_to_object(yaw, tilt, v);
                 let m = (k / 2).max(2);
                 for axis in 0..3 {
                     for sign in [-1.0, 1.0] {
@@ -147,24 +147,38 @@ impl Part {
             Part::Cylinder { center, radius, half_height } => {
                 let d = sub(p, center);
                 let rho = (d[0] * d[0] + d[1] * d[1]).sqrt().max(1e-12);
-                // nearest of the side and the two caps
-                let side_gap = (rho - radius).abs();
-                let cap_gap = (d[2].abs() - half_height).abs();
-                if side_gap <= cap_gap || d[2].abs() < half_height && rho > radius {
-                    let n = [d[0] / rho, d[1] / rho, 0.0];
-                    let z = d[2].clamp(-half_height, half_height);
-                    (add(center, [n[0] * radius, n[1] * radius, z]), n)
-                } else {
-                    let s = d[2].signum();
+                let radial = [d[0] / rho, d[1] / rho, 0.0];
+                let s = if d[2] < 0.0 { -1.0 } else { 1.0 };
+                let (beside, beyond) = (rho > radius, d[2].abs() > half_height);
+                if beside || beyond {
+                    // outside: the solid's point nearest to p, on the side, a cap or their edge
+                    // (the side's point was taken for a point beyond a cap, 3 mm from the cap
+                    // and 1 mm inside the radius: `object_parts_agree_with_their_mujoco_geoms`)
                     let k = (radius / rho).min(1.0);
-                    (add(center, [d[0] * k, d[1] * k, s * half_height]), [0.0, 0.0, s])
+                    let q = [d[0] * k, d[1] * k, d[2].clamp(-half_height, half_height)];
+                    let n = match (beside, beyond) {
+                        (true, false) => radial,
+                        (false, _) => [0.0, 0.0, s],
+                        (true, true) => normalize(sub(d, q)),
+                    };
+                    (add(center, q), n)
+                } else if radius - rho <= half_height - d[2].abs() {
+                    // inside, nearer the side
+                    (add(center, [radial[0] * radius, radial[1] * radius, d[2]]), radial)
+                } else {
+                    (add(center, [d[0], d[1], s * half_height]), [0.0, 0.0, s])
                 }
             }
-            Part::Box { center, half, yaw } => {
-                let (c, s) = (yaw.cos(), yaw.sin());
-                let d = sub(p, center);
-                let l = [c * d[0] + s * d[1], -s * d[0] + c * d[1], d[2]];
-                // the face whose plane is nearest (outside: the clamped point's face)
+            Part::Box { center, half, yaw, tilt } => {
+                let l = object_to_box(yaw, tilt, sub(p, center));
+                let q: [f64; 3] = std::array::from_fn(|a| l[a].clamp(-half[a], half[a]));
+                if q != l {
+                    // outside: the box's point nearest to p, on a face, an edge or a corner (the
+                    // nearest face plane was taken, also for a point 3 mm off a thin plate's
+                    // face near its end: `object_parts_agree_with_their_mujoco_geoms`)
+                    return (add(center, box_to_object(yaw, tilt, q)), box_to_object(yaw, tilt, normalize(sub(l, q))));
+                }
+                // inside: the nearest face
                 let mut q = [0.0; 3];
                 let mut best = (f64::INFINITY, 0, 1.0);
                 for a in 0..3 {
@@ -180,8 +194,7 @@ impl Part {
                 q[a] = sign * half[a];
                 let mut n = [0.0; 3];
                 n[a] = sign;
-                let rot = |v: [f64; 3]| [c * v[0] - s * v[1], s * v[0] + c * v[1], v[2]];
-                (add(center, rot(q)), rot(n))
+                (add(center, box_to_object(yaw, tilt, q)), box_to_object(yaw, tilt, n))
             }
         }
     }
@@ -191,9 +204,15 @@ impl Part {
         let v = |p: [f64; 3]| format!("{} {} {}", f(p[0]), f(p[1]), f(p[2]));
         let common = format!(r#"name="{name}" mass="{}" {friction} {OBJECT_GEOM}"#, f(mass));
         match *self {
-            Part::Box { center, half, yaw } => writeln!(w,
+            Part::Box { center, half, yaw, tilt: 0.0 } => writeln!(w,
                 r#"      <geom {common} type="box" pos="{}" size="{}" euler="0 0 {}"/>"#,
                 v(center), v(half), f(yaw.to_degrees())),
+            Part::Box { center, half, yaw, tilt } => {
+                // z(yaw) x(tilt): the quaternion of the yaw times that of the tilt
+                let (cy, sy, ct, st) = ((yaw / 2.0).cos(), (yaw / 2.0).sin(), (tilt / 2.0).cos(), (tilt / 2.0).sin());
+                writeln!(w, r#"      <geom {common} type="box" pos="{}" size="{}" quat="{} {} {} {}"/>"#,
+                    v(center), v(half), f(cy * ct), f(cy * st), f(sy * st), f(sy * ct))
+            }
             Part::Cylinder { center, radius, half_height } => writeln!(w,
                 r#"      <geom {common} type="cylinder" pos="{}" size="{} {}"/>"#,
                 v(center), f(radius), f(half_height)),
@@ -204,6 +223,20 @@ impl Part {
         }
         .unwrap();
     }
+}
+
+/// A box part's direction `v` in the object frame: turned by `tilt` about x, then `yaw` about z.
+fn box_to_object(yaw: f64, tilt: f64, v: [f64; 3]) -> [f64; 3] {
+    let (cy, sy, ct, st) = (yaw.cos(), yaw.sin(), tilt.cos(), tilt.sin());
+    let t = [v[0], ct * v[1] - st * v[2], st * v[1] + ct * v[2]];
+    [cy * t[0] - sy * t[1], sy * t[0] + cy * t[1], t[2]]
+}
+
+/// The inverse of [`box_to_object`].
+fn object_to_box(yaw: f64, tilt: f64, v: [f64; 3]) -> [f64; 3] {
+    let (cy, sy, ct, st) = (yaw.cos(), yaw.sin(), tilt.cos(), tilt.sin());
+    let t = [cy * v[0] + sy * v[1], -sy * v[0] + cy * v[1], v[2]];
+    [t[0], ct * t[1] + st * t[2], -st * t[1] + ct * t[2]]
 }
 
 /// Contact and look of every object geom. Priority 1: a contact with the skin takes the
@@ -364,6 +397,27 @@ fn top_pinch(z: f64, width: f64) -> GraspTarget {
     GraspTarget::Pinch { center: [0.0, 0.0, z], opposition: [0.0, -1.0, 0.0], width, approach: DOWN }
 }
 
+/// A conical wall from radius `r0` at height `z0` out to `r1` at `z1`, `thick` thick, as `n` flat
+/// plates round the axis, each as wide as the wall's rim needs so that neighbours meet (a closed
+/// wall: the bowl's 16 capsule staves of 8 mm had 2.2 cm gaps at the rim, wide enough for a
+/// finger, and its grasps' fingers went between them).
+fn bowl_wall(r0: f64, z0: f64, r1: f64, z1: f64, thick: f64, n: usize) -> Vec<Part> {
+    let (dr, dz) = (r1 - r0, z1 - z0);
+    // the plate's mid-surface runs from (r0, z0) to (r1, z1); its centre is half a thickness out
+    let slant = (dr * dr + dz * dz).sqrt();
+    let tilt = -dr.atan2(dz);
+    let out = [dz / slant * thick / 2.0, -dr / slant * thick / 2.0];
+    let half_width = 1.1 * (r1 + thick) * (std::f64::consts::PI / n as f64).tan();
+    (0..n)
+        .map(|i| {
+            let a = std::f64::consts::TAU * i as f64 / n as f64;
+            let rho = (r0 + r1) / 2.0 + out[0];
+            let z = (z0 + z1) / 2.0 + out[1];
+            Part::Box { center: [rho * a.cos(), rho * a.sin(), z], half: [half_width, thick / 2.0, slant / 2.0], yaw: a - std::f64::consts::FRAC_PI_2, tilt }
+        })
+        .collect()
+}
+
 /// A handle of three capsules at +x of a body of radius `r`, from height z0 to z1.
 fn handle(r: f64, z0: f64, z1: f64, reach: f64, thick: f64) -> [Part; 3] {
     let x = r + reach;
@@ -404,20 +458,16 @@ pub fn objects() -> Vec<ObjectSpec> {
             ],
         },
         ObjectSpec {
-            index: 0, name: "bowl", description: "bowl, 16 cm across, 5.5 cm high: a base and 16 wall segments",
+            index: 0, name: "bowl", description: "bowl, 16 cm across, 5.5 cm high: a base and a wall of 32 plates",
             mass: 0.15, friction: 0.5,
             parts: {
                 let mut p = vec![Part::Cylinder { center: [0.0, 0.0, 0.004], radius: 0.045, half_height: 0.004 }];
-                for i in 0..16 {
-                    let a = std::f64::consts::TAU * i as f64 / 16.0;
-                    let (c, s) = (a.cos(), a.sin());
-                    p.push(Part::Capsule { from: [0.045 * c, 0.045 * s, 0.006], to: [0.076 * c, 0.076 * s, 0.052], radius: 0.004 });
-                }
+                p.extend(bowl_wall(0.045, 0.006, 0.076, 0.052, 0.005, 32));
                 p
             },
             rest_xy: [0.0, 0.0], stand: None,
             affordances: vec![
-                ("parallel_extension", GraspTarget::Pinch { center: [-0.076, 0.0, 0.045], opposition: [1.0, 0.0, 0.0], width: 0.012, approach: DOWN }),
+                ("parallel_extension", GraspTarget::Pinch { center: [-0.0743, 0.0, 0.045], opposition: [1.0, 0.0, 0.0], width: 0.006, approach: DOWN }),
                 ("precision_disk", GraspTarget::Around { center: [0.0, 0.0, 0.04], radius: 0.08, half_height: 0.015, approach: DOWN }),
             ],
         },
@@ -483,14 +533,14 @@ pub fn objects() -> Vec<ObjectSpec> {
         ObjectSpec {
             index: 0, name: "hammer", description: "hammer standing on its handle: 2.8 cm x 25 cm handle, 10 cm head",
             mass: 0.45, friction: 0.7,
-            parts: vec![cyl(0.014, 0.25), Part::Box { center: [0.0, 0.0, 0.265], half: [0.05, 0.013, 0.015], yaw: 0.0 }],
+            parts: vec![cyl(0.014, 0.25), Part::Box { center: [0.0, 0.0, 0.265], half: [0.05, 0.013, 0.015], yaw: 0.0, tilt: 0.0 }],
             rest_xy: [0.0, 0.0], stand: None,
             affordances: vec![("small_diameter", side_wrap(0.11, 0.014)), ("medium_wrap", side_wrap(0.09, 0.014))],
         },
         ObjectSpec {
             index: 0, name: "box", description: "gelatin-like box on its long edge, 9 x 3.5 x 7 cm",
             mass: 0.1, friction: 0.6,
-            parts: vec![Part::Box { center: [0.0, 0.0, 0.035], half: [0.045, 0.0175, 0.035], yaw: 0.0 }],
+            parts: vec![Part::Box { center: [0.0, 0.0, 0.035], half: [0.045, 0.0175, 0.035], yaw: 0.0, tilt: 0.0 }],
             rest_xy: [0.0, 0.0], stand: None,
             affordances: vec![
                 ("parallel_extension", top_pinch(0.045, 0.035)),
@@ -510,7 +560,7 @@ pub fn objects() -> Vec<ObjectSpec> {
         ObjectSpec {
             index: 0, name: "card", description: "stiff card 5.4 x 8.6 x 0.4 cm overhanging the table edge",
             mass: 0.012, friction: 0.6,
-            parts: vec![Part::Box { center: [0.0, 0.0, 0.002], half: [0.043, 0.027, 0.002], yaw: 0.0 }],
+            parts: vec![Part::Box { center: [0.0, 0.0, 0.002], half: [0.043, 0.027, 0.002], yaw: 0.0, tilt: 0.0 }],
             rest_xy: [TABLE_EDGE_X, 0.0], stand: None,
             affordances: vec![
                 ("lateral", GraspTarget::Pinch { center: [0.025, 0.0, 0.002], opposition: DOWN, width: 0.004, approach: NX }),
@@ -529,7 +579,7 @@ pub fn objects() -> Vec<ObjectSpec> {
         ObjectSpec {
             index: 0, name: "wood_block", description: "wooden cube, 5 cm",
             mass: 0.08, friction: 0.6,
-            parts: vec![Part::Box { center: [0.0, 0.0, 0.025], half: [0.025, 0.025, 0.025], yaw: 0.0 }],
+            parts: vec![Part::Box { center: [0.0, 0.0, 0.025], half: [0.025, 0.025, 0.025], yaw: 0.0, tilt: 0.0 }],
             rest_xy: [0.0, 0.0], stand: None,
             affordances: vec![
                 ("tripod", top_pinch(0.025, 0.05)),

@@ -268,6 +268,24 @@ impl World {
         std::array::from_fn(|i| s[self.ids.touch_adr[i]])
     }
 
+    /// The object's weight (N): its mass in the current model (a demonstration's or an
+    /// episode's, which may scale it) times the model's gravity.
+    pub fn object_weight(&self) -> f64 {
+        let m = self.data.model();
+        let g = m.opt().gravity;
+        m.body_mass()[self.ids.object_body] * (g[0] * g[0] + g[1] * g[1] + g[2] * g[2]).sqrt()
+    }
+
+    /// Whether the touch sensors read at least the object's weight in all: a necessary condition
+    /// for the sensed contacts to carry it (friction and support are at most the normal forces
+    /// they come with, with friction coefficients up to 1). A grasp that hangs the object on a
+    /// part without a sensor fails it: the bowl's parallel extension held the bowl on the
+    /// thumb's metacarpal with every reading 0, while every held demonstration of the shipped
+    /// data set read at least 3.4 times the weight at its last step.
+    pub fn touch_carries_the_weight(&self) -> bool {
+        self.touch().iter().sum::<f64>() >= self.object_weight()
+    }
+
     /// The object's position relative to the palm, in the palm frame (m).
     pub fn object_in_palm(&self) -> [f64; 3] {
         let p = self.data.xpos()[self.ids.palm_body];
@@ -291,7 +309,8 @@ pub struct HoldTrial {
     /// Grasp type name.
     pub grasp: String,
     /// Whether the object stayed within 1 cm of its place in the palm from the start of the lift
-    /// to the end of the hold.
+    /// to the end of the hold, rose at least half the lift, and the touch sensors read at least
+    /// its weight at the end ([`World::touch_carries_the_weight`]).
     pub held: bool,
     /// Largest displacement of the object relative to the palm after closing (m).
     pub displacement: f64,
@@ -523,7 +542,7 @@ impl World {
         Ok(HoldTrial {
             object: self.object.name.into(),
             grasp: grasp.into(),
-            held: displacement < 0.01 && lift > 0.5 * TRIAL_LIFT_M,
+            held: displacement < 0.01 && lift > 0.5 * TRIAL_LIFT_M && measured.iter().sum::<f64>() >= self.object_weight(),
             displacement,
             lift,
             target,

@@ -451,3 +451,51 @@ fn wrap_pre_shapes_put_the_palm_on_the_part() {
         }
     }
 }
+
+/// Every object part's own geometry (its surface samples and nearest surface points, which the
+/// pre-shapes and the grasp quality use) agrees with the MuJoCo geom the scene builds from it: a
+/// ray that MuJoCo casts from 3 mm outside each sample, against its normal, meets that geom 3 mm
+/// away, and the part's nearest surface point to the ray's start is the sample. Checked on every
+/// part of every object, the bowl's tilted wall plates included.
+#[test]
+fn object_parts_agree_with_their_mujoco_geoms() {
+    use mujoco_rs::wrappers::fun::mju_ray_geom;
+    for o in objects() {
+        let mut w = world(o.name);
+        w.reset_to(o.affordances[0].0).unwrap();
+        let m = w.model();
+        let b = m.name_to_id(MjtObj::mjOBJ_BODY, "object").unwrap();
+        let (origin, r) = (w.data.xpos()[b], w.data.xmat()[b]);
+        let turn = |v: [f64; 3]| std::array::from_fn::<f64, 3, _>(|i| r[3 * i] * v[0] + r[3 * i + 1] * v[1] + r[3 * i + 2] * v[2]);
+        for (i, part) in o.parts.iter().enumerate() {
+            let g = m.name_to_id(MjtObj::mjOBJ_GEOM, &format!("object_{i}")).unwrap();
+            let mut samples = Vec::new();
+            part.surface_samples(64, &mut samples);
+            assert!(samples.len() >= 32, "{} part {i}: {} samples", o.name, samples.len());
+            for (p, n) in samples {
+                let out: [f64; 3] = std::array::from_fn(|k| p[k] + 0.003 * n[k]);
+                let start: [f64; 3] = std::array::from_fn(|k| origin[k] + turn(out)[k]);
+                let dir = turn(n.map(|x| -x));
+                let hit = mju_ray_geom(&w.data.geom_xpos()[g], &w.data.geom_xmat()[g], &m.geom_size()[g], &start, &dir, m.geom_type()[g], None);
+                assert!((hit - 0.003).abs() < 1e-5, "{} part {i} ({part:?}): the ray from 3 mm outside {p:?} meets the geom at {hit:.6} m", o.name);
+                let (q, _) = part.nearest_surface_point(out);
+                assert!((0..3).all(|k| (q[k] - p[k]).abs() < 1e-9), "{} part {i}: nearest surface point {q:?} of {out:?}, sample {p:?}", o.name);
+            }
+        }
+    }
+}
+
+/// A hold counts only when the touch sensors carry the object's weight: from this pre-shape the
+/// bowl's parallel extension lifts the bowl and keeps it in place, but on the thumb's metacarpal,
+/// which has no sensor, with every reading 0; the trial is not a hold.
+#[test]
+fn an_object_carried_on_parts_without_a_sensor_is_not_held() {
+    let mut w = world("bowl");
+    let key = w.preshape_with_offset("parallel_extension", [-0.021, 0.01, -0.011]).unwrap();
+    w.set_state(&key);
+    let t = w.hold_trial_from_here("parallel_extension", 5.0).unwrap();
+    let sensed: f64 = t.measured.iter().sum();
+    assert!(t.displacement < 0.01 && t.lift > 0.05, "the bowl is carried: displacement {:.4} m, lift {:.3} m", t.displacement, t.lift);
+    assert!(sensed < 0.1 * w.object_weight(), "the sensors read {sensed:.3} N of the bowl's {:.3} N", w.object_weight());
+    assert!(!t.held);
+}
