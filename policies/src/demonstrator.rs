@@ -22,7 +22,7 @@
 //!   are divided by a speed factor. With twice these windows (up to 240 ms), the first digits
 //!   pushed a light ball or disk out of the hand before the last ones arrived: measured with the
 //!   `onset_sweep` example (8 seeds per pair), the 41 pairs held in 142 of 328 grasps instead
-//!   of 170, the tennis ball's precision sphere in 3 of 8 instead of 8, the jar lid's precision
+//!   of 169, the tennis ball's precision sphere in 3 of 8 instead of 8, the jar lid's precision
 //!   disk in 1 instead of 4 and the can's prismatic 4 finger in none instead of 6; only the
 //!   box's prismatic 4 finger held more often with them (5 instead of 4).
 //! * **Plateau** P_c = min(L * w_c, `max_target_n`) with per-channel weights w_c = digit factor x
