@@ -5,12 +5,12 @@
 //! the working directory. When a demonstration's or an episode's physics goes unstable, MuJoCo
 //! warns and resets the state; synergrasp sees that in `mjData.warning` and drops the
 //! demonstration (`synergrasp demos` counts them) or ends the episode (`info.sim_unstable`), so
-//! the messages are expected. The default recording raised 25 of them, in 20 grasps (5 of the
-//! pilot's, 15 of the 825 recorded attempts; light objects pinched: the marker, the tennis ball,
-//! the apple; in 19 of them no touch sensor had read the object for 2 to 36 control steps
-//! before, so it had left the hand), which flooded the progress bar and left the log file behind. This handler counts
-//! them per kind instead, and [`report`] prints one line per kind on stderr when the command
-//! ends.
+//! the messages are expected. The default recording raises 18 of them (9 of its 746 recorded
+//! attempts go unstable and are dropped; the recording of commit a950299 raised 25,
+//! in 20 grasps of light pinched objects, the marker, the tennis ball, the apple, and in 19 of
+//! them no touch sensor had read the object for 2 to 36 control steps before, so it had left the
+//! hand), which flooded the progress bar and left the log file behind. This handler counts them
+//! per kind instead, and [`report`] prints one line per kind on stderr when the command ends.
 
 use std::collections::BTreeMap;
 use std::ffi::{CStr, c_char};
