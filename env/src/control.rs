@@ -34,11 +34,10 @@
 //! opening in the palm plane, the lateral grasp's turn and the precision disk's pads put on the
 //! rim, with the distal touch sites reaching round the whole knuckle and the bowl's wall closed;
 //! 24 of the 29 track. Before the last three, 133 of 206, 28 and 15 (the table said 209, a
-//! count from an earlier commit);
-//! before the first two, 120 of 189, 25 held and 13 on their own pattern (`HoldTrial::on_pattern`, counted on
-//! `synergrasp check --json`); before the second lattice, 122 of 192, 21 and 8. The three other
-//! modes' held columns were measured with the one-lattice calibration, before the touch sites
-//! covered the knuckles, at commit 5b2180a.)
+//! count from an earlier commit); before the first two, 120 of 189, 25 held and 13 on their own
+//! pattern (`HoldTrial::on_pattern`, counted on `synergrasp check --json`); before the second
+//! lattice, 122 of 192, 21 and 8. The three other modes' held columns were measured with the
+//! one-lattice calibration, before the touch sites covered the knuckles, at commit 5b2180a.)
 //!
 //! Why the default: with co-activation in every grasp, 6 of the 7 analysed grasp types hold with
 //! every loaded channel in contact within 10 % (all but the lateral grasp, before its turn);

@@ -45,7 +45,8 @@ pub struct StepInfo {
     /// Whether the contacts can resist any wrench (epsilon > 0).
     pub force_closure: bool,
     /// Whether the object is held: after the lift's start it stayed within 1 cm of its place
-    /// in the palm and rose at least half of the lift so far. At the last step: the grasp held.
+    /// in the palm and rose at least half of the lift so far, and the touch sensors read at least
+    /// its weight ([`crate::World::touch_carries_the_weight`]). At the last step: the grasp held.
     pub is_success: bool,
     /// Whether the object was dropped (the episode terminates).
     pub dropped: bool,

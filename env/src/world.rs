@@ -281,7 +281,8 @@ impl World {
     /// they come with, with friction coefficients up to 1). A grasp that hangs the object on a
     /// part without a sensor fails it: the bowl's parallel extension held the bowl on the
     /// thumb's metacarpal with every reading 0, while every held demonstration of the shipped
-    /// data set read at least 3.4 times the weight at its last step.
+    /// data set reads at least 3.3 times its object's nominal weight at its last step (the
+    /// demonstrations scale the mass by 0.8 to 1.25).
     pub fn touch_carries_the_weight(&self) -> bool {
         self.touch().iter().sum::<f64>() >= self.object_weight()
     }

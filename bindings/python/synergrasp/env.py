@@ -96,8 +96,9 @@ class GraspEnv(gymnasium.Env[np.ndarray, np.ndarray]):
     ## Info
     ``object``, ``grasp_type`` (str), ``step`` (control steps done), ``epsilon``,
     ``epsilon_unit`` (the same with unit contact forces), ``force_closure`` (epsilon > 0),
-    ``is_success`` (held: after the lift's start within 1 cm of its place and risen at least half
-    the lift so far; at the last step: the grasp held), ``dropped``, ``sim_unstable``,
+    ``is_success`` (held: after the lift's start within 1 cm of its place, risen at least half
+    the lift so far, and the touch sensors reading at least the object's weight; at the last
+    step: the grasp held), ``dropped``, ``sim_unstable``,
     ``num_contacts``, ``displacement_m``, ``measured_forces`` and ``target_forces`` (N, numpy
     float64, shape (18,)), ``reward_epsilon``, ``reward_hold``, ``reward_effort``,
     ``reward_drop``, ``object_scales`` (mass, size, friction; numpy float64, shape (3,)).
