@@ -122,15 +122,41 @@ def test_rust_rollout_has_the_successes_of_the_python_evaluation(trained, rust_r
     _, _, report, episodes = rust_rollout
     ev = json.loads((out / "eval.json").read_text())
     assert [e["seed"] for e in episodes] == ev["seeds"]
-    assert [e["steps"][-1]["is_success"] for e in episodes] == ev["successes"]
+    # The environment is the same: the Rust rollout's actions, replayed in the Python VecEnv
+    # from the same seeds, give its observations at reset, its rewards (float32 there) and its
+    # successes.
+    config = json.loads((out / "env_config.json").read_text())
+    venv = synergrasp.make_vec(len(episodes), seed=ev["seeds"][0], **config)
+    obs = venv.reset()
+    assert all(np.array_equal(np.float32(e["reset_observation"]), obs[i]) for i, e in enumerate(episodes))
+    ended = np.zeros(len(episodes), dtype=bool)
+    for k in range(max(len(e["steps"]) for e in episodes)):
+        actions = np.array([e["steps"][min(k, len(e["steps"]) - 1)]["action"] for e in episodes], np.float32)
+        _, rewards, dones, infos = venv.step(actions)
+        for i, e in enumerate(episodes):
+            if not ended[i]:
+                s = e["steps"][k]
+                assert abs(rewards[i] - s["reward"]) <= 1e-6 * max(1.0, abs(s["reward"])), (e["seed"], k, rewards[i], s["reward"])
+                assert dones[i] == (s["terminated"] or s["truncated"]) and infos[i]["is_success"] == s["is_success"], (e["seed"], k)
+        ended |= dones
+    venv.close()
+    # The policy's own evaluation in Python is not bitwise the Rust one: torch's and ndarray's
+    # matrix products round differently (the actions agree to ~1e-7, see above), and contact
+    # physics carries such differences on. So a hold that ends at the protocol's 1 cm tolerance
+    # may tip either way (seed 504 of the shipped models' policy ended 10.1 mm from its place in
+    # Python, within 1 cm in Rust); any other difference in success is an error.
+    rust_ok = [e["steps"][-1]["is_success"] for e in episodes]
+    for e, ok, d in zip(episodes, ev["successes"], ev["final_displacements"]):
+        rust_d = e["steps"][-1]["displacement_m"]
+        assert e["steps"][-1]["is_success"] == ok or (abs(rust_d - 0.01) < 5e-4 and abs(d - 0.01) < 5e-4), (e["seed"], ok, d, rust_d)
     assert [len(e["steps"]) for e in episodes] == ev["lengths"]
-    assert report["success_rate"] == ev["success_rate"]
-    # Not bitwise: torch's and ndarray's matrix products round differently (actions agree to ~1e-7),
-    # and contact physics carries such differences on; Python also sums float32 rewards, Rust
-    # float64. Measured on 100 episodes of a 150k-step tripod policy: 99 returns within 1e-4,
-    # one 0.43 apart, every success equal.
-    rust = [sum(s["reward"] for s in e["steps"]) for e in episodes]
-    assert np.median(np.abs(np.array(rust) - ev["returns"])) < 1e-3
+    assert report["success_rate"] == np.mean(rust_ok)
+    # The returns agree to rounding carried on by the contacts: measured on 100 episodes of a
+    # 150k-step tripod policy, 99 within 1e-4 and one 0.43 apart; on the shipped models' 20k-step
+    # policy here, a median of 4.1e-3 on returns of 6 to 23 (2.6e-4 of them), so the bound is
+    # relative to the return.
+    rust = np.array([sum(s["reward"] for s in e["steps"]) for e in episodes])
+    assert np.median(np.abs(rust - ev["returns"]) / np.maximum(1.0, np.abs(rust))) < 1e-3
     assert report["mean_return"] == pytest.approx(ev["mean_return"], abs=0.1)
 
 

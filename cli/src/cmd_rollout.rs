@@ -48,7 +48,7 @@ pub struct RolloutArgs {
     #[arg(long)]
     pub json: bool,
     /// Also write every step (observation, action, reward, terminated, truncated, the info's
-    /// epsilon and is_success) of every episode as JSON to this file, to compare trajectories.
+    /// epsilon, is_success and displacement_m) of every episode as JSON to this file, to compare trajectories.
     #[arg(long)]
     pub trajectory: Option<std::path::PathBuf>,
 }
@@ -109,6 +109,9 @@ struct StepRecord {
     truncated: bool,
     epsilon: f64,
     is_success: bool,
+    /// The object's distance from its place in the palm at the lift's start (m; a hold stays
+    /// within the protocol's tolerance).
+    displacement_m: f64,
 }
 
 #[derive(Serialize)]
@@ -172,6 +175,7 @@ pub fn run(args: &RolloutArgs) -> ExitCode {
                     truncated: s.truncated,
                     epsilon: i.epsilon,
                     is_success: i.is_success,
+                    displacement_m: i.displacement_m,
                 });
                 if s.terminated || s.truncated {
                     break;

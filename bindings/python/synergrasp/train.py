@@ -286,7 +286,9 @@ def evaluate(model: Any, kwargs: dict[str, Any], episodes: int, seed: int, vecno
 
     Returns:
         ``success_rate``, ``mean_return``, ``mean_length``, ``mean_final_epsilon``, and the
-        per-episode lists ``returns``, ``lengths``, ``successes``, ``seeds``.
+        per-episode lists ``returns``, ``lengths``, ``successes``, ``final_displacements`` (m, the
+        object's distance from its place in the palm at the lift's start, at the last step: a
+        hold stays within the protocol's 1 cm), ``seeds``.
     """
     import synergrasp
 
@@ -294,6 +296,7 @@ def evaluate(model: Any, kwargs: dict[str, Any], episodes: int, seed: int, vecno
     lengths: list[int] = []
     successes: list[bool] = []
     final_eps: list[float] = []
+    final_disp: list[float] = []
     start = time.perf_counter()
     for first in range(0, episodes, batch):
         n = min(batch, episodes - first)
@@ -304,6 +307,7 @@ def evaluate(model: Any, kwargs: dict[str, Any], episodes: int, seed: int, vecno
         ended = np.zeros(n, dtype=bool)
         ok = np.zeros(n, dtype=bool)
         eps = np.zeros(n)
+        disp = np.zeros(n)
         while not ended.all():
             x = vecnormalize.normalize_obs(obs) if vecnormalize is not None else obs
             action, _ = model.predict(x, deterministic=True)
@@ -314,12 +318,14 @@ def evaluate(model: Any, kwargs: dict[str, Any], episodes: int, seed: int, vecno
             for i in np.flatnonzero(dones & live):
                 ok[i] = bool(infos[i]["is_success"])
                 eps[i] = float(infos[i]["epsilon"])
+                disp[i] = float(infos[i]["displacement_m"])
             ended |= dones
         venv.close()
         returns += ret.tolist()
         lengths += length.tolist()
         successes += ok.tolist()
         final_eps += eps.tolist()
+        final_disp += disp.tolist()
     seconds = time.perf_counter() - start
     return {
         "episodes": episodes,
@@ -334,6 +340,7 @@ def evaluate(model: Any, kwargs: dict[str, Any], episodes: int, seed: int, vecno
         "returns": returns,
         "lengths": lengths,
         "successes": successes,
+        "final_displacements": final_disp,
     }
 
 
