@@ -171,18 +171,16 @@ impl Part {
             }
             Part::Box { center, half, yaw, tilt } => {
                 let l = object_to_box(yaw, tilt, sub(p, center));
-                let q: [f64; 3] = std::array::from_fn(|a| l[a].clamp(-half[a], half[a]));
+                let mut q: [f64; 3] = std::array::from_fn(|a| l[a].clamp(-half[a], half[a]));
                 if q != l {
                     // outside: the box's point nearest to p, on a face, an edge or a corner (the
                     // nearest face plane was taken, also for a point 3 mm off a thin plate's
                     // face near its end: `object_parts_agree_with_their_mujoco_geoms`)
                     return (add(center, box_to_object(yaw, tilt, q)), box_to_object(yaw, tilt, normalize(sub(l, q))));
                 }
-                // inside: the nearest face
-                let mut q = [0.0; 3];
+                // inside (q is p): the nearest face
                 let mut best = (f64::INFINITY, 0, 1.0);
                 for a in 0..3 {
-                    q[a] = l[a].clamp(-half[a], half[a]);
                     for sign in [-1.0, 1.0] {
                         let gap = (l[a] - sign * half[a]).abs();
                         if gap < best.0 {
@@ -408,11 +406,10 @@ fn bowl_wall(r0: f64, z0: f64, r1: f64, z1: f64, thick: f64, n: usize) -> Vec<Pa
     let tilt = -dr.atan2(dz);
     let out = [dz / slant * thick / 2.0, -dr / slant * thick / 2.0];
     let half_width = 1.1 * (r1 + thick) * (std::f64::consts::PI / n as f64).tan();
+    let (rho, z) = ((r0 + r1) / 2.0 + out[0], (z0 + z1) / 2.0 + out[1]);
     (0..n)
         .map(|i| {
             let a = std::f64::consts::TAU * i as f64 / n as f64;
-            let rho = (r0 + r1) / 2.0 + out[0];
-            let z = (z0 + z1) / 2.0 + out[1];
             Part::Box { center: [rho * a.cos(), rho * a.sin(), z], half: [half_width, thick / 2.0, slant / 2.0], yaw: a - std::f64::consts::FRAC_PI_2, tilt }
         })
         .collect()

@@ -566,7 +566,8 @@ fn check_config(cfg: &DemoConfig) -> Result<()> {
         ("mass_scale", cfg.mass_scale, 1e-3),
         ("friction_scale", cfg.friction_scale, 0.0),
     ];
-    for (name, (lo, hi), min) in ranges {
+    let onsets = cfg.digit_onset.iter().enumerate().map(|(d, &r)| (format!("digit_onset[{d}]"), r, 0.0));
+    for (name, (lo, hi), min) in ranges.into_iter().map(|(n, r, m)| (n.to_string(), r, m)).chain(onsets) {
         if !(lo.is_finite() && hi.is_finite() && lo >= min && hi >= lo) {
             return Err(PolicyError::InvalidValue {
                 field: format!("DemoConfig.{name}"),

@@ -121,6 +121,10 @@ fn bad_config_and_unafforded_grasp_are_errors() {
     let bad = DemoConfig { speed: (1.0, 0.5), ..DemoConfig::default() };
     let e = demonstrate(&mut w, "lateral", 0, &bad).unwrap_err();
     assert!(matches!(e, PolicyError::InvalidValue { .. }) && e.to_string().contains("speed"), "{e}");
+    let mut onset = DemoConfig::default().digit_onset;
+    onset[4] = (-1.0, 2.0);
+    let e = demonstrate(&mut w, "lateral", 0, &DemoConfig { digit_onset: onset, ..DemoConfig::default() }).unwrap_err();
+    assert!(e.to_string().contains("digit_onset[4]") && e.to_string().contains("-1..2"), "{e}");
     let e = demonstrate(&mut w, "power_disk", 0, &DemoConfig::default()).unwrap_err();
     assert!(e.to_string().contains("lateral"), "{e}");
 }
