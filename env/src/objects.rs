@@ -494,6 +494,8 @@ pub fn objects() -> Vec<ObjectSpec> {
             affordances: vec![
                 ("medium_wrap", side_wrap(0.05, 0.04)),
                 ("prismatic_4_finger", top_pinch(0.08, 0.08)),
+                // from above, the finger pads round the rim (as the can's and the jar lid's)
+                ("precision_disk", GraspTarget::Around { center: [0.0, 0.0, 0.08], radius: 0.04, half_height: 0.015, approach: DOWN }),
             ],
         },
         ObjectSpec {

@@ -92,7 +92,14 @@ fn posture(g: &GraspType) -> Posture {
         // out of the hand (measured at the rule-based place; with it the hammer's two wraps hold
         // from 34 and 43 of the calibration's 75 offsets, none before)
         Family::Wrap => (thumb([0.0, -20.0, 21.0, 0.0, 0.0], over_closed), finger((0.0, 90.0), (0.0, 100.0), (0.0, 80.0))),
-        Family::Hook => (thumb_away.clone(), finger((0.0, 60.0), (0.0, 100.0), (0.0, 80.0))),
+        // a hook: the knuckles stay nearly straight and the middle and distal joints curl round
+        // the handle, placed in their crook (step 2). Closing the knuckles to 60 degrees, with
+        // the handle at the knuckles as in a wrap, drove the fingertips through the pitcher
+        // handle's 2.4 cm gap onto its body, which tipped away, and the handle slipped out of
+        // the hand: no calibration offset held. With this the pitcher's hook holds on its own
+        // pattern (2 of the calibration's 75 offsets) and 16 of 16 demonstrations hold
+        // (`demo_probe pitcher fixed_hook` with seeds 1 to 16)
+        Family::Hook => (thumb_away.clone(), finger((0.0, 5.0), (0.0, 95.0), (0.0, 70.0))),
         Family::Sphere | Family::Disk => {
             for (f, a) in [("index", 12.0), ("middle", 3.0), ("ring", -6.0), ("little", -15.0)] {
                 set(&format!("{f}_mcp_abd"), a);
@@ -205,8 +212,23 @@ pub fn compute(
             let (y, n) = (v3(axis).normalize(), v3(approach).normalize());
             // palm normal -z = approach, thumb side y = axis
             let r = frame(Vector3::y(), -Vector3::z(), y, n);
-            let local = Vector3::new(0.80 * dims.palm_length, 0.0, -palm_surface);
-            (r, local, v3(center) + rest - n * (radius + GAP))
+            if g.family == Family::Hook {
+                // the handle in the crook of the closed fingers: under their proximal phalanges,
+                // before their middle ones, a finger's radius and the handle's from the PIP
+                let pips: Vec<Vector3<f64>> = (1..5)
+                    .filter(|&d| (0..3).any(|k| g.channels.contains(2 + 3 * (d - 1) + k)))
+                    .map(|d| {
+                        let b = model.name_to_id(MjtObj::mjOBJ_BODY, &format!("rh_{}_mp", DIGITS[d])).unwrap_or_else(|| panic!("body rh_{}_mp", DIGITS[d]));
+                        Vector3::from(data.xpos()[b])
+                    })
+                    .collect();
+                let pip = pips.iter().sum::<Vector3<f64>>() / pips.len() as f64;
+                let reach = 0.047 * dims.hand_length + radius + GAP;
+                (r, pip - Vector3::new(reach, 0.0, reach), v3(center) + rest)
+            } else {
+                let local = Vector3::new(0.80 * dims.palm_length, 0.0, -palm_surface);
+                (r, local, v3(center) + rest - n * (radius + GAP))
+            }
         }
         GraspTarget::Around { center, radius, half_height, approach } => {
             let n = v3(approach).normalize();

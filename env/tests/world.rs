@@ -139,6 +139,23 @@ fn calibrated_pre_shapes_hold_on_their_own_pattern_where_one_does() {
     }
 }
 
+/// The fixed hook carries the pitcher by its handle, the thumb out of the way: the handle lies
+/// in the crook of the curled fingers (`preshape`'s hook placement), every fingertip and both
+/// distal palm pads press on it within 10 % of their targets, and nothing presses the thumb's
+/// pads. With the knuckles closing to 60 degrees, as before, the fingertips went through the
+/// handle onto the pitcher's body, which tipped away, and the hand lifted without it.
+#[test]
+fn a_hook_carries_the_pitcher_by_its_handle() {
+    let t = world("pitcher").hold_trial("fixed_hook", synergrasp_env::world::TRIAL_FORCE_N).unwrap();
+    assert!(t.held, "displacement {:.4} m, lift {:.4} m", t.displacement, t.lift);
+    assert!(t.on_pattern(), "{:.0} % of the force off the pattern, errors {:?}", 100.0 * t.off_target_share(), t.tracking_errors());
+    for name in ["index_dp", "middle_dp", "ring_dp", "little_dp", "palm_distal_radial", "palm_distal_ulnar"] {
+        let c = CHANNELS.iter().position(|ch| ch.name == name).unwrap();
+        assert!(t.steady_contact[c], "{name} is not in steady contact");
+    }
+    assert!(t.measured[0] + t.measured[1] < 0.05, "the thumb reads {:.2} N", t.measured[0] + t.measured[1]);
+}
+
 /// The palmar pinch's pre-shape turns the thumb pad and the index pad towards each other (their
 /// normals, the distal bodies' -z, more than 100 degrees apart; now 170, 114 and 143 degrees on
 /// the marker, box and wood block) on every object that affords it: possible because the index
