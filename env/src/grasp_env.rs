@@ -15,7 +15,7 @@ use crate::hand::HandSpec;
 use crate::models::SynergyModels;
 use crate::quality::mujoco::{HandContact, object_contacts};
 use crate::quality::{Contact, QualitySolver};
-use crate::world::World;
+use crate::world::{HandJoint, ObjectNominal, World};
 
 /// One named slice of the observation vector.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
@@ -124,22 +124,12 @@ struct Scenario {
     keyframe: usize,
 }
 
-/// The model values that randomisation changes, as compiled.
-#[derive(Clone, Debug)]
-struct Nominal {
-    mass: f64,
-    inertia: [f64; 3],
-    ipos: [f64; 3],
-    geoms: Vec<(usize, [f64; 3], [f64; 3], f64, [f64; 6], [f64; 3])>,
-}
-
 struct WorldSlot {
     world: World,
     /// A second model of the same layout, held while the data's own is modified.
     spare: Option<Arc<MjModel>>,
-    nominal: Nominal,
-    /// qpos and dof addresses of the hand's joints (hinges and pad slides), and whether a slide.
-    joints: Vec<(usize, usize, bool, [f64; 2])>,
+    nominal: ObjectNominal,
+    joints: Vec<HandJoint>,
     /// dof address of the object's free joint.
     object_dof: usize,
     /// The object's lowest point (world z) in each keyframe, nominal size.
@@ -429,25 +419,8 @@ impl GraspEnv {
         slot.randomise(scales);
         let w = &mut slot.world;
         w.data.reset_keyframe(s.keyframe).expect("keyframe index checked at construction");
-        if scales[1] != 1.0 {
-            // keep the object's lowest point where it was: o_z' = b_z + s (o_z - b_z)
-            let lowest = slot.lowest_z[s.keyframe];
-            let z = &mut w.data.qpos_mut()[w.ids.object_root_qpos + 2];
-            *z = lowest + scales[1] * (*z - lowest);
-        }
-        if noise > 0.0 {
-            for &(q, _, slide, range) in &slot.joints {
-                let n = noise * if slide { 0.1 } else { 1.0 } * (2.0 * self.rng.random::<f64>() - 1.0);
-                let v = &mut w.data.qpos_mut()[q];
-                *v = (*v + n).clamp(range[0], range[1]);
-            }
-            let shift: [f64; 3] = std::array::from_fn(|_| noise * 0.1 * (2.0 * self.rng.random::<f64>() - 1.0));
-            let root = w.ids.hand_root_qpos;
-            for a in 0..3 {
-                w.data.qpos_mut()[root + a] += shift[a];
-                w.data.mocap_pos_mut()[0][a] += shift[a];
-            }
-        }
+        w.keep_object_lowest(slot.lowest_z[s.keyframe], scales[1]);
+        w.jitter_hand_pose(&slot.joints, noise, &mut self.rng);
         w.data.forward();
         slot.run.restart(w, s.grasp);
         self.actions.reset();
@@ -639,42 +612,15 @@ impl WorldSlot {
         for k in 0..world.keyframes.len() {
             world.data.reset_keyframe(k).expect("keyframes of the world");
             world.data.forward();
-            let d = &world.data;
-            let z = world
-                .ids
-                .object_geoms
-                .iter()
-                .map(|&g| {
-                    let (p, r, a) = (d.geom_xpos()[g], d.geom_xmat()[g], world.model().geom_aabb()[g]);
-                    p[2] + (0..3).map(|i| r[6 + i] * a[i] - r[6 + i].abs() * a[3 + i]).sum::<f64>()
-                })
-                .fold(f64::INFINITY, f64::min);
-            lowest_z.push(z);
+            lowest_z.push(world.object_lowest_z());
         }
-        let m = world.model();
-        let f = m.ffi();
-        let b = world.ids.object_body;
-        let geoms = world
-            .ids
-            .object_geoms
-            .iter()
-            .map(|&g| (g, m.geom_size()[g], m.geom_pos()[g], m.geom_rbound()[g], m.geom_aabb()[g], m.geom_friction()[g]))
-            .collect();
-        let nominal = Nominal { mass: m.body_mass()[b], inertia: m.body_inertia()[b], ipos: m.body_ipos()[b], geoms };
-        let mut joints = Vec::new();
-        for j in 0..f.njnt as usize {
-            // SAFETY: j < njnt, the arrays have njnt entries
-            let (ty, body, q, v) = unsafe { (*f.jnt_type.add(j), *f.jnt_bodyid.add(j) as usize, *f.jnt_qposadr.add(j) as usize, *f.jnt_dofadr.add(j) as usize) };
-            if world.ids.hand_bodies.contains(&body) && (ty == 2 || ty == 3) {
-                let range = unsafe { *f.jnt_range.add(j * 2) };
-                let range = [range, unsafe { *f.jnt_range.add(j * 2 + 1) }];
-                let limited = unsafe { *f.jnt_limited.add(j) };
-                joints.push((q, v, ty == 2, if limited { range } else { [f64::NEG_INFINITY, f64::INFINITY] }));
-            }
-        }
+        let nominal = ObjectNominal::of(&world);
+        let joints = world.hand_joints();
         if joints.len() != HAND_JOINTS {
             return Err(EnvError::InvalidValue { field: "model".into(), message: format!("the hand has {} joints, the observation expects {HAND_JOINTS}", joints.len()) });
         }
+        let m = world.model();
+        let f = m.ffi();
         let object_joint = m.name_to_id(mujoco_rs::wrappers::mj_model::MjtObjBase::mjOBJ_JOINT, "object_root").expect("looked up in Ids");
         let object_dof = unsafe { *f.jnt_dofadr.add(object_joint) } as usize;
         let spare = Some(Arc::new(m.clone()));
@@ -687,24 +633,14 @@ impl WorldSlot {
     /// Sets the object's mass, size and friction to the nominal values times `[mass, size,
     /// friction]` scales (mass and inertia also with size^3 and size^5). Allocation-free: the
     /// data's model is swapped out for the spare while it is changed.
-    fn randomise(&mut self, [ms, ss, fs]: [f64; 3]) {
+    fn randomise(&mut self, scales: [f64; 3]) {
         let spare = self.spare.take().expect("the spare model is back after every swap");
         // SAFETY: the spare is a clone of the data's own model and only values change here, never
         // a size, count or address: the layouts stay equal. (The checked `swap_model` would
         // recompute the changed model's layout, about 200 allocations per reset.)
         let mut own = unsafe { self.world.data.swap_model_unchecked(spare) };
         let m = Arc::get_mut(&mut own).expect("a world's model is owned by its data alone");
-        let (b, n) = (self.world.ids.object_body, &self.nominal);
-        m.body_mass_mut()[b] = n.mass * ms * ss.powi(3);
-        m.body_inertia_mut()[b] = n.inertia.map(|v| v * ms * ss.powi(5));
-        m.body_ipos_mut()[b] = n.ipos.map(|v| v * ss);
-        for &(g, size, pos, rbound, aabb, friction) in &n.geoms {
-            m.geom_size_mut()[g] = size.map(|v| v * ss);
-            m.geom_pos_mut()[g] = pos.map(|v| v * ss);
-            m.geom_rbound_mut()[g] = rbound * ss;
-            m.geom_aabb_mut()[g] = aabb.map(|v| v * ss);
-            m.geom_friction_mut()[g] = [friction[0] * fs, friction[1], friction[2]];
-        }
+        self.nominal.apply(m, self.world.ids.object_body, scales);
         // SAFETY: as above
         self.spare = Some(unsafe { self.world.data.swap_model_unchecked(own) });
     }

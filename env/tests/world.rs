@@ -516,3 +516,56 @@ fn an_object_carried_on_parts_without_a_sensor_is_not_held() {
     assert!(sensed < 0.1 * w.object_weight(), "the sensors read {sensed:.3} N of the bowl's {:.3} N", w.object_weight());
     assert!(!t.held);
 }
+
+/// The variation that the environment and the demonstrator share (`ObjectNominal::apply`,
+/// `World::keep_object_lowest`, `World::jitter_hand_pose`): a mug shrunk by 10 % keeps its
+/// lowest point (the objects' origins lie at their base, so the scaling about it keeps the base
+/// on the table; `keep_object_lowest` covers an origin elsewhere) and rests there (it neither
+/// sinks into the table nor drops onto it over 0.2 s), weighs 0.9^3 of its mass, and the hand's
+/// pose noise moves every hand joint by at most its bound and the hand and its mount together by
+/// at most a tenth of it per axis.
+#[test]
+fn object_scaling_keeps_it_on_its_support_and_pose_noise_stays_in_bounds() {
+    use synergrasp_env::world::ObjectNominal;
+    let mut w = world("mug");
+    w.reset_to("medium_wrap").unwrap();
+    w.data.forward();
+    let lowest = w.object_lowest_z();
+    let (b, mass) = (w.ids.object_body, w.model().body_mass()[w.ids.object_body]);
+    let mut m = w.data.model().clone();
+    ObjectNominal::of(&w).apply(&mut m, b, [1.0, 0.9, 1.0]);
+    w.data.swap_model(std::sync::Arc::new(m));
+    assert!((w.model().body_mass()[b] - mass * 0.729).abs() < 1e-12);
+    w.reset_to("medium_wrap").unwrap();
+    w.keep_object_lowest(lowest, 0.9);
+    w.data.forward();
+    assert!((w.object_lowest_z() - lowest).abs() < 1e-9, "lowest point {} m, was {lowest} m", w.object_lowest_z());
+    let z0 = w.data.xpos()[b][2];
+    for _ in 0..100 {
+        w.data.step();
+    }
+    assert!((w.data.xpos()[b][2] - z0).abs() < 2e-4, "the shrunk mug moved {} m", w.data.xpos()[b][2] - z0);
+
+    let joints = w.hand_joints();
+    assert!(!joints.is_empty());
+    w.reset_to("medium_wrap").unwrap();
+    let (q0, mocap0) = (w.data.qpos().to_vec(), w.data.mocap_pos()[0]);
+    let mut rng = ChaCha8Rng::seed_from_u64(1);
+    w.jitter_hand_pose(&joints, 0.0, &mut rng);
+    assert_eq!(w.data.qpos(), &q0[..], "no noise moves nothing");
+    w.jitter_hand_pose(&joints, 0.01, &mut rng);
+    let q = w.data.qpos().to_vec();
+    let mut moved = 0;
+    for &(a, _, slide, _) in &joints {
+        let bound = if slide { 0.001 } else { 0.01 };
+        assert!((q[a] - q0[a]).abs() <= bound + 1e-12, "joint at qpos {a} moved {}", q[a] - q0[a]);
+        moved += usize::from(q[a] != q0[a]);
+    }
+    assert!(moved > joints.len() / 2, "only {moved} of {} joints moved", joints.len());
+    let root = w.ids.hand_root_qpos;
+    for k in 0..3 {
+        let d = q[root + k] - q0[root + k];
+        assert!(d.abs() <= 0.001 && d != 0.0, "hand shift {d} m on axis {k}");
+        assert!((w.data.mocap_pos()[0][k] - mocap0[k] - d).abs() < 1e-15, "the mount moves with the hand");
+    }
+}

@@ -40,10 +40,16 @@
 //!   weight alone (F_gfo is 0.3-7 N for these objects) would under-grip most of the set.
 //! * **Timing**: rise times are drawn per digit (the phalanges of a digit move together) with
 //!   a small per-channel factor.
-//! * **Object variation**: the object's mass (with its inertia) and its friction are scaled by
-//!   factors drawn per demonstration; the model is copied, changed and swapped into the world's
-//!   data for the demonstration and swapped back afterwards. (The object's size and the hand's
-//!   pose are not varied: the pre-shapes are computed and calibrated per object by the world.)
+//! * **Object and pose variation**: the object's mass (with its inertia), its size (about its
+//!   origin, its lowest point kept on its support, the mass growing with the cube) and its
+//!   friction are scaled by factors drawn per demonstration ([`ObjectNominal::apply`], as the
+//!   environment's randomisation does); the model is copied, changed and swapped into the
+//!   world's data for the demonstration and swapped back afterwards. The hand starts from its
+//!   calibrated pre-shape with the environment's reset noise ([`World::jitter_hand_pose`]:
+//!   joints +-0.01 rad, the hand +-1 mm). The size varies by 2 % at most: the pre-shapes are
+//!   placed 2 mm from the nominal object. Measured on the default recording (`synergrasp demos`):
+//!   with these, 281 attempts are dropped instead of 259 and the static k = 8 error is 0.717 N
+//!   instead of 0.698 N (2.23 % and 2.12 % of F_max, 32.1 and 32.9 N).
 //!
 //! Everything is drawn from a ChaCha8 generator seeded with the demonstration's seed: the same
 //! (world, grasp, seed, config) gives the same demonstration, bit for bit.
@@ -55,6 +61,7 @@ use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 use synergrasp_env::World;
+use synergrasp_env::world::ObjectNominal;
 use synergrasp_env::episode::{GraspRun, Protocol};
 use synergrasp_env::quality::gfo::{optimal_forces, weight_wrench};
 use synergrasp_env::quality::mujoco::{HandContact, object_contacts};
@@ -99,6 +106,15 @@ pub struct DemoConfig {
     pub mass_scale: (f64, f64),
     /// Object friction factor (default 0.85..1.15).
     pub friction_scale: (f64, f64),
+    /// Object size factor (default 0.98..1.02): the object grows about its origin, its lowest
+    /// point stays on its support, and its mass grows with the cube (on top of `mass_scale`),
+    /// as the environment's `size_scale_range` does. The pre-shapes are placed for the nominal
+    /// size, 2 mm from it: a few per cent more and the fingers start inside the object.
+    pub size_scale: (f64, f64),
+    /// Noise on the starting hand pose (default 0.01, the environment's `reset_noise_scale`):
+    /// each hand joint +-0.01 rad (the palm pads +-1 mm), the hand +-1 mm per axis
+    /// ([`World::jitter_hand_pose`]).
+    pub pose_noise: f64,
     /// The grasp-force optimisation runs after every step from first contact until it is
     /// feasible, up to this control step (default 12); the plateau then moves to the new level
     /// over `replan_steps`.
@@ -129,6 +145,8 @@ impl Default for DemoConfig {
             lift_boost: (0.0, 0.25),
             mass_scale: (0.8, 1.25),
             friction_scale: (0.85, 1.15),
+            size_scale: (0.98, 1.02),
+            pose_noise: 0.01,
             plan_step_max: 12,
             replan_steps: 6.0,
             record_step_mean: true,
@@ -161,6 +179,8 @@ pub struct DemoParams {
     pub mass_scale: f64,
     /// Object friction factor.
     pub friction_scale: f64,
+    /// Object size factor.
+    pub size_scale: f64,
 }
 
 impl DemoParams {
@@ -196,7 +216,9 @@ impl DemoParams {
             rise[c] = r / speed;
             weight[c] = if g.channels.contains(c) { digit_factor[digit] * w } else { 0.0 };
         }
-        Ok(DemoParams { onset, rise, weight, margin, floor_n, lift_boost, mass_scale, friction_scale })
+        // drawn last, so that the draws before it are those of a recording without size variation
+        let size_scale = u(cfg.size_scale);
+        Ok(DemoParams { onset, rise, weight, margin, floor_n, lift_boost, mass_scale, friction_scale, size_scale })
     }
 }
 
@@ -379,16 +401,9 @@ fn hand_layout(world: &World) -> (Vec<usize>, Vec<(usize, usize)>) {
 }
 
 /// A copy of the world's model with the object's mass (and inertia) and friction scaled.
-fn perturbed_model(world: &World, mass_scale: f64, friction_scale: f64) -> MjModel {
+fn perturbed_model(world: &World, p: &DemoParams) -> MjModel {
     let mut m = world.data.model().clone();
-    let b = world.ids.object_body;
-    m.body_mass_mut()[b] *= mass_scale;
-    for v in m.body_inertia_mut()[b].iter_mut() {
-        *v *= mass_scale;
-    }
-    for &g in &world.ids.object_geoms {
-        m.geom_friction_mut()[g][0] *= friction_scale;
-    }
+    ObjectNominal::of(world).apply(&mut m, world.ids.object_body, [p.mass_scale, p.size_scale, p.friction_scale]);
     m
 }
 
@@ -406,9 +421,13 @@ pub fn demonstrate_with(world: &mut World, grasp: &str, seed: u64, cfg: &DemoCon
     let p = DemoParams::draw(grasp, seed, cfg)?;
     let base_mass = world.data.model().body_mass()[world.ids.object_body];
     let base_friction = world.object.friction;
-    let changed = p.mass_scale != 1.0 || p.friction_scale != 1.0;
-    let original = changed.then(|| world.data.swap_model(Arc::new(perturbed_model(world, p.mass_scale, p.friction_scale))));
-    let out = run_episode(world, grasp, seed, cfg, protocol, p, base_mass, base_friction);
+    // the object's lowest point at its nominal size, which a scaled object keeps
+    world.reset_to(grasp)?;
+    world.data.forward();
+    let lowest = world.object_lowest_z();
+    let changed = p.mass_scale != 1.0 || p.friction_scale != 1.0 || p.size_scale != 1.0;
+    let original = changed.then(|| world.data.swap_model(Arc::new(perturbed_model(world, &p))));
+    let out = run_episode(world, grasp, seed, cfg, protocol, p, base_mass, base_friction, lowest);
     if let Some(m) = original {
         world.data.swap_model(m);
     }
@@ -425,8 +444,10 @@ fn run_episode(
     p: DemoParams,
     base_mass: f64,
     base_friction: f64,
+    lowest: f64,
 ) -> Result<Demonstration> {
-    let mass = base_mass * p.mass_scale;
+    let mass = base_mass * p.mass_scale * p.size_scale.powi(3);
+    let size_scale = p.size_scale;
     let friction = base_friction * p.friction_scale;
     let mut strategy = DemoStrategy::new(world, p, cfg, &protocol, mass, friction);
     // The same physics as `protocol`, run one physics step per call so that the touch readings
@@ -438,7 +459,15 @@ fn run_episode(
         lift_from_step: protocol.lift_from_step * fs,
         ..protocol.clone()
     };
-    let mut run = GraspRun::start(world, grasp, if cfg.record_step_mean { fine } else { protocol.clone() })?;
+    // the pre-shape, the object grown or shrunk on its support, the hand's pose jittered (a
+    // stream of the seed's generator of its own, so that the parameters' draws stay as they are)
+    world.reset_to(grasp)?;
+    world.keep_object_lowest(lowest, size_scale);
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    rng.set_stream(1);
+    world.jitter_hand_pose(&world.hand_joints(), cfg.pose_noise, &mut rng);
+    world.data.forward();
+    let mut run = GraspRun::from_here(world, find_grasp(grasp)?, if cfg.record_step_mean { fine } else { protocol.clone() });
     let dt = world.data.model().opt().timestep;
     let steps = protocol.control_steps;
     let mut forces_n = Vec::with_capacity(steps);
@@ -565,6 +594,7 @@ fn check_config(cfg: &DemoConfig) -> Result<()> {
         ("lift_boost", cfg.lift_boost, -1.0),
         ("mass_scale", cfg.mass_scale, 1e-3),
         ("friction_scale", cfg.friction_scale, 0.0),
+        ("size_scale", cfg.size_scale, 1e-3),
     ];
     let onsets = cfg.digit_onset.iter().enumerate().map(|(d, &r)| (format!("digit_onset[{d}]"), r, 0.0));
     for (name, (lo, hi), min) in ranges.into_iter().map(|(n, r, m)| (n.to_string(), r, m)).chain(onsets) {
@@ -577,6 +607,9 @@ fn check_config(cfg: &DemoConfig) -> Result<()> {
     }
     if !(cfg.gfo_cap_n.is_finite() && cfg.gfo_cap_n >= 0.0 && cfg.replan_steps.is_finite() && cfg.replan_steps > 0.0) {
         return Err(PolicyError::InvalidValue { field: "DemoConfig.gfo_cap_n/replan_steps".into(), message: format!("must be >= 0 and > 0, got {} and {}", cfg.gfo_cap_n, cfg.replan_steps) });
+    }
+    if !(cfg.pose_noise.is_finite() && (0.0..=0.2).contains(&cfg.pose_noise)) {
+        return Err(PolicyError::InvalidValue { field: "DemoConfig.pose_noise".into(), message: format!("must be in 0..0.2 (rad; 0.1 x it in m), got {}", cfg.pose_noise) });
     }
     if !(cfg.max_target_n.is_finite() && cfg.max_target_n > 0.0) {
         return Err(PolicyError::InvalidValue { field: "DemoConfig.max_target_n".into(), message: format!("must be > 0, got {}", cfg.max_target_n) });

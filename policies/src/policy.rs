@@ -152,7 +152,7 @@ impl Policy for Demonstrator {
         let g = env.grasp_type();
         let mut p = crate::DemoParams::draw(g.name, self.seed.wrapping_add(self.episode), &self.cfg)?;
         self.episode += 1;
-        (p.mass_scale, p.friction_scale) = (1.0, 1.0);
+        (p.mass_scale, p.friction_scale, p.size_scale) = (1.0, 1.0, 1.0);
         let w = env.world();
         let mass = w.model().body_mass()[w.ids.object_body];
         let friction = w.object.friction * env.info().object_scales[2];

@@ -125,8 +125,40 @@ fn bad_config_and_unafforded_grasp_are_errors() {
     onset[4] = (-1.0, 2.0);
     let e = demonstrate(&mut w, "lateral", 0, &DemoConfig { digit_onset: onset, ..DemoConfig::default() }).unwrap_err();
     assert!(e.to_string().contains("digit_onset[4]") && e.to_string().contains("-1..2"), "{e}");
+    let e = demonstrate(&mut w, "lateral", 0, &DemoConfig { size_scale: (0.0, 1.0), ..DemoConfig::default() }).unwrap_err();
+    assert!(e.to_string().contains("size_scale"), "{e}");
+    let e = demonstrate(&mut w, "lateral", 0, &DemoConfig { pose_noise: f64::NAN, ..DemoConfig::default() }).unwrap_err();
+    assert!(e.to_string().contains("pose_noise") && e.to_string().contains("0..0.2"), "{e}");
     let e = demonstrate(&mut w, "power_disk", 0, &DemoConfig::default()).unwrap_err();
     assert!(e.to_string().contains("lateral"), "{e}");
+}
+
+/// The object's size and the hand's starting pose vary between demonstrations (issue #4): the
+/// size factor is drawn in its range and the recorded mass follows it with the cube; the
+/// physics sees both (the same seed without them records other forces); and without them the
+/// parameters drawn before the size are those of the default config (it is drawn last).
+#[test]
+fn object_size_and_hand_pose_vary_between_demonstrations() {
+    let mut w = world("wood_block");
+    let base_mass = w.model().body_mass()[w.ids.object_body];
+    let cfg = DemoConfig::default();
+    let mut sizes = Vec::new();
+    for seed in 0..4 {
+        let d = demonstrate(&mut w, "tripod", seed, &cfg).unwrap();
+        let s = d.params.size_scale;
+        assert!((cfg.size_scale.0..=cfg.size_scale.1).contains(&s), "size {s}");
+        let mass = base_mass * d.params.mass_scale * s.powi(3);
+        assert!((d.mass_kg - mass).abs() < 1e-12 * mass, "{} kg, not {mass} kg", d.mass_kg);
+        sizes.push(s);
+    }
+    assert!(sizes.windows(2).all(|p| p[0] != p[1]), "{sizes:?}");
+    let still = DemoConfig { size_scale: (1.0, 1.0), pose_noise: 0.0, ..DemoConfig::default() };
+    let a = demonstrate(&mut w, "tripod", 3, &cfg).unwrap();
+    let b = demonstrate(&mut w, "tripod", 3, &still).unwrap();
+    let c = demonstrate(&mut w, "tripod", 3, &DemoConfig { size_scale: (1.0, 1.0), ..DemoConfig::default() }).unwrap();
+    assert_eq!(b.params, DemoParams { size_scale: 1.0, ..a.params.clone() });
+    assert_ne!(a.forces_n, b.forces_n, "the size and the pose change nothing");
+    assert_ne!(b.forces_n, c.forces_n, "the pose noise changes nothing");
 }
 
 /// The channel of each final contact follows the touch sensors: on held grasps, the normal forces
@@ -195,7 +227,7 @@ fn a_demonstration_whose_physics_goes_unstable_is_marked_so_and_not_held() {
     unsafe { mujoco_rs::mujoco_c::mju_user_warning = Some(quiet) };
     let cfg = DemoConfig::default();
     let mut w = world("marker");
-    let d = demonstrate(&mut w, "palmar_pinch", 3, &cfg).unwrap();
+    let d = demonstrate(&mut w, "palmar_pinch", 4, &cfg).unwrap();
     assert!(d.stable && d.held, "the default marker pinch is stable and holds");
     // a marker of a milligram, squeezed with newtons: MuJoCo warns and resets the state
     let mut m = w.data.model().clone();
@@ -205,7 +237,7 @@ fn a_demonstration_whose_physics_goes_unstable_is_marked_so_and_not_held() {
         *v = 1e-14;
     }
     w.data.swap_model(std::sync::Arc::new(m));
-    let d = demonstrate(&mut w, "palmar_pinch", 3, &cfg).unwrap();
+    let d = demonstrate(&mut w, "palmar_pinch", 4, &cfg).unwrap();
     assert!(!d.stable, "a milligram marker pinched with newtons");
     assert!(!d.held, "an unstable demonstration is not held, whatever the object did after");
 }
