@@ -400,7 +400,7 @@ fn hand_layout(world: &World) -> (Vec<usize>, Vec<(usize, usize)>) {
     (bodies, geom_digit)
 }
 
-/// A copy of the world's model with the object's mass (and inertia) and friction scaled.
+/// A copy of the world's model with the object's mass (and inertia), size and friction scaled.
 fn perturbed_model(world: &World, p: &DemoParams) -> MjModel {
     let mut m = world.data.model().clone();
     ObjectNominal::of(world).apply(&mut m, world.ids.object_body, [p.mass_scale, p.size_scale, p.friction_scale]);
