@@ -67,12 +67,17 @@ fn thumb(open: [f64; 5], closed: [f64; 5]) -> DigitPosture {
     ["cmc_abd", "cmc_flex", "cmc_rot", "mcp", "ip"].iter().zip(open.iter().zip(closed)).map(|(j, (o, c))| (*j, *o, c)).collect()
 }
 
-fn posture(g: &GraspType) -> Posture {
-    use synergrasp_synergies::taxonomy::GraspClass;
-    let loaded = |d: usize| match d {
+/// Whether grasp type `g` loads a channel of digit `d` (0 thumb, 1..4 index..little).
+fn digit_loaded(g: &GraspType, d: usize) -> bool {
+    match d {
         0 => g.channels.contains(0) || g.channels.contains(1),
         d => (0..3).any(|k| g.channels.contains(2 + 3 * (d - 1) + k)),
-    };
+    }
+}
+
+fn posture(g: &GraspType) -> Posture {
+    use synergrasp_synergies::taxonomy::GraspClass;
+    let loaded = |d: usize| digit_loaded(g, d);
     let mut fixed: Vec<(String, f64)> = Vec::new();
     let mut set = |j: &str, v: f64| fixed.push((j.to_string(), v));
     // thumb pad onto the index's middle phalanx (lateral, and closed over the fingers in a wrap)
@@ -216,7 +221,7 @@ pub fn compute(
                 // the handle in the crook of the closed fingers: under their proximal phalanges,
                 // before their middle ones, a finger's radius and the handle's from the PIP
                 let pips: Vec<Vector3<f64>> = (1..5)
-                    .filter(|&d| (0..3).any(|k| g.channels.contains(2 + 3 * (d - 1) + k)))
+                    .filter(|&d| digit_loaded(g, d))
                     .map(|d| {
                         let b = model.name_to_id(MjtObj::mjOBJ_BODY, &format!("rh_{}_mp", DIGITS[d])).unwrap_or_else(|| panic!("body rh_{}_mp", DIGITS[d]));
                         Vector3::from(data.xpos()[b])
@@ -275,7 +280,7 @@ pub fn compute(
         GraspTarget::Pinch { center, opposition, width: _, approach } => {
             let thumb = site(&data, "rh_thumb_dp_site");
             let fingers: Vec<Vector3<f64>> = (1..5)
-                .filter(|&d| (0..3).any(|k| g.channels.contains(2 + 3 * (d - 1) + k)))
+                .filter(|&d| digit_loaded(g, d))
                 .map(|d| {
                     let part = if g.family == Family::Lateral { "mp" } else { "dp" };
                     site(&data, &format!("rh_{}_{part}_site", DIGITS[d]))
