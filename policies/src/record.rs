@@ -30,7 +30,8 @@
 //! Besides the required arrays the data set carries `targets` (the force targets the
 //! demonstrator commanded at each step, normalised by `max_force_n` like `forces`: the two
 //! differ where a channel does not reach its target or a phalanx without one is pressed onto
-//! the object), `seed`, `duration_s` (1.84 s), the final
+//! the object), `seed`, `duration_s` (1.84 s), `object_scales` (the object's mass, size and
+//! friction factors of each demonstration, the mass's including the size's cube), the final
 //! contact set in the object frame (`final_contacts`, with the demonstration's friction) and the
 //! channel of each final contact (`final_contact_channel`: the channel whose touch sensor counts
 //! it, by MuJoCo's rule, [`crate::demonstrator::touch_channels`]; -1 for none).
@@ -423,7 +424,7 @@ pub fn record_dataset(cfg: &RecordConfig, progress: &dyn RecordProgress) -> Resu
 
 /// The data set of `demos`, in their order: forces and targets normalised by `max_force_n`
 /// (default: the largest touch reading among them; one below it is an error), with seeds,
-/// durations, final contacts and their channels.
+/// durations, object scales, final contacts and their channels.
 pub fn dataset_of(demos: &[&Demonstration], max_force_n: Option<f64>) -> Result<Dataset> {
     let objs = objects();
     let measured_max = demos.iter().flat_map(|d| d.forces_n.iter().flatten()).fold(0.0f64, |a, &b| a.max(b));
@@ -435,6 +436,7 @@ pub fn dataset_of(demos: &[&Demonstration], max_force_n: Option<f64>) -> Result<
     let mut ds = Dataset::new(max_force_n);
     let mut seeds = Vec::new();
     let mut durations = Vec::new();
+    let mut scales = Vec::new();
     let mut contacts = Vec::new();
     let mut channels = Vec::new();
     let mut targets = Vec::new();
@@ -457,6 +459,8 @@ pub fn dataset_of(demos: &[&Demonstration], max_force_n: Option<f64>) -> Result<
         ds.object_id.push(objs.iter().find(|o| o.name == d.object).expect("a known object").index);
         seeds.push(d.seed as i64);
         durations.push(d.duration_s);
+        let q = &d.params;
+        scales.push([q.mass_scale * q.size_scale.powi(3), q.size_scale, q.friction_scale]);
         contacts.push(
             d.final_contacts
                 .iter()
@@ -473,6 +477,7 @@ pub fn dataset_of(demos: &[&Demonstration], max_force_n: Option<f64>) -> Result<
     ds.targets = Some(targets);
     ds.seed = Some(seeds);
     ds.duration_s = Some(durations);
+    ds.object_scales = Some(scales);
     ds.final_contacts = Some(contacts);
     ds.final_contact_channel = Some(channels);
     Ok(ds)

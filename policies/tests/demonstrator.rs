@@ -159,6 +159,12 @@ fn object_size_and_hand_pose_vary_between_demonstrations() {
     assert_eq!(b.params, DemoParams { size_scale: 1.0, ..a.params.clone() });
     assert_ne!(a.forces_n, b.forces_n, "the size and the pose change nothing");
     assert_ne!(b.forces_n, c.forces_n, "the pose noise changes nothing");
+    // the data set records the factors, the mass's as the recorded mass over the nominal one
+    let ds = synergrasp_policies::record::dataset_of(&[&a, &b], None).unwrap();
+    let scales = ds.object_scales.unwrap();
+    assert!((scales[0][0] - a.mass_kg / base_mass).abs() < 1e-12, "{:?}", scales[0]);
+    assert_eq!(scales[0][1..], [a.params.size_scale, a.params.friction_scale]);
+    assert_eq!(scales[1][1], 1.0);
 }
 
 /// The channel of each final contact follows the touch sensors: on held grasps, the normal forces

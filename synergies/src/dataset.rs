@@ -9,6 +9,7 @@
 //! | `targets` | float32 | `[N, 46, 18]` | optional: the force targets commanded at each step (a demonstrator's, or a glove study's instructed levels), normalised by `max_force_n` like `forces`; finite and >= 0 (they may exceed 1) |
 //! | `seed` | int64 | `[N]` | optional: seed (or subject id) of each demonstration |
 //! | `duration_s` | float64 | `[N]` | optional: seconds from first contact to stable grasp |
+//! | `object_scales` | float64 | `[N, 3]` | optional: the factors on the object's nominal mass, size and friction in each grasp (a simulated demonstration's variation; the mass factor includes the size's cube), finite and > 0 |
 //! | `joint_angles` | float32 | `[N, 46, J]` | optional: hand joint angles in radians over the same 46 steps |
 //! | `final_contact_count` | int64 | `[N]` | optional, with `final_contacts`: number of valid rows per grasp |
 //! | `final_contacts` | float32 | `[N, C, 8]` | optional: the final contact set, rows (px, py, pz, nx, ny, nz, force_n, friction) in the object frame, metres, inward unit normal; rows past the count are zero |
@@ -105,6 +106,8 @@ pub struct Dataset {
     pub seed: Option<Vec<i64>>,
     /// Seconds from first contact to stable grasp.
     pub duration_s: Option<Vec<f64>>,
+    /// Per grasp, the factors on the object's nominal (mass, size, friction).
+    pub object_scales: Option<Vec<[f64; 3]>>,
     /// Joint angles over time.
     pub joint_angles: Option<JointAngles>,
     /// Final contact set of each grasp.
@@ -144,6 +147,7 @@ impl Dataset {
             targets: None,
             seed: None,
             duration_s: None,
+            object_scales: None,
             joint_angles: None,
             final_contacts: None,
             final_contact_channel: None,
@@ -240,6 +244,14 @@ impl Dataset {
                 return err("duration_s", format!("element {i} = {v}; durations must be finite and >= 0 seconds"));
             }
         }
+        if let Some(o) = &self.object_scales {
+            if o.len() != n {
+                return err("object_scales", format!("{} rows for {n} grasps", o.len()));
+            }
+            if let Some((i, k, v)) = o.iter().enumerate().flat_map(|(i, r)| r.iter().enumerate().map(move |(k, v)| (i, k, *v))).find(|(_, _, v)| !(v.is_finite() && *v > 0.0)) {
+                return err("object_scales", format!("element [{i}, {k}] = {v}; the (mass, size, friction) factors must be finite and > 0"));
+            }
+        }
         if let Some(j) = &self.joint_angles {
             if j.values.len() != n * NUM_STEPS * j.num_joints {
                 return err(
@@ -310,6 +322,9 @@ impl Dataset {
         }
         if let Some(d) = &self.duration_s {
             out.push(Array { name: "duration_s", shape: vec![n], data: Data::F64(d.clone()) });
+        }
+        if let Some(o) = &self.object_scales {
+            out.push(Array { name: "object_scales", shape: vec![n, 3], data: Data::F64(o.iter().flatten().copied().collect()) });
         }
         if let Some(j) = &self.joint_angles {
             out.push(Array {
@@ -449,6 +464,11 @@ impl Dataset {
         };
         let seed = if names.contains("seed") { Some(r.i64("seed", &[Some(n)], "(N,)")?.1) } else { None };
         let duration_s = if names.contains("duration_s") { Some(r.f64("duration_s", &[Some(n)], "(N,)")?.1) } else { None };
+        let object_scales = if names.contains("object_scales") {
+            Some(r.f64("object_scales", &[Some(n), Some(3)], "(N, 3): mass, size and friction factors")?.1.chunks_exact(3).map(|c| [c[0], c[1], c[2]]).collect())
+        } else {
+            None
+        };
         let joint_angles = if names.contains("joint_angles") {
             let (s, v) = r.f32("joint_angles", &[Some(n), Some(NUM_STEPS), None], "(N, 46, J)")?;
             Some(JointAngles { num_joints: s[2], values: v })
@@ -545,6 +565,7 @@ impl Dataset {
             targets,
             seed,
             duration_s,
+            object_scales,
             joint_angles,
             final_contacts,
             final_contact_channel,

@@ -31,6 +31,7 @@ fn random_dataset(n: usize, seed: u64, extras: bool) -> Dataset {
         ds.targets = Some(ds.forces.iter().map(|p| p.map(|f| f.map(|v| 1.25 * v))).collect());
         ds.seed = Some((0..n as i64).map(|i| i * 1000 - 7).collect());
         ds.duration_s = Some((0..n).map(|i| 0.5 + i as f64 * 0.01).collect());
+        ds.object_scales = Some((0..n).map(|i| [0.8 + 0.01 * i as f64, 0.98 + 1e-3 * i as f64, 1.1]).collect());
         ds.joint_angles = Some(JointAngles { num_joints: 3, values: (0..n * NUM_STEPS * 3).map(|i| i as f32 * 1e-3).collect() });
         ds.final_contacts = Some(
             (0..n)
@@ -116,7 +117,8 @@ print(json.dumps({"sum": float(f.sum()), "probe": float(f[16, 45, 17]), "probe2"
   "gt": d["grasp_type"].tolist(), "obj": d["object_id"].tolist(), "max": float(d["max_force_n"]),
   "seed": d["seed"].tolist(), "count": d["final_contact_count"].tolist(),
   "c": float(d["final_contacts"][3, 2, 6]), "ja": float(d["joint_angles"][2, 5, 1]),
-  "ch": d["final_contact_channel"].tolist(), "t": float(d["targets"][16, 45, 17])}))
+  "ch": d["final_contact_channel"].tolist(), "t": float(d["targets"][16, 45, 17]),
+  "os": d["object_scales"][2].tolist()}))
 "#,
         &[p.to_str().unwrap()],
     );
@@ -132,6 +134,7 @@ print(json.dumps({"sum": float(f.sum()), "probe": float(f[16, 45, 17]), "probe2"
         "targets": ["float32", [n, 46, 18]],
         "seed": ["int64", [n]],
         "duration_s": ["float64", [n]],
+        "object_scales": ["float64", [n, 3]],
         "joint_angles": ["float32", [n, 46, 3]],
         "final_contact_count": ["int64", [n]],
         "final_contacts": ["float32", [n, 3, 8]],
@@ -148,6 +151,8 @@ print(json.dumps({"sum": float(f.sum()), "probe": float(f[16, 45, 17]), "probe2"
     assert_eq!(obj, ds.object_id);
     assert_eq!(v["max"].as_f64().unwrap(), 32.4);
     assert_eq!(v["t"].as_f64().unwrap(), ds.targets.as_ref().unwrap()[16][45][17] as f64);
+    let os: Vec<f64> = serde_json::from_value(v["os"].clone()).unwrap();
+    assert_eq!(os, ds.object_scales.as_ref().unwrap()[2]);
     assert!(ds.targets.as_ref().unwrap()[16][45][17] > 1.0, "a target above 1 survives the round trip");
     let seed: Vec<i64> = serde_json::from_value(v["seed"].clone()).unwrap();
     assert_eq!(&seed, ds.seed.as_ref().unwrap());
@@ -267,6 +272,8 @@ fn bad_arrays_give_errors_that_name_file_array_and_rule() {
         ("a['max_force_n'] = np.array([20.0])", "max_force_n", &["(1,)", "0-d"]),
         ("a['max_force_n'] = np.float64(-1)", "max_force_n", &["-1", "positive"]),
         ("a['duration_s'] = np.array([1, 2, np.inf, 4, 5.0])", "duration_s", &["element 2 = inf"]),
+        ("a['object_scales'] = np.ones((5, 2))", "object_scales", &["(5, 2)", "(N, 3)"]),
+        ("a['object_scales'] = np.ones((5, 3)); a['object_scales'][3, 1] = 0", "object_scales", &["[3, 1]", "> 0"]),
         ("a['targets'] = a['forces'][:, :45].copy()", "targets", &["(5, 45, 18)", "(N, 46, 18)"]),
         ("a['targets'] = a['forces'].copy(); a['targets'][4, 1, 2] = -0.5", "targets", &["[4, 1, 2]", "-0.5", ">= 0"]),
         ("a['targets'] = a['forces'].copy(); a['targets'][0, 0, 0] = np.inf", "targets", &["[0, 0, 0]", "inf"]),
