@@ -47,9 +47,10 @@
 //!   world's data for the demonstration and swapped back afterwards. The hand starts from its
 //!   calibrated pre-shape with the environment's reset noise ([`World::jitter_hand_pose`]:
 //!   joints +-0.01 rad, the hand +-1 mm). The size varies by 2 % at most: the pre-shapes are
-//!   placed 2 mm from the nominal object. Measured on the default recording (`synergrasp demos`):
-//!   with these, 281 attempts are dropped instead of 259 and the static k = 8 error is 0.717 N
-//!   instead of 0.698 N (2.23 % and 2.12 % of F_max, 32.1 and 32.9 N).
+//!   placed 2 mm from the nominal object. Measured on the default recording (`synergrasp demos`,
+//!   and with `--config` setting `size_scale` to [1, 1] and `pose_noise` to 0; `synergrasp
+//!   evaluate` on each): with these, 281 attempts are dropped instead of 259 and the static k = 8
+//!   error is 0.717 N instead of 0.698 N (2.23 % and 2.12 % of F_max, 32.1 and 32.9 N).
 //!
 //! Everything is drawn from a ChaCha8 generator seeded with the demonstration's seed: the same
 //! (world, grasp, seed, config) gives the same demonstration, bit for bit.
