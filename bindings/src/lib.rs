@@ -571,8 +571,19 @@ fn validate_config(py: Python<'_>, config_json: &str) -> PyResult<()> {
 }
 
 /// The native module `synergrasp._native`.
+/// MuJoCo's warnings since the module was imported, as (kind, count) pairs, most frequent first
+/// (a kind is the message without its simulation time).
+#[pyfunction]
+fn mujoco_warnings() -> Vec<(String, usize)> {
+    synergrasp_env::mujoco_warnings::collected()
+}
+
 #[pymodule]
 fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    // MuJoCo's default handler would print every warning and append it to MUJOCO_LOG.TXT in the
+    // user's working directory; an unstable episode already ends with info["sim_unstable"]
+    synergrasp_env::mujoco_warnings::install();
+    m.add_function(wrap_pyfunction!(mujoco_warnings, m)?)?;
     m.add_class::<Env>()?;
     m.add_class::<VecEnv>()?;
     m.add_function(wrap_pyfunction!(default_config_json, m)?)?;

@@ -186,3 +186,26 @@ def test_vec_env_step_before_reset_and_bad_sizes():
         SynergraspVecEnv(0, action_type="static")
     with pytest.raises(ValueError, match="seeds for 3 environments"):
         synergrasp.GraspVectorEnv(3, action_type="static").reset(seed=[1, 2])
+
+
+def test_mujoco_warnings_are_collected_not_printed_or_logged(tmp_path, monkeypatch, capfd):
+    # MuJoCo's default handler prints each warning and appends it to MUJOCO_LOG.TXT in the
+    # working directory; importing synergrasp installs a handler that counts them by kind.
+    # The warnings are raised through the very library synergrasp links (the mujoco wheel's,
+    # loaded once per process), as MuJoCo raises them when the physics goes unstable.
+    import ctypes
+    import importlib.util
+    import os
+
+    monkeypatch.chdir(tmp_path)
+    lib_dir = importlib.util.find_spec("mujoco").submodule_search_locations[0]
+    lib = ctypes.CDLL(os.path.join(lib_dir, "libmujoco.so.3.17.0"))
+    kind = "synergrasp test: Nan, Inf or huge value in QACC at DOF 3. The simulation is unstable."
+    before = dict(synergrasp.mujoco_warnings())
+    for t in ("0.5000", "1.2500"):
+        lib.mju_warning(f"{kind} Time = {t}.".encode())
+    after = dict(synergrasp.mujoco_warnings())
+    assert after.get(kind, 0) - before.get(kind, 0) == 2, after
+    assert all(isinstance(k, str) and isinstance(n, int) for k, n in synergrasp.mujoco_warnings())
+    assert not (tmp_path / "MUJOCO_LOG.TXT").exists()
+    assert "synergrasp test" not in capfd.readouterr().out

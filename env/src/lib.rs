@@ -7,6 +7,7 @@ pub mod error;
 pub mod grasp_env;
 pub mod hand;
 pub mod models;
+pub mod mujoco_warnings;
 pub mod objects;
 pub mod preshape;
 pub mod quality;

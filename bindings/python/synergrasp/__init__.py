@@ -8,6 +8,8 @@
 - :class:`GraspVectorEnv`: the same batch as a Gymnasium ``VectorEnv`` (SAME_STEP autoreset);
   ``gymnasium.make_vec("synergrasp/Grasp-v0", n)`` builds it.
 - The exceptions of :mod:`synergrasp.errors`, all subclasses of :class:`SynergraspError`.
+- :func:`mujoco_warnings`: MuJoCo's warnings, which importing synergrasp collects instead of
+  letting MuJoCo print each one and append it to ``MUJOCO_LOG.TXT`` in the working directory.
 
 The native module ``synergrasp._native`` loads ``libmujoco.so.3.17.0`` from the ``mujoco==3.17.0``
 wheel beside this package (rpath ``$ORIGIN/../mujoco``).
@@ -52,6 +54,19 @@ if TYPE_CHECKING:
 
 __version__: str = _native.__version__
 
+
+def mujoco_warnings() -> list[tuple[str, int]]:
+    """MuJoCo's warnings since ``import synergrasp``, as ``(kind, count)`` pairs, most frequent first.
+
+    A kind is the warning's text without its simulation time. MuJoCo warns when the physics goes
+    unstable (it then resets the state; the episode ends with ``info["sim_unstable"]``). Importing
+    synergrasp installs the collecting handler for the whole process, MuJoCo having one: the
+    warnings of models that the ``mujoco`` package runs in the same process are collected too,
+    and are neither printed nor written to ``MUJOCO_LOG.TXT``.
+    """
+    return [(k, int(n)) for k, n in _native.mujoco_warnings()]
+
+
 #: The Gymnasium id of :class:`GraspEnv`.
 ENV_ID = "synergrasp/Grasp-v0"
 
@@ -73,6 +88,7 @@ __all__ = [
     "InvalidActionError",
     "NeedsResetError",
     "PanicException",
+    "mujoco_warnings",
 ]
 
 

@@ -20,6 +20,9 @@ def default_config_json() -> str:
 def validate_config(config_json: str) -> None:
     """Checks a configuration; raises the error an environment would."""
 
+def mujoco_warnings() -> list[tuple[str, int]]:
+    """MuJoCo's warnings since import, (kind, count), most frequent first."""
+
 class Env:
     """One Rust ``GraspEnv``."""
 
