@@ -570,7 +570,6 @@ fn validate_config(py: Python<'_>, config_json: &str) -> PyResult<()> {
     cfg.validate().map_err(|e| to_py_err(py, e))
 }
 
-/// The native module `synergrasp._native`.
 /// MuJoCo's warnings since the module was imported, as (kind, count) pairs, most frequent first
 /// (a kind is the message without its simulation time).
 #[pyfunction]
@@ -578,6 +577,7 @@ fn mujoco_warnings() -> Vec<(String, usize)> {
     synergrasp_env::mujoco_warnings::collected()
 }
 
+/// The native module `synergrasp._native`.
 #[pymodule]
 fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     // MuJoCo's default handler would print every warning and append it to MUJOCO_LOG.TXT in the
