@@ -562,6 +562,40 @@ impl World {
         }
     }
 
+    /// How far the hand is from the object in the current state: the least signed distance
+    /// between a hand geom (digits and palm) and an object geom, m (negative where they
+    /// overlap), up to 1 cm. A pre-shape should start clear of the object (the digits stop
+    /// [`preshape::GAP`] short of it); a palm offset of the calibration can put a phalanx or the
+    /// palm into it instead, and the solver then pushes them apart with tens of newtons in the
+    /// first step.
+    pub fn hand_object_distance(&mut self) -> f64 {
+        let ids = &self.ids;
+        let mut least: f64 = 0.01;
+        for &a in ids.digit_geoms.iter().flatten().chain(&ids.palm_geoms) {
+            for &b in &ids.object_geoms {
+                least = least.min(self.data.geom_distance(a, b, 0.01, None));
+            }
+        }
+        least
+    }
+
+    /// Replaces the pre-shape of `grasp` (its model keyframe and its entry in `keyframes`) with
+    /// `key`, for instance one of the calibration's candidates
+    /// ([`preshape_with_offset`](Self::preshape_with_offset)), so that [`reset_to`](Self::reset_to)
+    /// and what starts from it (the demonstrator, the environment) start there.
+    pub fn set_preshape(&mut self, grasp: &str, key: &Keyframe) -> Result<()> {
+        let k = self.keyframe_of(grasp)?;
+        let mut m = self.data.model().clone();
+        let (nq, nu) = (self.data.qpos().len(), self.data.ctrl().len());
+        m.key_qpos_mut()[k * nq..(k + 1) * nq].copy_from_slice(&key.qpos);
+        m.key_mpos_mut()[3 * k..3 * k + 3].copy_from_slice(&key.mocap_pos);
+        m.key_mquat_mut()[4 * k..4 * k + 4].copy_from_slice(&key.mocap_quat);
+        m.key_ctrl_mut()[k * nu..(k + 1) * nu].copy_from_slice(&key.ctrl);
+        self.data.swap_model(Arc::new(m));
+        self.keyframes[k] = Keyframe { name: grasp.to_string(), ..key.clone() };
+        Ok(())
+    }
+
     /// The scene's MJCF with the pre-shape of `grasp` as keyframe 0 (then the others).
     pub fn scene_xml_for(&self, grasp: &str) -> Result<String> {
         let k = self.keyframe_of(grasp)?;

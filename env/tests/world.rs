@@ -111,11 +111,12 @@ fn analysed_grasps_track_their_targets_while_holding() {
     }
 }
 
-/// Where some calibration offset that is not a knife edge holds on the grasp's own pattern,
-/// the calibration chose one (`synergrasp calibrate`): the loaded channels in contact track
-/// within 10 % and less than 10 % of the force lands on channels without a target. These are
-/// pairs whose lattice has such an offset with at least two holding neighbours, with the
-/// default control (co-activation in the pad grasps).
+/// Where an offset among those whose demonstrations hold most often holds on the grasp's own
+/// pattern, the calibration chose one (`synergrasp calibrate`): the loaded channels in contact
+/// track within 10 % and less than 10 % of the force lands on channels without a target. These
+/// are the pairs with such an offset, with the default control (co-activation in the pad
+/// grasps). (The tennis ball's prismatic 3 finger holds on its pattern from an offset where 5
+/// of the calibration's 8 demonstrations hold; it takes one where all 8 do, off its pattern.)
 #[test]
 fn calibrated_pre_shapes_hold_on_their_own_pattern_where_one_does() {
     let pairs = [
@@ -125,7 +126,6 @@ fn calibrated_pre_shapes_hold_on_their_own_pattern_where_one_does() {
         ("hammer", "medium_wrap"),
         ("tennis_ball", "power_sphere"),
         ("tennis_ball", "precision_sphere"),
-        ("tennis_ball", "prismatic_3_finger"),
         ("box", "parallel_extension"),
         ("box", "prismatic_3_finger"),
         ("box", "palmar_pinch"),
@@ -568,4 +568,33 @@ fn object_scaling_keeps_it_on_its_support_and_pose_noise_stays_in_bounds() {
         assert!(d.abs() <= 0.001 && d != 0.0, "hand shift {d} m on axis {k}");
         assert!((w.data.mocap_pos()[0][k] - mocap0[k] - d).abs() < 1e-15, "the mount moves with the hand");
     }
+}
+
+/// `set_preshape` replaces one grasp's pre-shape: `reset_to` then starts from the new keyframe
+/// (joint positions, mount target, controls), the other grasps' pre-shapes stay, and putting the
+/// old keyframe back restores the old start exactly.
+#[test]
+fn set_preshape_moves_the_start_of_one_grasp_only() {
+    let mut w = world("can");
+    let (grasp, other) = ("medium_wrap", "precision_disk");
+    let state = |w: &mut World, g: &str| {
+        w.reset_to(g).unwrap();
+        (w.data.qpos().to_vec(), w.data.mocap_pos()[0], w.data.ctrl().to_vec())
+    };
+    let before = state(&mut w, grasp);
+    let other_before = state(&mut w, other);
+    let original = w.keyframes[w.keyframe_of(grasp).unwrap()].clone();
+    let shifted = w.preshape_with_offset(grasp, [0.015, 0.0, 0.01]).unwrap();
+    assert_ne!(shifted.qpos, original.qpos, "the shifted pre-shape differs");
+    w.set_preshape(grasp, &shifted).unwrap();
+    let after = state(&mut w, grasp);
+    assert_eq!(after.0, shifted.qpos);
+    assert_eq!(after.1, shifted.mocap_pos);
+    assert_eq!(after.2, shifted.ctrl);
+    assert_eq!(w.keyframes[w.keyframe_of(grasp).unwrap()].qpos, shifted.qpos);
+    assert_eq!(state(&mut w, other), other_before, "the other grasp's pre-shape is unchanged");
+    w.set_preshape(grasp, &original).unwrap();
+    assert_eq!(state(&mut w, grasp), before);
+    let err = w.set_preshape("lateral", &shifted).unwrap_err().to_string();
+    assert!(err.contains("lateral") && err.contains("medium_wrap"), "{err}");
 }
