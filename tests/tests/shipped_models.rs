@@ -38,9 +38,13 @@ fn shipped() -> Shipped {
 fn recorded() -> &'static Recording {
     static REC: OnceLock<Recording> = OnceLock::new();
     REC.get_or_init(|| {
+        // the recording's unstable attempts make MuJoCo warn: collected, as `synergrasp demos`
+        // does, instead of printed into the test log and appended to MUJOCO_LOG.TXT
+        synergrasp_env::mujoco_warnings::install();
         let t0 = Instant::now();
         let rec = record_dataset(&RecordConfig::default(), &()).expect("the default recording");
-        eprintln!("recorded the default demonstrations ({} grasps) in {:.1} s", rec.dataset.len(), t0.elapsed().as_secs_f64());
+        let warnings: usize = synergrasp_env::mujoco_warnings::collected().iter().map(|(_, n)| n).sum();
+        eprintln!("recorded the default demonstrations ({} grasps) in {:.1} s; MuJoCo warned {warnings} times", rec.dataset.len(), t0.elapsed().as_secs_f64());
         rec
     })
 }
