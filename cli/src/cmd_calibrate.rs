@@ -6,6 +6,7 @@ use synergrasp_env::World;
 use synergrasp_env::hand::HandSpec;
 use synergrasp_env::objects::objects;
 use synergrasp_env::preshape::{calibrated_offset, calibration_grid, calibration_neighbours};
+use synergrasp_synergies::NUM_CHANNELS;
 
 /// Arguments of `synergrasp calibrate`.
 #[derive(clap::Args, Debug)]
@@ -26,7 +27,7 @@ pub struct CalibrateArgs {
     #[arg(long, value_enum, default_value_t)]
     pub coactivation: crate::CoactivationArg,
     /// Calibrate only this object's grasps (repeat for several); the other objects' entries are
-    /// copied from the table the library embeds. Default: every object (in parallel: 4 min 40 s on 2 cores).
+    /// copied from the table the library embeds. Default: every object (in parallel: 6 min 55 s on 2 cores).
     #[arg(long = "object", value_name = "NAME")]
     pub objects: Vec<String>,
 }
@@ -39,16 +40,32 @@ pub struct CalibrateArgs {
 /// their flexion planes, may not reach; measured with `synergrasp check` against the table of
 /// one lattice: 25 instead of 21 of the 41 pairs hold, the apple's precision sphere, the can's
 /// prismatic 4 finger and the marker's tripod and prismatic 2 finger among them; 20 instead of
-/// 15 track, 11 instead of 8 on their own pattern). Among the offsets whose trial holds, the
-/// winner is, in this order ([`Candidate::better_than`]): one that tracks its targets
-/// (`HoldTrial::tracks`: the loaded channels in steady contact within 10 %, what issue #2
-/// asks of the hold trial); one that is not a knife edge (at least [`MIN_SUPPORT`] holding
-/// neighbours in its lattice: an offset that holds alone is one that the demonstrator's
-/// variation of object mass and friction, force levels and timing falls off); one that holds on
-/// the grasp's own pattern (`HoldTrial::on_pattern`: it tracks and under 10 % of the force lands
-/// on channels without a target; an offset that holds by pressing with phalanges the grasp type
-/// does not load records forces off its pattern); the one with the most holding neighbours; the
-/// smallest displacement; the first. The rule-based place (offset 0) is kept when none holds.
+/// 15 track, 11 instead of 8 on their own pattern). A candidate whose pre-shape starts pressing
+/// a channel with more than [`START_FORCE_FACTOR`] times the trial force does not count.
+///
+/// The trial is one grasp at the nominal object and pose; the demonstrations vary the object's
+/// mass, size and friction, the hand's pose, the force levels and the timing. So the best
+/// [`ROBUSTNESS_CANDIDATES`] holding offsets by the single trial ([`Candidate::trial_key`]:
+/// tracking, not a knife edge (at least [`MIN_SUPPORT`] holding lattice neighbours), on
+/// pattern, the most holding neighbours, the smallest displacement) each get
+/// [`ROBUSTNESS_DEMOS`] demonstrations. The winner is, in this order
+/// ([`Candidate::better_than`]): one that tracks its targets (`HoldTrial::tracks`: the loaded
+/// channels in steady contact within 10 %, what issue #2 asks of the hold trial); the one
+/// whose demonstrations hold most often; one that holds on the grasp's own pattern
+/// (`HoldTrial::on_pattern`: it tracks and under 10 % of the force lands on channels without a
+/// target; an offset that holds by pressing with phalanges the grasp type does not load records
+/// forces off its pattern); the one whose held demonstrations' forces spread least (the RMS
+/// distance from their mean pattern: a place where the same phalanges touch from one grasp to
+/// the next); then the single trial's order. The rule-based place (offset 0) is kept when none
+/// holds.
+///
+/// Why the demonstrations (`synergrasp demos` with the table of each calibration): ranked by
+/// the single trial, 281 of the default recording's 747 attempts dropped the object, and 8
+/// static synergies reproduced it to 0.717 N (12 components for 95 % of the variance); ranked by
+/// the demonstrations, 150 of 616 (the recorder stops once every quota is met), and 0.590 N
+/// (11 components). The hammer's medium wrap, the pair whose grasps the static synergies
+/// reproduced worst, went from 1.27 to 0.59 N. (Tracking, then on pattern,
+/// then the demonstrations gave the same table but for one pair, with 154 dropped and 0.629 N.)
 pub fn run(args: &CalibrateArgs) -> ExitCode {
     for name in &args.objects {
         if let Err(e) = synergrasp_env::world::find_object(name) {
@@ -104,6 +121,31 @@ pub fn run(args: &CalibrateArgs) -> ExitCode {
 /// offset with the most support.
 const MIN_SUPPORT: usize = 2;
 
+/// Demonstrations run from each of a pair's best candidates ([`ROBUSTNESS_CANDIDATES`]) to
+/// measure how the demonstrator's variation treats it, with seeds of their own
+/// ([`robustness_seed`]), not the recording's.
+pub const ROBUSTNESS_DEMOS: u64 = 8;
+
+/// How many of a pair's candidates, best first by the single trial ([`Candidate::trial_key`]),
+/// get the [`ROBUSTNESS_DEMOS`] demonstrations.
+pub const ROBUSTNESS_CANDIDATES: usize = 12;
+
+/// The seed of the calibration's demonstration `i` (a range of its own: the recording's seeds
+/// are SplitMix64 hashes, see `synergrasp_policies::record`).
+fn robustness_seed(i: u64) -> u64 {
+    0xCA11_B000_0000_0000 + i
+}
+
+/// A candidate whose pre-shape already presses a channel with more than this times the trial's
+/// force does not count as holding: it starts by crushing the object instead of from just
+/// before contact. (The pre-shape lets a digit placed by inverse kinematics overlap the object
+/// by up to 3 mm, so that the pad stays on its target; at the shipped pre-shapes that gives
+/// starting readings of up to 5.3 N, the can's prismatic 4 finger. Without this bound the
+/// calibration chose an offset of the screwdriver's prismatic 2 finger whose index and middle
+/// proximal phalanges started 2.6 and 1.8 mm inside the shaft, at 58 N, which became the
+/// recording's largest force, 71 N against 32 N.)
+const START_FORCE_FACTOR: f64 = 2.0;
+
 /// A holding candidate offset of the calibration.
 struct Candidate {
     offset: [f64; 3],
@@ -114,16 +156,68 @@ struct Candidate {
     /// Its holding lattice neighbours.
     support: usize,
     displacement: f64,
+    /// Of its [`ROBUSTNESS_DEMOS`] demonstrations, how many held (0 before they ran).
+    demos_held: u64,
+    /// The spread of the held demonstrations' recorded forces: the RMS distance of their 46 x 18
+    /// values from their mean pattern, N (infinite before they ran or with fewer than two held).
+    spread_n: f64,
 }
 
 impl Candidate {
-    /// The calibration's order: tracking first, then not a knife edge (at least
+    /// The single trial's order: tracking first, then not a knife edge (at least
     /// [`MIN_SUPPORT`] holding lattice neighbours), then on pattern, then the most holding
-    /// neighbours, then the smallest displacement; on a tie the earlier candidate stays.
-    fn better_than(&self, other: &Candidate) -> bool {
-        let key = |c: &Candidate| (c.tracks, c.support >= MIN_SUPPORT, c.on, c.support);
-        key(self).cmp(&key(other)).then(other.displacement.total_cmp(&self.displacement)).is_gt()
+    /// neighbours.
+    fn trial_key(&self) -> (bool, bool, bool, usize) {
+        (self.tracks, self.support >= MIN_SUPPORT, self.on, self.support)
     }
+
+    /// The calibration's order: tracking first, then the most held demonstrations, then on
+    /// pattern, then the smallest spread of their forces, then the single trial's order
+    /// ([`trial_key`](Self::trial_key)), then the smallest displacement; on a tie the earlier
+    /// candidate stays.
+    fn better_than(&self, other: &Candidate) -> bool {
+        let key = |c: &Candidate| (c.tracks, c.demos_held, c.on);
+        key(self)
+            .cmp(&key(other))
+            .then(other.spread_n.total_cmp(&self.spread_n))
+            .then(self.trial_key().cmp(&other.trial_key()))
+            .then(other.displacement.total_cmp(&self.displacement))
+            .is_gt()
+    }
+}
+
+/// Runs [`ROBUSTNESS_DEMOS`] demonstrations of `grasp` from `key` and returns how many held
+/// and the spread of their recorded forces (see [`Candidate::spread_n`]). The world's pre-shape
+/// of `grasp` is `key` afterwards.
+fn robustness(world: &mut World, grasp: &str, key: &synergrasp_env::scene::Keyframe) -> (u64, f64) {
+    world.set_preshape(grasp, key).expect("afforded");
+    let cfg = synergrasp_policies::DemoConfig::default();
+    let held: Vec<Vec<[f64; NUM_CHANNELS]>> = (0..ROBUSTNESS_DEMOS)
+        .map(|i| synergrasp_policies::demonstrate(world, grasp, robustness_seed(i), &cfg).expect("afforded, valid config"))
+        .filter(|d| d.held)
+        .map(|d| d.forces_n)
+        .collect();
+    (held.len() as u64, spread(&held))
+}
+
+/// The RMS distance of the patterns' values from their mean pattern (infinite for fewer than
+/// two patterns).
+fn spread(patterns: &[Vec<[f64; NUM_CHANNELS]>]) -> f64 {
+    let n = patterns.len();
+    if n < 2 {
+        return f64::INFINITY;
+    }
+    let steps = patterns[0].len();
+    let mut mean = vec![[0.0; NUM_CHANNELS]; steps];
+    for p in patterns {
+        for (m, row) in mean.iter_mut().zip(p) {
+            for (mc, v) in m.iter_mut().zip(row) {
+                *mc += v / n as f64;
+            }
+        }
+    }
+    let ss: f64 = patterns.iter().flat_map(|p| p.iter().zip(&mean).flat_map(|(row, m)| row.iter().zip(m).map(|(v, mc)| (v - mc).powi(2)))).sum();
+    (ss / (n * steps * NUM_CHANNELS) as f64).sqrt()
 }
 
 /// The calibration of one (object, grasp type).
@@ -147,7 +241,7 @@ fn calibrate_object(args: &CalibrateArgs, object: &str) -> Vec<Calibrated> {
         // their contact targets least (the same where the grasp has none)
         let ik = world.ik_place(g).expect("afforded");
         let bases: Vec<(&str, [f64; 3])> = if ik == [0.0; 3] { vec![("rule", [0.0; 3])] } else { vec![("rule", [0.0; 3]), ("pads", ik)] };
-        let mut best: Option<Candidate> = None;
+        let mut holding: Vec<Candidate> = Vec::new();
         let mut summary = Vec::new();
         for (name, base) in bases {
             let offsets: Vec<[f64; 3]> = grid.iter().map(|o| [base[0] + o[0], base[1] + o[1], base[2] + o[2]]).collect();
@@ -158,6 +252,9 @@ fn calibrate_object(args: &CalibrateArgs, object: &str) -> Vec<Calibrated> {
                 .map(|&offset| {
                     let key = world.preshape_with_offset(g, offset).expect("afforded");
                     world.set_state(&key);
+                    if world.touch().iter().any(|&f| f > START_FORCE_FACTOR * args.force) {
+                        return (false, false, false, f64::INFINITY);
+                    }
                     let t = world.hold_trial_from_here(g, args.force).expect("afforded");
                     (t.held, t.held && t.tracks(), t.held && t.on_pattern(), t.displacement)
                 })
@@ -167,21 +264,38 @@ fn calibrate_object(args: &CalibrateArgs, object: &str) -> Vec<Calibrated> {
             summary.push(format!("{n_held} ({n_on} on pattern) of {} round the {name} place", offsets.len()));
             for (i, &(h, tracks, on, d)) in trials.iter().enumerate() {
                 let support = calibration_neighbours(i).into_iter().filter(|&j| trials[j].0).count();
-                let c = Candidate { offset: offsets[i], tracks, on, support, displacement: d };
-                if h && best.as_ref().is_none_or(|b| c.better_than(b)) {
-                    best = Some(c);
+                if h {
+                    holding.push(Candidate { offset: offsets[i], tracks, on, support, displacement: d, demos_held: 0, spread_n: f64::INFINITY });
                 }
+            }
+        }
+        // the best candidates by the single trial get demonstrations (a stable sort: on a tie
+        // the earlier candidate stays first)
+        holding.sort_by(|a, b| b.trial_key().cmp(&a.trial_key()).then(a.displacement.total_cmp(&b.displacement)));
+        holding.truncate(ROBUSTNESS_CANDIDATES);
+        let original = world.keyframes[world.keyframe_of(g).expect("afforded")].clone();
+        for c in &mut holding {
+            let key = world.preshape_with_offset(g, c.offset).expect("afforded");
+            (c.demos_held, c.spread_n) = robustness(&mut world, g, &key);
+        }
+        world.set_preshape(g, &original).expect("afforded");
+        let mut best: Option<Candidate> = None;
+        for c in holding {
+            if best.as_ref().is_none_or(|b| c.better_than(b)) {
+                best = Some(c);
             }
         }
         let result = best.map(|c| {
             let line = format!(
-                "{object:<12} {g:<20} held from {}; offset {:?} m ({}{}{} holding neighbours), displacement {:.1} mm",
+                "{object:<12} {g:<20} held from {}; offset {:?} m ({}{}{} holding neighbours), displacement {:.1} mm, {} of {ROBUSTNESS_DEMOS} demonstrations held, spread {:.2} N",
                 summary.join(", "),
                 c.offset,
                 if c.tracks { "tracks, " } else { "" },
                 if c.on { "on pattern, " } else { "" },
                 c.support,
-                1e3 * c.displacement
+                1e3 * c.displacement,
+                c.demos_held,
+                c.spread_n
             );
             (c.offset, line)
         });
@@ -195,21 +309,39 @@ mod tests {
     use super::*;
 
     fn c(tracks: bool, on: bool, support: usize, displacement: f64) -> Candidate {
-        Candidate { offset: [0.0; 3], tracks, on, support, displacement }
+        Candidate { offset: [0.0; 3], tracks, on, support, displacement, demos_held: 0, spread_n: f64::INFINITY }
+    }
+
+    fn d(demos_held: u64, spread_n: f64, support: usize) -> Candidate {
+        Candidate { demos_held, spread_n, ..c(true, true, support, 0.005) }
     }
 
     #[test]
-    fn candidates_rank_tracking_then_support_then_pattern_then_displacement() {
-        // tracking beats a well-supported offset that does not track
-        assert!(c(true, false, 0, 0.009).better_than(&c(false, false, 6, 0.001)));
-        // among tracking offsets, two holding neighbours beat a knife edge on pattern
-        assert!(c(true, false, 2, 0.009).better_than(&c(true, true, 1, 0.001)));
-        // then on pattern, then more support, then the smaller displacement
-        assert!(c(true, true, 2, 0.009).better_than(&c(true, false, 5, 0.001)));
+    fn candidates_rank_tracking_then_demonstrations_then_pattern_then_spread_then_the_single_trial() {
+        // tracking beats a well-supported offset that does not track, even with more held demonstrations
+        assert!(c(true, false, 0, 0.009).better_than(&Candidate { demos_held: 8, spread_n: 0.5, ..c(false, true, 6, 0.001) }));
+        // then more held demonstrations, whatever the pattern and the lattice support
+        assert!(Candidate { demos_held: 8, ..c(true, false, 0, 0.009) }.better_than(&Candidate { demos_held: 7, spread_n: 0.5, ..c(true, true, 6, 0.001) }));
+        // then on pattern
+        assert!(Candidate { demos_held: 8, spread_n: 2.0, ..c(true, true, 0, 0.009) }.better_than(&Candidate { demos_held: 8, spread_n: 0.5, ..c(true, false, 6, 0.001) }));
+        // then the smaller spread, whatever the lattice support
+        assert!(d(8, 1.0, 0).better_than(&d(8, 1.5, 6)));
+        // without demonstrations (or on a tie of theirs): the single trial's order, tracking,
+        // not a knife edge, on pattern, more support, then the smaller displacement
+        assert!(c(true, false, 2, 0.009).better_than(&c(true, false, 1, 0.001)));
         assert!(c(true, true, 3, 0.009).better_than(&c(true, true, 2, 0.001)));
         assert!(c(true, true, 3, 0.002).better_than(&c(true, true, 3, 0.004)));
         // a tie keeps the earlier candidate
         assert!(!c(true, true, 3, 0.002).better_than(&c(true, true, 3, 0.002)));
-        assert!(!c(false, false, 6, 0.001).better_than(&c(true, false, 0, 0.009)));
+        assert!(!d(8, 1.0, 3).better_than(&d(8, 1.0, 3)));
+    }
+
+    #[test]
+    fn spread_is_the_rms_distance_from_the_mean_pattern() {
+        // two patterns, 0 and 2 everywhere: each value is 1 from the mean
+        let p = |v: f64| vec![[v; NUM_CHANNELS]; 46];
+        assert_eq!(spread(&[p(0.0), p(2.0)]), 1.0);
+        assert_eq!(spread(&[p(3.0), p(3.0), p(3.0)]), 0.0);
+        assert_eq!(spread(&[p(1.0)]), f64::INFINITY);
     }
 }

@@ -24,7 +24,7 @@
 //!
 //! | mode | fixed object: loaded channels in contact within 10 % | grasps held of 42 (41 for the other modes) | held on their own pattern |
 //! |---|---|---|---|
-//! | co-activation in pad grasps (default) | 141 of 213 | 31 | 16 |
+//! | co-activation in pad grasps (default) | 135 of 199 | 31 | 15 |
 //! | co-activation always | 139 of 193 | 20 | 8 |
 //! | never | 96 of 182 | 25 | 5 |
 //! | extensors | 158 of 191 | 18 | 9 |
@@ -33,8 +33,10 @@
 //! place where the pads miss their targets least (`synergrasp calibrate`), with the wraps' thumb
 //! opening in the palm plane, the lateral grasp's turn and the precision disk's pads put on the
 //! rim, with the distal touch sites reaching round the whole knuckle and the bowl's wall closed,
-//! with the hook's fingers curled round the handle and the mug's precision disk afforded; 25 of
-//! the 31 track. Before the last two, 136 of 208, 29 of 41 and 15; before the three before them, 133 of 206, 28 and 15 (the table said 209, a
+//! with the hook's fingers curled round the handle and the mug's precision disk afforded, and
+//! with offsets chosen by how often the calibration's demonstrations hold; 25 of the 31 track.
+//! Before the last, 141 of 213, 31 and 16 (the calibration by the single trial); before the
+//! two before it, 136 of 208, 29 of 41 and 15; before the three before them, 133 of 206, 28 and 15 (the table said 209, a
 //! count from an earlier commit); before the first two, 120 of 189, 25 held and 13 on their own
 //! pattern (`HoldTrial::on_pattern`, counted on `synergrasp check --json`); before the second
 //! lattice, 122 of 192, 21 and 8. The three other modes' held columns were measured with the

@@ -50,6 +50,9 @@ fn steps_allocate_nothing() {
             env.reset(Some(e)).unwrap();
             while !env.step(&a).map(|s| s.terminated || s.truncated).unwrap() {}
         }
+        // an episode that the physics ends early (a light object squeezed hard: the raw action
+        // presses every channel) is counted too, its unstable end is a path of the step as well
+        let mut long = 0;
         for e in 0..4 {
             env.reset(Some(e)).unwrap();
             let (steps, n) = counted(|| {
@@ -60,8 +63,10 @@ fn steps_allocate_nothing() {
                 k
             });
             assert_eq!(n, 0, "{at}: {n} allocations in {steps} steps of episode {e}");
-            assert!(steps > 10);
+            assert!(steps > 10 || env.info().sim_unstable, "{at}: episode {e} ended after {steps} steps");
+            long += (steps > 10) as usize;
         }
+        assert!(long >= 3, "{at}: only {long} of the 4 episodes ran more than 10 steps");
     }
     // a reset allocates nothing either (the VecEnv resets finished environments inside step),
     // once the epsilon buffers have seen its contact set: the same reset twice, the second counted
