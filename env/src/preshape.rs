@@ -329,8 +329,14 @@ pub fn compute(
     //    target by inverse kinematics; 5. every digit then closes from open towards closed
     //    until just before contact
     let mut p = p;
-    // an inverse-kinematics posture is kept unless it penetrates: closing it from open by
-    // bisection would move the pad off its target
+    // an inverse-kinematics posture is kept unless it penetrates more than 3 mm: closing it
+    // from open by bisection would move the pad off its target. So 17 of the 42 pre-shapes start
+    // with a digit 3 mm inside the object, reading up to 5.3 N (`start_clearance`, an example of
+    // the policies crate), and 123 of the 466 recorded grasps read over 0.5 N at their first
+    // step (up to 7 N). Closing those digits too until GAP short of the object (every start
+    // clear, 15 grasps over 0.5 N, none over 1.7 N), recalibrated: 31 pairs still hold, but 22
+    // instead of 25 track, 208 instead of 150 attempts drop the object (8 of them unstable), and
+    // the static error stays (0.597 N instead of 0.590 N). Not taken.
     let mut need = [GAP; 5];
     if let GraspTarget::Pinch { center, opposition, width, .. } = *target {
         let c = v3(center) + rest;

@@ -10,7 +10,7 @@ fn main() {
         let mut w = World::new(&HandSpec::default(), o.name).unwrap();
         for (g, _) in &o.affordances {
             w.reset_to(g).unwrap();
-            let touch: f64 = w.touch().iter().cloned().fold(0.0, f64::max);
+            let touch: f64 = w.touch().iter().copied().fold(0.0, f64::max);
             let ids = w.ids.clone();
             let mut worst = Vec::new();
             for &a in ids.digit_geoms.iter().flatten().chain(&ids.palm_geoms) {
