@@ -233,7 +233,7 @@ fn a_demonstration_whose_physics_goes_unstable_is_marked_so_and_not_held() {
     unsafe { mujoco_rs::mujoco_c::mju_user_warning = Some(quiet) };
     let cfg = DemoConfig::default();
     let mut w = world("marker");
-    let d = demonstrate(&mut w, "palmar_pinch", 4, &cfg).unwrap();
+    let d = demonstrate(&mut w, "palmar_pinch", 3, &cfg).unwrap();
     assert!(d.stable && d.held, "the default marker pinch is stable and holds");
     // a marker of a milligram, squeezed with newtons: MuJoCo warns and resets the state
     let mut m = w.data.model().clone();
@@ -243,7 +243,7 @@ fn a_demonstration_whose_physics_goes_unstable_is_marked_so_and_not_held() {
         *v = 1e-14;
     }
     w.data.swap_model(std::sync::Arc::new(m));
-    let d = demonstrate(&mut w, "palmar_pinch", 4, &cfg).unwrap();
+    let d = demonstrate(&mut w, "palmar_pinch", 3, &cfg).unwrap();
     assert!(!d.stable, "a milligram marker pinched with newtons");
     assert!(!d.held, "an unstable demonstration is not held, whatever the object did after");
 }
