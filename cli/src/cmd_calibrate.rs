@@ -64,8 +64,10 @@ pub struct CalibrateArgs {
 /// static synergies reproduced it to 0.717 N (12 components for 95 % of the variance); ranked by
 /// the demonstrations, 150 of 616 (the recorder stops once every quota is met), and 0.590 N
 /// (11 components). The hammer's medium wrap, the pair whose grasps the static synergies
-/// reproduced worst, went from 1.27 to 0.59 N. (Tracking, then on pattern,
-/// then the demonstrations gave the same table but for one pair, with 154 dropped and 0.629 N.)
+/// reproduced worst, went from 1.27 to 0.59 N. (Tracking, then on pattern, then the
+/// demonstrations gave the same table but for one pair, with 154 dropped and 0.629 N.) With 8
+/// demonstrations a hold rate is a coarse estimate: the marker's palmar pinch holds in 3 to 5 of
+/// 8 from either of its two best offsets, depending on the seeds.
 pub fn run(args: &CalibrateArgs) -> ExitCode {
     for name in &args.objects {
         if let Err(e) = synergrasp_env::world::find_object(name) {
@@ -140,10 +142,10 @@ fn robustness_seed(i: u64) -> u64 {
 /// force does not count as holding: it starts by crushing the object instead of from just
 /// before contact. (The pre-shape lets a digit placed by inverse kinematics overlap the object
 /// by up to 3 mm, so that the pad stays on its target, see `preshape::compute`; at the shipped
-/// pre-shapes that gives starting readings of up to 5.3 N, the can's prismatic 4 finger. Without this bound the
-/// calibration chose an offset of the screwdriver's prismatic 2 finger whose index and middle
-/// proximal phalanges started 2.6 and 1.8 mm inside the shaft, at 58 N, which became the
-/// recording's largest force, 71 N against 32 N.)
+/// pre-shapes that gives starting readings of up to 5.3 N, the can's prismatic 4 finger.
+/// Without this bound the calibration chose an offset of the screwdriver's prismatic 2 finger
+/// whose index and middle proximal phalanges started 2.6 and 1.8 mm inside the shaft, at 58 N,
+/// which became the recording's largest force, 71 N against 32 N.)
 const START_FORCE_FACTOR: f64 = 2.0;
 
 /// A holding candidate offset of the calibration.
@@ -197,28 +199,9 @@ fn robustness(world: &mut World, grasp: &str, key: &synergrasp_env::scene::Keyfr
         .filter(|d| d.held)
         .map(|d| d.forces_n)
         .collect();
-    (held.len() as u64, spread(&held))
+    (held.len() as u64, synergrasp_policies::demonstrator::force_spread(&held))
 }
 
-/// The RMS distance of the patterns' values from their mean pattern (infinite for fewer than
-/// two patterns).
-fn spread(patterns: &[Vec<[f64; NUM_CHANNELS]>]) -> f64 {
-    let n = patterns.len();
-    if n < 2 {
-        return f64::INFINITY;
-    }
-    let steps = patterns[0].len();
-    let mut mean = vec![[0.0; NUM_CHANNELS]; steps];
-    for p in patterns {
-        for (m, row) in mean.iter_mut().zip(p) {
-            for (mc, v) in m.iter_mut().zip(row) {
-                *mc += v / n as f64;
-            }
-        }
-    }
-    let ss: f64 = patterns.iter().flat_map(|p| p.iter().zip(&mean).flat_map(|(row, m)| row.iter().zip(m).map(|(v, mc)| (v - mc).powi(2)))).sum();
-    (ss / (n * steps * NUM_CHANNELS) as f64).sqrt()
-}
 
 /// The calibration of one (object, grasp type).
 struct Calibrated {
@@ -334,14 +317,5 @@ mod tests {
         // a tie keeps the earlier candidate
         assert!(!c(true, true, 3, 0.002).better_than(&c(true, true, 3, 0.002)));
         assert!(!d(8, 1.0, 3).better_than(&d(8, 1.0, 3)));
-    }
-
-    #[test]
-    fn spread_is_the_rms_distance_from_the_mean_pattern() {
-        // two patterns, 0 and 2 everywhere: each value is 1 from the mean
-        let p = |v: f64| vec![[v; NUM_CHANNELS]; 46];
-        assert_eq!(spread(&[p(0.0), p(2.0)]), 1.0);
-        assert_eq!(spread(&[p(3.0), p(3.0), p(3.0)]), 0.0);
-        assert_eq!(spread(&[p(1.0)]), f64::INFINITY);
     }
 }

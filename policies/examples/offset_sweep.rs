@@ -2,11 +2,12 @@
 //! demonstrator's variation (a measurement tool: `offset_sweep OBJECT GRASP [DEMOS]`): for every
 //! offset of the calibration's lattices whose 5 N hold trial holds, DEMOS demonstrations from
 //! it; prints how many hold and how much their recorded forces spread (RMS distance from their
-//! mean pattern over the 46 x 18 values, N).
+//! mean pattern over the 46 x 18 values, N, `force_spread`).
 use rayon::prelude::*;
 use synergrasp_env::World;
 use synergrasp_env::hand::HandSpec;
 use synergrasp_env::preshape::{calibrated_offset, calibration_grid};
+use synergrasp_policies::demonstrator::force_spread;
 use synergrasp_policies::{DemoConfig, demonstrate};
 
 fn main() {
@@ -38,20 +39,7 @@ fn main() {
                     .map(|d| d.forces_n)
                     .collect();
                 let n = held.len();
-                let spread = if n > 1 {
-                    let mut mean = vec![[0.0; 18]; 46];
-                    for f in &held {
-                        for (m, r) in mean.iter_mut().zip(f) {
-                            for c in 0..18 {
-                                m[c] += r[c] / n as f64;
-                            }
-                        }
-                    }
-                    let ss: f64 = held.iter().flat_map(|f| f.iter().zip(&mean).flat_map(|(r, m)| (0..18).map(move |c| (r[c] - m[c]).powi(2)))).sum();
-                    (ss / (n * 46 * 18) as f64).sqrt()
-                } else {
-                    f64::NAN
-                };
+                let spread = force_spread(&held);
                 let mark = if off == current { " <- calibrated" } else { "" };
                 Some(format!(
                     "[{:6.3} {:6.3} {:6.3}] tracks {} on {} held {n}/{demos} spread {spread:.3} N{mark}",

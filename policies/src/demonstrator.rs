@@ -530,6 +530,28 @@ fn run_episode(
     })
 }
 
+/// How far recorded force patterns (control steps x channels, N) spread: the RMS distance of
+/// their values from their mean pattern, N (infinite for fewer than two). The calibration ranks
+/// palm offsets by it (`synergrasp calibrate`): a place where the same phalanges touch from one
+/// demonstration to the next spreads little.
+pub fn force_spread(patterns: &[Vec<[f64; NUM_CHANNELS]>]) -> f64 {
+    let n = patterns.len();
+    if n < 2 {
+        return f64::INFINITY;
+    }
+    let steps = patterns[0].len();
+    let mut mean = vec![[0.0; NUM_CHANNELS]; steps];
+    for p in patterns {
+        for (m, row) in mean.iter_mut().zip(p) {
+            for (mc, v) in m.iter_mut().zip(row) {
+                *mc += v / n as f64;
+            }
+        }
+    }
+    let ss: f64 = patterns.iter().flat_map(|p| p.iter().zip(&mean).flat_map(|(row, m)| row.iter().zip(m).map(|(v, mc)| (v - mc).powi(2)))).sum();
+    (ss / (n * steps * NUM_CHANNELS) as f64).sqrt()
+}
+
 /// The force channel whose touch sensor counts each of `contacts` (of `world`'s current state,
 /// as [`object_contacts`] lists them), `None` for a contact that no touch sensor counts.
 ///

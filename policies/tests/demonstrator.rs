@@ -247,3 +247,19 @@ fn a_demonstration_whose_physics_goes_unstable_is_marked_so_and_not_held() {
     assert!(!d.stable, "a milligram marker pinched with newtons");
     assert!(!d.held, "an unstable demonstration is not held, whatever the object did after");
 }
+
+/// `force_spread` on closed-form cases: patterns of 0 and 2 everywhere are each 1 from their
+/// mean; equal patterns spread 0; one pattern has no spread to measure (infinite).
+#[test]
+fn force_spread_is_the_rms_distance_from_the_mean_pattern() {
+    use synergrasp_policies::demonstrator::force_spread;
+    let p = |v: f64| vec![[v; NUM_CHANNELS]; 46];
+    assert_eq!(force_spread(&[p(0.0), p(2.0)]), 1.0);
+    assert_eq!(force_spread(&[p(3.0), p(3.0), p(3.0)]), 0.0);
+    assert_eq!(force_spread(&[p(1.0)]), f64::INFINITY);
+    // one channel of one step off by 4 in one of two patterns: the squared distances sum to 2 x 2^2
+    let mut q = p(1.0);
+    q[10][5] += 4.0;
+    let expected = (8.0 / (2.0 * 46.0 * NUM_CHANNELS as f64)).sqrt();
+    assert!((force_spread(&[p(1.0), q]) - expected).abs() < 1e-15);
+}
