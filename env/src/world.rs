@@ -562,23 +562,6 @@ impl World {
         }
     }
 
-    /// How far the hand is from the object in the current state: the least signed distance
-    /// between a hand geom (digits and palm) and an object geom, m (negative where they
-    /// overlap), up to 1 cm. A pre-shape should start clear of the object (the digits stop
-    /// [`preshape::GAP`] short of it); a palm offset of the calibration can put a phalanx or the
-    /// palm into it instead, and the solver then pushes them apart with tens of newtons in the
-    /// first step.
-    pub fn hand_object_distance(&mut self) -> f64 {
-        let ids = &self.ids;
-        let mut least: f64 = 0.01;
-        for &a in ids.digit_geoms.iter().flatten().chain(&ids.palm_geoms) {
-            for &b in &ids.object_geoms {
-                least = least.min(self.data.geom_distance(a, b, 0.01, None));
-            }
-        }
-        least
-    }
-
     /// Replaces the pre-shape of `grasp` (its model keyframe and its entry in `keyframes`) with
     /// `key`, for instance one of the calibration's candidates
     /// ([`preshape_with_offset`](Self::preshape_with_offset)), so that [`reset_to`](Self::reset_to)

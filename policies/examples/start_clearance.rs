@@ -1,5 +1,6 @@
-//! The hand's distance from the object at every pre-shape, and the closest hand geom (a
-//! measurement tool).
+//! The hand's distance from the object at every pre-shape (the least signed distance between a
+//! hand geom and an object geom, up to 1 cm), the largest starting touch reading, and the hand
+//! geoms inside the object (a measurement tool).
 use mujoco_rs::wrappers::mj_model::MjtObjBase as MjtObj;
 use synergrasp_env::World;
 use synergrasp_env::hand::HandSpec;
@@ -12,16 +13,17 @@ fn main() {
             w.reset_to(g).unwrap();
             let touch: f64 = w.touch().iter().copied().fold(0.0, f64::max);
             let ids = w.ids.clone();
-            let mut worst = Vec::new();
+            let (mut least, mut inside) = (0.01f64, Vec::new());
             for &a in ids.digit_geoms.iter().flatten().chain(&ids.palm_geoms) {
                 for &b in &ids.object_geoms {
                     let d = w.data.geom_distance(a, b, 0.01, None);
+                    least = least.min(d);
                     if d < 0.0 {
-                        worst.push(format!("{}:{:.1}", w.model().id_to_name(MjtObj::mjOBJ_GEOM, a).unwrap_or("?"), 1e3 * d));
+                        inside.push(format!("{}:{:.1}", w.model().id_to_name(MjtObj::mjOBJ_GEOM, a).unwrap_or("?"), 1e3 * d));
                     }
                 }
             }
-            println!("{:<12} {:<20} {:6.2} mm  touch {:6.2} N {}", o.name, g, 1e3 * w.hand_object_distance(), touch, worst.join(" "));
+            println!("{:<12} {:<20} {:6.2} mm  touch {:6.2} N {}", o.name, g, 1e3 * least, touch, inside.join(" "));
         }
     }
 }
