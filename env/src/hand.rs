@@ -379,23 +379,34 @@ fn thumb(w: &mut String, l: f64, pl: f64, hw: f64, ht: f64) {
     // The thumb base frame: x along the metacarpal at rest (in the palm plane, 35 degrees
     // radial of the palm's long axis), turned 38 degrees about that axis. With every thumb joint
     // at 0 the pad (the distal phalanx's -z) faces (-0.35, 0.50, -0.79) in the palm frame,
-    // palmar and radial; the CMC's palmar abduction and axial rotation (pronation) turn it
-    // towards the fingers: (0.07, -0.77, -0.63) at 45 and 45 degrees. The MCP and IP flex about
-    // local y, towards the pad. (Measured on the compiled model; the key pinch would need more
-    // pronation than the 45 degrees, see the lateral grasp in the model card.)
+    // palmar and radial. The MCP and IP flex about local y, towards the pad.
     let q = UnitQuaternion::from_axis_angle(&Vector3::z_axis(), 35f64.to_radians())
         * UnitQuaternion::from_axis_angle(&Vector3::x_axis(), 38f64.to_radians());
     writeln!(w, r#"      <body name="rh_thumb_mc" pos="{} {} {}" quat="{} {} {} {}">"#,
         f(0.25 * pl), f(0.80 * hw), f(-0.45 * ht), f(q.w), f(q.i), f(q.j), f(q.k)).unwrap();
-    // CMC: flexion about the palm normal (towards the ulnar side in the palm plane), abduction
-    // about the palm's long axis (towards the palm side), axial rotation (pronation, turning
-    // the pad towards the finger pads); axes given in the palm frame, written in the thumb's
+    // CMC, a saddle joint modelled as two axes across the metacarpal and its axial rotation, in
+    // this order (axes given in the palm frame at rest, written in the thumb's):
+    // - palmar abduction about the palm-plane axis square to the metacarpal: at 90 degrees the
+    //   metacarpal points straight out of the palm, (0, 0, -1);
+    // - flexion (opposition across the palm) about the palm normal, turned with the abduction,
+    //   so that it always swings the metacarpal square to itself;
+    // - axial rotation (pronation) about the metacarpal, turning the pad towards the finger pads:
+    //   (0.10, -0.90, -0.44) at 45 degrees of abduction and 90 of rotation.
+    // The abduction used to turn about the palm's long axis, 35 degrees off the metacarpal, so
+    // it mostly rolled the metacarpal, which could leave the palm plane by 35 degrees at most:
+    // no thumb posture reached the far side of a 6.6 to 12 cm cylinder from the palm (of 20 000
+    // random postures on the can's wrap, those touching it within 30 degrees of the wrist side
+    // all stood beyond its end), and no large-diameter grasp held. Every posture of the old
+    // axes has an exact equivalent on these (the same metacarpal orientation; the rotation then
+    // needs up to 111 degrees, hence its range); the pre-shapes' fixed thumb postures were
+    // converted so (see `preshape`).
     let local = |v: Vector3<f64>| q.inverse() * v;
+    let (s, c) = 35f64.to_radians().sin_cos();
+    let abd = local(Vector3::new(-s, c, 0.0));
     let flex = local(-Vector3::z());
-    let abd = local(-Vector3::x());
-    writeln!(w, r#"        <joint name="rh_thumb_cmc_flex" axis="{} {} {}" range="-20 50"/>"#, f(flex.x), f(flex.y), f(flex.z)).unwrap();
     writeln!(w, r#"        <joint name="rh_thumb_cmc_abd" axis="{} {} {}" range="0 90"/>"#, f(abd.x), f(abd.y), f(abd.z)).unwrap();
-    writeln!(w, r#"        <joint name="rh_thumb_cmc_rot" axis="-1 0 0" range="-45 45"/>"#).unwrap();
+    writeln!(w, r#"        <joint name="rh_thumb_cmc_flex" axis="{} {} {}" range="-20 50"/>"#, f(flex.x), f(flex.y), f(flex.z)).unwrap();
+    writeln!(w, r#"        <joint name="rh_thumb_cmc_rot" axis="-1 0 0" range="-45 120"/>"#).unwrap();
     writeln!(w, r#"        <geom name="rh_thumb_mc" fromto="0 0 0 {} 0 0" size="{}"/>"#, f(lmc), f(1.1 * r)).unwrap();
     writeln!(w, r#"        <body name="rh_thumb_pp" pos="{} 0 0">"#, f(lmc)).unwrap();
     writeln!(w, r#"          <joint name="rh_thumb_mcp" range="-10 60"/>"#).unwrap();

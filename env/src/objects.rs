@@ -475,6 +475,7 @@ pub fn objects() -> Vec<ObjectSpec> {
             rest_xy: [0.0, 0.0], stand: None,
             affordances: vec![
                 ("medium_wrap", side_wrap(0.09, 0.035)),
+                ("large_diameter", side_wrap(0.09, 0.035)),
                 // round the neck (z 0.17 to 0.22), the hand's centre 4 cm above the shoulder so
                 // that its ulnar side (3.6 cm below the centre) clears it: centred at 0.19, the
                 // ulnar half of the palm stood 2 cm deep in the shoulder, the palm was backed off
@@ -514,6 +515,7 @@ pub fn objects() -> Vec<ObjectSpec> {
             mass: 0.35, friction: 0.5, parts: vec![cyl(0.033, 0.10)], rest_xy: [0.0, 0.0], stand: None,
             affordances: vec![
                 ("medium_wrap", side_wrap(0.05, 0.033)),
+                ("large_diameter", side_wrap(0.05, 0.033)),
                 ("prismatic_4_finger", top_pinch(0.075, 0.066)),
                 ("prismatic_3_finger", top_pinch(0.075, 0.066)),
                 ("precision_disk", GraspTarget::Around { center: [0.0, 0.0, 0.085], radius: 0.033, half_height: 0.015, approach: DOWN }),

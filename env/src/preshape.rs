@@ -59,10 +59,12 @@ struct Posture {
     fixed: Vec<(String, f64)>,
 }
 
-/// Thumb posture (open, closed) over its five joints. The closed postures were found by
-/// minimising, over the thumb's joint ranges, the distance between the thumb pad and the pad it
-/// opposes in the closed finger posture plus the misalignment of their normals (a development
-/// script; the values are kept here, not recomputed).
+/// Thumb posture (open, closed) over its five joints (CMC abduction, flexion, rotation, MCP, IP).
+/// The closed postures were found by minimising, over the thumb's joint ranges, the distance
+/// between the thumb pad and the pad it opposes in the closed finger posture plus the
+/// misalignment of their normals (a development script; the values are kept here, not
+/// recomputed). They were found on the CMC's earlier axes (see `hand`) and are given here as
+/// their exact equivalents on the present ones: the same metacarpal orientation, to 1e-12.
 fn thumb(open: [f64; 5], closed: [f64; 5]) -> DigitPosture {
     ["cmc_abd", "cmc_flex", "cmc_rot", "mcp", "ip"].iter().zip(open.iter().zip(closed)).map(|(j, (o, c))| (*j, *o, c)).collect()
 }
@@ -82,12 +84,12 @@ fn posture(g: &GraspType) -> Posture {
     let mut set = |j: &str, v: f64| fixed.push((j.to_string(), v));
     // thumb pad onto the index's middle phalanx (lateral, and closed over the fingers in a wrap)
     let over_closed = [0.0, 50.0, 21.0, 53.0, 27.0];
-    let thumb_over = thumb([40.0, -10.0, 21.0, 0.0, 0.0], over_closed);
+    let thumb_over = thumb([21.67, -2.98, 56.69, 0.0, 0.0], over_closed);
     // thumb pad against the index pad in a pinch
-    let thumb_pinch = thumb([35.0, -10.0, 0.0, 0.0, -10.0], [35.0, 36.0, 0.0, 29.0, 0.0]);
+    let thumb_pinch = thumb([19.27, -4.57, 31.43, 0.0, -10.0], [24.83, 38.43, 13.79, 29.0, 0.0]);
     // thumb tip against the index tip
-    let thumb_tip = thumb([67.0, -15.0, -30.0, -6.0, -15.0], [67.0, 18.0, -30.0, -6.0, -15.0]);
-    let thumb_around = thumb([60.0, -15.0, -10.0, 0.0, 0.0], [60.0, 30.0, -10.0, 20.0, 10.0]);
+    let thumb_tip = thumb([31.96, 3.99, 30.12, -6.0, -15.0], [38.16, 31.29, 10.41, -6.0, -15.0]);
+    let thumb_around = thumb([29.79, 0.61, 44.47, 0.0, 0.0], [39.34, 38.40, 17.84, 20.0, 10.0]);
     let thumb_away = thumb([0.0, -15.0, 0.0, 0.0, 0.0], [0.0, -15.0, 0.0, 0.0, 0.0]);
     let (thumb, fingers): (DigitPosture, DigitPosture) = match g.family {
         // a wrap's thumb opens in the palm plane, spread radially, and closes over the fingers
@@ -96,6 +98,13 @@ fn posture(g: &GraspType) -> Posture {
         // backed off 2 to 2.4 cm, so that only the fingertips reached the object and pushed it
         // out of the hand (measured at the rule-based place; with it the hammer's two wraps hold
         // from 34 and 43 of the calibration's 75 offsets, none before)
+        // a large diameter: the thumb closes abducted out of the palm, round the cylinder's
+        // wrist side opposite the fingers (its closed posture by inverse kinematics, step 4d),
+        // from open in the palm plane, as in the other wraps: opened 45 degrees out of the palm
+        // it stood in the bottle and the pitcher, their palms were backed off 4.2 and 5.9 cm,
+        // and the calibration found holds from 19, 12 and 4 of its 150 offsets on the can, the
+        // bottle and the pitcher, from 26, 87 and 23 with this
+        Family::Wrap if g.name == "large_diameter" => (thumb([0.0, -15.0, 0.0, 0.0, 0.0], [45.0, 0.0, 0.0, 40.0, 20.0]), finger((0.0, 90.0), (0.0, 100.0), (0.0, 80.0))),
         Family::Wrap => (thumb([0.0, -20.0, 21.0, 0.0, 0.0], over_closed), finger((0.0, 90.0), (0.0, 100.0), (0.0, 80.0))),
         // a hook: the knuckles stay nearly straight and the middle and distal joints curl round
         // the handle, placed in their crook (step 2). Closing the knuckles to 60 degrees, with
@@ -125,7 +134,7 @@ fn posture(g: &GraspType) -> Posture {
             // jar lid); closing, it comes down onto the face (it cannot reach round the rim of
             // the 10 cm lid)
             if power_disk {
-                (thumb([0.0, -15.0, -10.0, 0.0, 0.0], [60.0, 30.0, -10.0, 20.0, 10.0]), fingers)
+                (thumb([0.0, -15.0, -10.0, 0.0, 0.0], [39.34, 38.40, 17.84, 20.0, 10.0]), fingers)
             } else {
                 (thumb_around, fingers)
             }
@@ -140,7 +149,7 @@ fn posture(g: &GraspType) -> Posture {
             // 5 degrees off the joint limits where it could)
             "palmar_pinch" => {
                 set("index_mcp_abd", -15.0);
-                (thumb([77.0, -20.0, 40.0, -10.0, -15.0], [77.0, -14.0, 40.0, -4.0, -4.0]), finger((20.0, 54.0), (10.0, 29.0), (10.0, 32.0)))
+                (thumb([34.13, 5.01, 110.87, -10.0, -15.0], [34.57, 9.97, 107.46, -4.0, -4.0]), finger((20.0, 54.0), (10.0, 29.0), (10.0, 32.0)))
             }
             _ => (thumb_pinch, finger((0.0, 50.0), (10.0, 60.0), (0.0, 30.0))),
         },
@@ -231,7 +240,11 @@ pub fn compute(
                 let reach = 0.047 * dims.hand_length + radius + GAP;
                 (r, pip - Vector3::new(reach, 0.0, reach), v3(center) + rest)
             } else {
-                let local = Vector3::new(0.80 * dims.palm_length, 0.0, -palm_surface);
+                // a large diameter lies at the knuckles, so that the thumb's base stands clear of
+                // its wrist side (on the can, 0.8 palm lengths held with no thumb goal, 0.9 to
+                // 1.1 with all, see step 4d)
+                let along = if g.name == "large_diameter" { 1.0 } else { 0.80 };
+                let local = Vector3::new(along * dims.palm_length, 0.0, -palm_surface);
                 (r, local, v3(center) + rest - n * (radius + GAP))
             }
         }
@@ -433,6 +446,32 @@ pub fn compute(
         let n = v3(n);
         let goal = v3(q) + rest + n * GAP;
         let (x, cost) = pad_ik(model, &mut data, &p.digits[0], 0, goal, -n, &qadr, (&ids.digit_geoms[0], &obstacles));
+        ik_cost += cost;
+        for (joint, v) in p.digits[0].iter_mut().zip(x) {
+            joint.2 = v.to_degrees();
+        }
+        need[0] = -0.003;
+    }
+    // 4d. a large diameter: the thumb pad onto the cylinder's wrist side, turned 20 degrees
+    //     from it away from the palm, level with the fingers' closed pads, by inverse
+    //     kinematics. On the can (`synergrasp check`, the thumb then opening 45 degrees out
+    //     of the palm), every goal from 0 to 45 degrees away held with the knuckles at 0.9 to
+    //     1.1 palm lengths; 20 degrees at 1.0 had the smallest inverse-kinematics miss among
+    //     the holds (0.35) in a first trial of the thumb's present axes (the abduction then
+    //     after the flexion).
+    if let GraspTarget::Wrap { center, axis, radius, .. } = *target
+        && g.name == "large_diameter"
+    {
+        let ax = v3(axis).normalize();
+        let fingers: Vec<Vector3<f64>> = closed_finger_pads(&mut data, &p).into_iter().map(|(_, s)| s).collect();
+        let fmean = fingers.iter().sum::<Vector3<f64>>() / fingers.len().max(1) as f64;
+        let on_axis = v3(center) + rest;
+        let c = on_axis + ax * ax.dot(&(fmean - on_axis));
+        let turn = (-20f64).to_radians();
+        let u = (r * -Vector3::x() * turn.cos() + r * Vector3::z() * turn.sin()).normalize();
+        let (q, n) = object.nearest_surface_point((c + u * 1.5 * radius - rest).into());
+        let n = v3(n);
+        let (x, cost) = pad_ik(model, &mut data, &p.digits[0], 0, v3(q) + rest + n * GAP, -n, &qadr, (&ids.digit_geoms[0], &obstacles));
         ik_cost += cost;
         for (joint, v) in p.digits[0].iter_mut().zip(x) {
             joint.2 = v.to_degrees();

@@ -28,9 +28,9 @@
         <site name="rh_palm_distal_radial_site" size="0.019237 0.019464 0.005835" pos="0 0 -0.002835"/>
       </body>
       <body gravcomp="1" name="rh_thumb_mc" pos="0.021546 0.033264 -0.005528" quat="0.901757 0.3105 0.0979 0.284323">
+        <joint name="rh_thumb_cmc_abd" axis="0 0.788011 -0.615661" range="0 90"/>
         <joint name="rh_thumb_cmc_flex" axis="0 -0.615661 -0.788011" range="-20 50"/>
-        <joint name="rh_thumb_cmc_abd" axis="-0.819152 0.451984 -0.353129" range="0 90"/>
-        <joint name="rh_thumb_cmc_rot" axis="-1 0 0" range="-45 45"/>
+        <joint name="rh_thumb_cmc_rot" axis="-1 0 0" range="-45 120"/>
         <geom name="rh_thumb_mc" fromto="0 0 0 0.047439 0 0" size="0.010811"/>
         <body gravcomp="1" name="rh_thumb_pp" pos="0.047439 0 0">
           <joint name="rh_thumb_mcp" range="-10 60"/>
