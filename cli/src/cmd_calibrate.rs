@@ -27,7 +27,7 @@ pub struct CalibrateArgs {
     #[arg(long, value_enum, default_value_t)]
     pub coactivation: crate::CoactivationArg,
     /// Calibrate only this object's grasps (repeat for several); the other objects' entries are
-    /// copied from the table the library embeds. Default: every object (in parallel: 6 min 55 s on 2 cores).
+    /// copied from the table the library embeds. Default: every object (in parallel: 11 min on 2 cores).
     #[arg(long = "object", value_name = "NAME")]
     pub objects: Vec<String>,
 }
@@ -59,7 +59,8 @@ pub struct CalibrateArgs {
 /// the next); then the single trial's order. The rule-based place (offset 0) is kept when none
 /// holds.
 ///
-/// Why the demonstrations (`synergrasp demos` with the table of each calibration): ranked by
+/// Why the demonstrations (`synergrasp demos` with the table of each calibration, measured
+/// before the thumb's CMC axes changed): ranked by
 /// the single trial, 281 of the default recording's 747 attempts dropped the object, and 8
 /// static synergies reproduced it to 0.717 N (12 components for 95 % of the variance); ranked by
 /// the demonstrations, 150 of 616 (the recorder stops once every quota is met), and 0.590 N

@@ -343,7 +343,8 @@ pub fn compute(
     //    until just before contact
     let mut p = p;
     // an inverse-kinematics posture is kept unless it penetrates more than 3 mm: closing it
-    // from open by bisection would move the pad off its target. So 15 of the 42 pre-shapes start
+    // from open by bisection would move the pad off its target. So (measured before the thumb's
+    // CMC axes changed) 15 of the 42 pre-shapes start
     // with a digit 3 mm inside the object, reading up to 5.7 N (`start_clearance`, an example of
     // the policies crate), and 123 of the 466 recorded grasps read over 0.5 N at their first
     // step (up to 7 N). Closing those digits too until GAP short of the object (every start

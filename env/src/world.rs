@@ -280,10 +280,10 @@ impl World {
     /// for the sensed contacts to carry it (friction and support are at most the normal forces
     /// they come with, with friction coefficients up to 1). A grasp that hangs the object on a
     /// part without a sensor fails it: the bowl's parallel extension held the bowl on the
-    /// thumb's metacarpal with every reading 0, while every held demonstration of the shipped
-    /// data set reads at least 3.3 times its object's nominal weight at its last step (its
-    /// `forces[:, -1]` summed, times `max_force_n`, against the mass `synergrasp list objects`
-    /// gives; the demonstrations scale the mass by 0.8 to 1.25).
+    /// thumb's metacarpal with every reading 0 (before the thumb's CMC axes changed), while every
+    /// held demonstration of the shipped data set reads at least 3.1 times its object's nominal
+    /// weight at its last step (its `forces[:, -1]` summed, times `max_force_n`, against the
+    /// mass `synergrasp list objects` gives; the demonstrations scale the mass by 0.8 to 1.25).
     pub fn touch_carries_the_weight(&self) -> bool {
         self.touch().iter().sum::<f64>() >= self.object_weight()
     }
