@@ -92,12 +92,6 @@ fn posture(g: &GraspType) -> Posture {
     let thumb_around = thumb([29.79, 0.61, 44.47, 0.0, 0.0], [39.34, 38.40, 17.84, 20.0, 10.0]);
     let thumb_away = thumb([0.0, -15.0, 0.0, 0.0, 0.0], [0.0, -15.0, 0.0, 0.0, 0.0]);
     let (thumb, fingers): (DigitPosture, DigitPosture) = match g.family {
-        // a wrap's thumb opens in the palm plane, spread radially, and closes over the fingers
-        // as `thumb_over`: opened as `thumb_over` (40 degrees in front of the palm) it stood in
-        // the object, 22 mm deep in the bottle and 20 mm in the hammer's handle, and the palm was
-        // backed off 2 to 2.4 cm, so that only the fingertips reached the object and pushed it
-        // out of the hand (measured at the rule-based place; with it the hammer's two wraps hold
-        // from 34 and 43 of the calibration's 75 offsets, none before)
         // a large diameter: the thumb closes abducted out of the palm, round the cylinder's
         // wrist side opposite the fingers (its closed posture by inverse kinematics, step 4d),
         // from open in the palm plane, as in the other wraps: opened 45 degrees out of the palm
@@ -105,6 +99,12 @@ fn posture(g: &GraspType) -> Posture {
         // and the calibration found holds from 19, 12 and 4 of its 150 offsets on the can, the
         // bottle and the pitcher, from 26, 87 and 23 with this
         Family::Wrap if g.name == "large_diameter" => (thumb([0.0, -15.0, 0.0, 0.0, 0.0], [45.0, 0.0, 0.0, 40.0, 20.0]), finger((0.0, 90.0), (0.0, 100.0), (0.0, 80.0))),
+        // a wrap's thumb opens in the palm plane, spread radially, and closes over the fingers
+        // as `thumb_over`: opened as `thumb_over` (its metacarpal 22 degrees out of the palm)
+        // it stood in the object, 22 mm deep in the bottle and 20 mm in the hammer's handle, and
+        // the palm was backed off 2 to 2.4 cm, so that only the fingertips reached the object
+        // and pushed it out of the hand (measured at the rule-based place; with it the hammer's
+        // two wraps hold from 34 and 43 of the calibration's 75 offsets, none before)
         Family::Wrap => (thumb([0.0, -20.0, 21.0, 0.0, 0.0], over_closed), finger((0.0, 90.0), (0.0, 100.0), (0.0, 80.0))),
         // a hook: the knuckles stay nearly straight and the middle and distal joints curl round
         // the handle, placed in their crook (step 2). Closing the knuckles to 60 degrees, with

@@ -458,9 +458,11 @@ fn the_pads_place_brings_the_pads_closer_to_their_targets() {
 
 /// A wrap's pre-shape puts the palm on the part: the open hand is backed off from the rule-based
 /// place only as far as the palm pads stand out of the palm (4.4 mm). Its thumb opens in the palm
-/// plane; opened 40 degrees in front of the palm it stood 22 mm deep in the bottle and 20 mm in
-/// the hammer's handle, the palm was backed off 2 to 2.4 cm, and only the fingertips reached the
-/// part (with that thumb this test fails on the pitcher's handle first: 6.8 mm).
+/// plane; opened 40 degrees in front of the palm (on the CMC's earlier axes) it stood 22 mm deep
+/// in the bottle and 20 mm in the hammer's handle, the palm was backed off 2 to 2.4 cm, and only
+/// the fingertips reached the part (with that thumb this test fails on the pitcher's handle
+/// first: 6.8 mm). The large diameter's thumb opens in the palm plane too: opened 45 degrees
+/// out of it, the palm stood 59 mm off the pitcher and 42 mm off the bottle.
 #[test]
 fn wrap_pre_shapes_put_the_palm_on_the_part() {
     use synergrasp_synergies::taxonomy::Family;
