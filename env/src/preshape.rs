@@ -64,7 +64,8 @@ struct Posture {
 /// between the thumb pad and the pad it opposes in the closed finger posture plus the
 /// misalignment of their normals (a development script; the values are kept here, not
 /// recomputed). They were found on the CMC's earlier axes (see `hand`) and are given here as
-/// their exact equivalents on the present ones: the same metacarpal orientation, to 1e-12.
+/// their equivalents on the present ones: the same metacarpal orientation (solved by least
+/// squares to a residual under 1e-11, written to 0.01 degrees).
 fn thumb(open: [f64; 5], closed: [f64; 5]) -> DigitPosture {
     ["cmc_abd", "cmc_flex", "cmc_rot", "mcp", "ip"].iter().zip(open.iter().zip(closed)).map(|(j, (o, c))| (*j, *o, c)).collect()
 }
