@@ -344,15 +344,26 @@ pub fn compute(
     //    until just before contact
     let mut p = p;
     // an inverse-kinematics posture is kept unless it penetrates more than 3 mm: closing it
-    // from open by bisection would move the pad off its target. So (measured before the thumb's
-    // CMC axes changed) 15 of the 42 pre-shapes start
-    // with a digit 3 mm inside the object, reading up to 5.7 N (`start_clearance`, an example of
-    // the policies crate), and 123 of the 466 recorded grasps read over 0.5 N at their first
-    // step (up to 7 N). Closing those digits too until GAP short of the object (every start
-    // clear, 15 grasps over 0.5 N, none over 1.7 N), recalibrated: 31 pairs still hold, but 22
-    // instead of 25 track, 208 instead of 150 attempts drop the object (8 of them unstable), and
-    // the static error stays (0.597 N instead of 0.590 N). Not taken.
+    // from open by bisection would move the pad off its target. So (measured before the
+    // thumb's CMC axes changed) 15 of the 42 pre-shapes start with a digit 3 mm inside the
+    // object, reading up to 5.7 N (`start_clearance`, an example of the policies crate), and 123
+    // of the 466 recorded grasps read over 0.5 N at their first step (up to 7 N). Closing those
+    // digits too until GAP short of the object (every start clear, 15 grasps over 0.5 N, none
+    // over 1.7 N), recalibrated: 31 pairs still hold, but 22 instead of 25 track, 208 instead of
+    // 150 attempts drop the object (8 of them unstable), and the static error stays (0.597 N
+    // instead of 0.590 N). Not taken.
     let mut need = [GAP; 5];
+    // puts digit d's pad onto a goal (its surface point and the normal the pad is to face) by
+    // inverse kinematics: the result is the digit's closed posture, which may then start up to
+    // 3 mm inside the object (see above); `keep_clear`: what the digit's other geoms must not touch
+    let mut place_pad = |data: &mut MjData<&MjModel>, p: &mut Posture, d: usize, goal: Vector3<f64>, normal: Vector3<f64>, keep_clear: &[usize]| {
+        let (x, cost) = pad_ik(model, data, &p.digits[d], d, goal, normal, &qadr, (&ids.digit_geoms[d], keep_clear));
+        ik_cost += cost;
+        for (joint, v) in p.digits[d].iter_mut().zip(x) {
+            joint.2 = v.to_degrees();
+        }
+        need[d] = -0.003;
+    };
     if let GraspTarget::Pinch { center, opposition, width, .. } = *target {
         let c = v3(center) + rest;
         let o = v3(opposition).normalize();
@@ -381,12 +392,7 @@ pub fn compute(
             // between the wrong phalanges; with more digits the IK keeps to the pads alone
             // (measured: the clearance term loses the 3- and 4-finger holds).
             let keep_clear: &[usize] = if fingers.len() <= 2 { &obstacles } else { &[] };
-            let (x, cost) = pad_ik(model, &mut data, &p.digits[d], d, goal, normal, &qadr, (&ids.digit_geoms[d], keep_clear));
-            ik_cost += cost;
-            for (joint, v) in p.digits[d].iter_mut().zip(x) {
-                joint.2 = v.to_degrees();
-            }
-            need[d] = -0.003;
+            place_pad(&mut data, &mut p, d, goal, normal, keep_clear);
         }
     }
     // the loaded fingers' distal pad sites in their closed posture (the state is restored)
@@ -420,12 +426,7 @@ pub fn compute(
             let u = (out - a * a.dot(&out)).normalize();
             let (q, n) = object.nearest_surface_point((c + u * 1.5 * radius - rest).into());
             let n = v3(n);
-            let (x, cost) = pad_ik(model, &mut data, &p.digits[d], d, v3(q) + rest + n * GAP, -n, &qadr, (&ids.digit_geoms[d], &[]));
-            ik_cost += cost;
-            for (joint, v) in p.digits[d].iter_mut().zip(x) {
-                joint.2 = v.to_degrees();
-            }
-            need[d] = -0.003;
+            place_pad(&mut data, &mut p, d, v3(q) + rest + n * GAP, -n, &[]);
         }
     }
     // 4c. a sphere grasp: the thumb opposes the fingers, its pad onto the object's surface on
@@ -447,12 +448,7 @@ pub fn compute(
         let (q, n) = object.nearest_surface_point((c + u * 1.5 * radius - rest).into());
         let n = v3(n);
         let goal = v3(q) + rest + n * GAP;
-        let (x, cost) = pad_ik(model, &mut data, &p.digits[0], 0, goal, -n, &qadr, (&ids.digit_geoms[0], &obstacles));
-        ik_cost += cost;
-        for (joint, v) in p.digits[0].iter_mut().zip(x) {
-            joint.2 = v.to_degrees();
-        }
-        need[0] = -0.003;
+        place_pad(&mut data, &mut p, 0, goal, -n, &obstacles);
     }
     // 4d. a large diameter: the thumb pad onto the cylinder's wrist side, turned 20 degrees
     //     from it away from the palm, level with the fingers' closed pads, by inverse
@@ -473,12 +469,7 @@ pub fn compute(
         let u = (r * -Vector3::x() * turn.cos() + r * Vector3::z() * turn.sin()).normalize();
         let (q, n) = object.nearest_surface_point((c + u * 1.5 * radius - rest).into());
         let n = v3(n);
-        let (x, cost) = pad_ik(model, &mut data, &p.digits[0], 0, v3(q) + rest + n * GAP, -n, &qadr, (&ids.digit_geoms[0], &obstacles));
-        ik_cost += cost;
-        for (joint, v) in p.digits[0].iter_mut().zip(x) {
-            joint.2 = v.to_degrees();
-        }
-        need[0] = -0.003;
+        place_pad(&mut data, &mut p, 0, v3(q) + rest + n * GAP, -n, &obstacles);
     }
     for d in 0..5 {
         let (mut lo, mut hi) = (0.0, 1.0);
