@@ -143,8 +143,8 @@ fn robustness_seed(i: u64) -> u64 {
 /// force does not count as holding: it starts by crushing the object instead of from just
 /// before contact. (The pre-shape lets a digit placed by inverse kinematics overlap the object
 /// by up to 3 mm, so that the pad stays on its target, see `preshape::compute`; at the shipped
-/// pre-shapes that gives starting readings of up to 5.7 N, the wood block's prismatic 3 finger.
-/// Without this bound the calibration chose an offset of the screwdriver's prismatic 2 finger
+/// pre-shapes that gives starting readings of up to 5.2 N, the can's precision disk
+/// (`start_clearance`, an example of the policies crate). Without this bound the calibration chose an offset of the screwdriver's prismatic 2 finger
 /// whose index and middle proximal phalanges started 2.6 and 1.8 mm inside the shaft, at 58 N,
 /// which became the recording's largest force, 71 N against 32 N.)
 const START_FORCE_FACTOR: f64 = 2.0;

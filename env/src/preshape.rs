@@ -242,8 +242,8 @@ pub fn compute(
                 (r, pip - Vector3::new(reach, 0.0, reach), v3(center) + rest)
             } else {
                 // a large diameter lies at the knuckles, so that the thumb's base stands clear of
-                // its wrist side (on the can, 0.8 palm lengths held with no thumb goal, 0.9 to
-                // 1.1 with all, see step 4d)
+                // its wrist side (on the can, 0.8 palm lengths held with no thumb goal in a first
+                // trial of the present axes, 0.9 to 1.1 with every goal tried, see step 4d)
                 let along = if g.name == "large_diameter" { 1.0 } else { 0.80 };
                 let local = Vector3::new(along * dims.palm_length, 0.0, -palm_surface);
                 (r, local, v3(center) + rest - n * (radius + GAP))
