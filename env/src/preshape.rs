@@ -302,8 +302,17 @@ pub fn compute(
                 .collect();
             let fmean = fingers.iter().sum::<Vector3<f64>>() / fingers.len() as f64;
             // the palm faces along the approach; the thumb-to-fingers direction turns onto the
-            // opposition axis as far as that allows
-            let r = frame(-Vector3::z(), fmean - thumb, v3(approach), v3(opposition));
+            // opposition axis as far as that allows. With the thumb abducted against a row of
+            // three or four fingertips (the prismatic 3 and 4 finger), the palm's long axis does
+            // instead, so that the row of knuckles lies across the opposition, along the face the
+            // pads go onto: turned by the thumb-to-fingers direction, the box's row lay 38 degrees
+            // off its face, the ring and little pads in the air, and its prismatic 4 finger held
+            // on the middle finger's proximal phalanx (the recording's static k = 8 error 1.558 %
+            // of F_max, 11 components for 95 %; with this 1.332 % and 10). The parallel extension
+            // (thumb adducted) keeps the old frame: turned so, its four pads reached the box but
+            // the thumb carried 20 % of its target, and its grasps' error rose from 0.70 to 1.15 %
+            let along = if fingers.len() >= 3 && g.thumb_abducted { Vector3::x() } else { fmean - thumb };
+            let r = frame(-Vector3::z(), along, v3(approach), v3(opposition));
             (r, (thumb + fmean) / 2.0, v3(center) + rest)
         }
     };
@@ -414,7 +423,11 @@ pub fn compute(
     //     Closing the fixed posture, the fingertips reached down past the jar lid's 2.5 cm rim
     //     onto the jar and the can's precision disk held from none of the calibration's offsets;
     //     with this the can's and the jar lid's hold (`synergrasp check`: 29 of 41 held instead
-    //     of 28; the bowl's, which held with one phalanx off its pattern, no longer does)
+    //     of 28; the bowl's, which held with one phalanx off its pattern, no longer does).
+    //     The rest of each finger keeps clear of the object and its support: reaching a pad
+    //     onto the rim, the ring finger's proximal phalanx pressed the jar lid's rim with 8 to
+    //     13 N that no target asked for (precision disk grasps' static error 2.07 % of F_max,
+    //     1.30 % with this)
     let precision_disk = g.family == Family::Disk && g.class == synergrasp_synergies::taxonomy::GraspClass::Precision;
     if let GraspTarget::Around { center, radius, approach, .. } = *target
         && precision_disk
@@ -426,7 +439,7 @@ pub fn compute(
             let u = (out - a * a.dot(&out)).normalize();
             let (q, n) = object.nearest_surface_point((c + u * 1.5 * radius - rest).into());
             let n = v3(n);
-            place_pad(&mut data, &mut p, d, v3(q) + rest + n * GAP, -n, &[]);
+            place_pad(&mut data, &mut p, d, v3(q) + rest + n * GAP, -n, &obstacles);
         }
     }
     // 4c. a sphere grasp: the thumb opposes the fingers, its pad onto the object's surface on
