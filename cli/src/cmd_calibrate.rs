@@ -51,10 +51,11 @@ pub struct CalibrateArgs {
 /// [`ROBUSTNESS_DEMOS`] demonstrations. The winner is, in this order
 /// ([`Candidate::better_than`]): one that tracks its targets (`HoldTrial::tracks`: the loaded
 /// channels in steady contact within 10 %, what issue #2 asks of the hold trial); the one
-/// whose demonstrations hold most often; one that holds on the grasp's own pattern
-/// (`HoldTrial::on_pattern`: it tracks and under 10 % of the force lands on channels without a
-/// target; an offset that holds by pressing with phalanges the grasp type does not load records
-/// forces off its pattern); the one whose held demonstrations' forces spread least (the RMS
+/// whose demonstrations hold most often, up to [`ENOUGH_HELD`] of them; one that holds on the
+/// grasp's own pattern (`HoldTrial::on_pattern`: it tracks and under 10 % of the force lands on
+/// channels without a target; an offset that holds by pressing with phalanges the grasp type
+/// does not load records forces off its pattern); the one whose held demonstrations' forces
+/// spread least (the RMS
 /// distance from their mean pattern: a place where the same phalanges touch from one grasp to
 /// the next); then the single trial's order. The rule-based place (offset 0) is kept when none
 /// holds.
@@ -129,8 +130,18 @@ const MIN_SUPPORT: usize = 2;
 /// ([`robustness_seed`]), not the recording's.
 pub const ROBUSTNESS_DEMOS: u64 = 8;
 
+/// Demonstrations (of [`ROBUSTNESS_DEMOS`]) a candidate must hold in for the calibration to
+/// rank it by the consistency of its forces rather than by how often it holds: the data set
+/// keeps only held grasps, and the static synergies reproduce it by what its grasps share.
+/// Ranked by the most held demonstrations (of 8), the default recording dropped 71 of 537
+/// attempts and 8 static synergies reproduced it to 1.223 % of F_max (0.502 N, 9 components
+/// for 95 %); with 6 of 8 enough, 106 of 572 and 1.028 % (0.422 N, 9); with 5, 134 of 600 and
+/// 1.039 % (0.418 N, F_max 40.21 N instead of 41.07 N).
+pub const ENOUGH_HELD: u64 = 6;
+
 /// How many of a pair's candidates, best first by the single trial ([`Candidate::trial_key`]),
-/// get the [`ROBUSTNESS_DEMOS`] demonstrations.
+/// get the [`ROBUSTNESS_DEMOS`] demonstrations. (18 candidates: the recording's static error
+/// 1.020 % instead of 1.028 %, and the calibration 11 min 57 s instead of 10 min 25 s.)
 pub const ROBUSTNESS_CANDIDATES: usize = 12;
 
 /// The seed of the calibration's demonstration `i` (a range of its own: the recording's seeds
@@ -174,12 +185,12 @@ impl Candidate {
         (self.tracks, self.support >= MIN_SUPPORT, self.on, self.support)
     }
 
-    /// The calibration's order: tracking first, then the most held demonstrations, then on
-    /// pattern, then the smallest spread of their forces, then the single trial's order
-    /// ([`trial_key`](Self::trial_key)), then the smallest displacement; on a tie the earlier
-    /// candidate stays.
+    /// The calibration's order: tracking first, then the most held demonstrations up to
+    /// [`ENOUGH_HELD`] (more do not count), then on pattern, then the smallest spread of their
+    /// forces, then the single trial's order ([`trial_key`](Self::trial_key)), then the
+    /// smallest displacement; on a tie the earlier candidate stays.
     fn better_than(&self, other: &Candidate) -> bool {
-        let key = |c: &Candidate| (c.tracks, c.demos_held, c.on);
+        let key = |c: &Candidate| (c.tracks, c.demos_held.min(ENOUGH_HELD), c.on);
         key(self)
             .cmp(&key(other))
             .then(other.spread_n.total_cmp(&self.spread_n))
@@ -304,8 +315,12 @@ mod tests {
     fn candidates_rank_tracking_then_demonstrations_then_pattern_then_spread_then_the_single_trial() {
         // tracking beats a well-supported offset that does not track, even with more held demonstrations
         assert!(c(true, false, 0, 0.009).better_than(&Candidate { demos_held: 8, spread_n: 0.5, ..c(false, true, 6, 0.001) }));
-        // then more held demonstrations, whatever the pattern and the lattice support
-        assert!(Candidate { demos_held: 8, ..c(true, false, 0, 0.009) }.better_than(&Candidate { demos_held: 7, spread_n: 0.5, ..c(true, true, 6, 0.001) }));
+        // then more held demonstrations, whatever the pattern and the lattice support, up to
+        // ENOUGH_HELD: beyond it more do not count, and the pattern and the spread decide
+        assert!(Candidate { demos_held: ENOUGH_HELD, ..c(true, false, 0, 0.009) }.better_than(&Candidate { demos_held: ENOUGH_HELD - 1, spread_n: 0.5, ..c(true, true, 6, 0.001) }));
+        assert!(Candidate { demos_held: ENOUGH_HELD, ..c(true, true, 0, 0.009) }.better_than(&Candidate { demos_held: 8, ..c(true, false, 6, 0.001) }));
+        assert!(d(ENOUGH_HELD, 1.0, 0).better_than(&d(8, 1.5, 6)));
+        assert!(d(8, 1.0, 0).better_than(&d(ENOUGH_HELD, 1.5, 6)));
         // then on pattern
         assert!(Candidate { demos_held: 8, spread_n: 2.0, ..c(true, true, 0, 0.009) }.better_than(&Candidate { demos_held: 8, spread_n: 0.5, ..c(true, false, 6, 0.001) }));
         // then the smaller spread, whatever the lattice support

@@ -24,7 +24,7 @@
 //!
 //! | mode | fixed object: loaded channels in contact within 10 % | grasps held of 44 (41 for the other modes) | held on their own pattern |
 //! |---|---|---|---|
-//! | co-activation in pad grasps (default) | 146 of 224 | 35 | 17 |
+//! | co-activation in pad grasps (default) | 138 of 215 | 35 | 18 |
 //! | co-activation always | 139 of 193 | 20 | 8 |
 //! | never | 96 of 182 | 25 | 5 |
 //! | extensors | 158 of 191 | 18 | 9 |
@@ -35,8 +35,11 @@
 //! rim, with the distal touch sites reaching round the whole knuckle and the bowl's wall closed,
 //! with the hook's fingers curled round the handle and the mug's precision disk afforded, and
 //! with offsets chosen by how often the calibration's demonstrations hold, and with the thumb's
-//! CMC abducting out of the palm (the large diameter afforded by the can and the bottle too);
-//! 23 of the 35 track. Before the last, 135 of 199, 31 of 42 and 15, 25 of the 31 tracking;
+//! CMC abducting out of the palm (the large diameter afforded by the can and the bottle too),
+//! with the prismatic 3 and 4 finger's row of fingertips turned onto the face, the precision
+//! disk's other phalanges kept clear of the object, and the calibration ranking by the spread
+//! of the demonstrations' forces once 6 of 8 hold; 20 of the 35 track. Before the last three,
+//! 146 of 224, 35 and 17, 23 tracking; before the thumb's change, 135 of 199, 31 of 42 and 15, 25 of the 31 tracking;
 //! before the one before it, 141 of 213, 31 and 16 (the calibration by the single trial); before the
 //! two before it, 136 of 208, 29 of 41 and 15; before the three before them, 133 of 206, 28 and 15 (the table said 209, a
 //! count from an earlier commit); before the first two, 120 of 189, 25 held and 13 on their own

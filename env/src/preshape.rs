@@ -308,9 +308,10 @@ pub fn compute(
             // pads go onto: turned by the thumb-to-fingers direction, the box's row lay 38 degrees
             // off its face, the ring and little pads in the air, and its prismatic 4 finger held
             // on the middle finger's proximal phalanx (the recording's static k = 8 error 1.558 %
-            // of F_max, 11 components for 95 %; with this 1.332 % and 10). The parallel extension
-            // (thumb adducted) keeps the old frame: turned so, its four pads reached the box but
-            // the thumb carried 20 % of its target, and its grasps' error rose from 0.70 to 1.15 %
+            // of F_max, 11 components for 95 %; with this, the parallel extension turned too,
+            // 1.332 % and 10). The parallel extension (thumb adducted) keeps the old frame:
+            // turned so, its four pads reached the box but the thumb carried 20 % of its target,
+            // and its grasps' error rose from 0.70 to 1.15 %
             let along = if fingers.len() >= 3 && g.thumb_abducted { Vector3::x() } else { fmean - thumb };
             let r = frame(-Vector3::z(), along, v3(approach), v3(opposition));
             (r, (thumb + fmean) / 2.0, v3(center) + rest)

@@ -96,7 +96,7 @@ fn analysed_grasps_track_their_targets_while_holding() {
         ("box", "parallel_extension"),
         ("box", "palmar_pinch"),
         ("wood_block", "palmar_pinch"),
-        ("wood_block", "prismatic_3_finger"),
+        ("box", "prismatic_3_finger"),
         ("jar_lid", "power_disk"),
     ];
     for (object, grasp) in pairs {
@@ -115,7 +115,7 @@ fn analysed_grasps_track_their_targets_while_holding() {
 /// pattern, the calibration chose one (`synergrasp calibrate`): the loaded channels in contact
 /// track within 10 % and less than 10 % of the force lands on channels without a target. These
 /// are the pairs with such an offset, with the default control (co-activation in the pad
-/// grasps): 17 of the 35 that hold, the can's large diameter among them.
+/// grasps): 18 of the 35 that hold, the can's large diameter among them.
 #[test]
 fn calibrated_pre_shapes_hold_on_their_own_pattern_where_one_does() {
     let pairs = [
@@ -123,6 +123,7 @@ fn calibrated_pre_shapes_hold_on_their_own_pattern_where_one_does() {
         ("marker", "tip_pinch"),
         ("tennis_ball", "power_sphere"),
         ("tennis_ball", "tripod"),
+        ("tennis_ball", "prismatic_3_finger"),
         ("can", "large_diameter"),
         ("screwdriver", "small_diameter"),
         ("screwdriver", "prismatic_2_finger"),
@@ -190,15 +191,17 @@ fn the_palmar_pinch_turns_the_pads_towards_each_other() {
 }
 
 /// Each touch sensor reads the whole normal force on its phalanx, knuckles included: at the end
-/// of the hold trials in which a knuckle carries load (the wood block's prismatic 3 finger
-/// presses it with the ring's MCP knuckle, 5.9 N at the proximal end of ring_pp; the box's
-/// prismatic 4 finger with the middle finger's, 4.9 N), the reading of every finger channel
-/// equals the summed normal force of its geoms' contacts. (Until the thumb's CMC axes changed,
-/// the card's lateral grasp and the wood block's tip pinch loaded knuckles; they no longer do.)
+/// of the hold trials in which a knuckle carries load (the can's large diameter presses it with
+/// the middle finger's PIP knuckle, 6.1 N on the proximal end cap of middle_mp; the marker's
+/// tripod with the index's, 2.5 N), the reading of every finger channel equals the summed
+/// normal force of its geoms' contacts. (The wood block's prismatic 3 finger and the box's
+/// prismatic 4 finger loaded MCP knuckles until their row of fingertips was turned onto the
+/// face, see `preshape`; the card's lateral grasp and the wood block's tip pinch until the
+/// thumb's CMC axes changed.)
 #[test]
 fn touch_sensors_read_the_force_on_the_knuckles_too() {
     use mujoco_rs::mujoco_c::mj_contactForce;
-    for (object, grasp, knuckle) in [("wood_block", "prismatic_3_finger", "ring_pp"), ("box", "prismatic_4_finger", "middle_pp")] {
+    for (object, grasp, knuckle) in [("can", "large_diameter", "middle_mp"), ("marker", "tripod", "index_mp")] {
         let mut w = world(object);
         w.hold_trial(grasp, 5.0).unwrap();
         let m = w.model();
