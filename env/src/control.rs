@@ -39,7 +39,8 @@
 //! with the prismatic 3 and 4 finger's row of fingertips turned onto the face, the precision
 //! disk's other phalanges kept clear of the object, and the calibration ranking by the spread
 //! of the demonstrations' forces once 6 of 8 hold; 20 of the 35 track. Before the last three,
-//! 146 of 224, 35 and 17, 23 tracking; before the thumb's change, 135 of 199, 31 of 42 and 15, 25 of the 31 tracking;
+//! 146 of 224, 35 and 17, 23 tracking; before the thumb's change, 135 of 199, 31 of 42 and 15,
+//! 25 of the 31 tracking;
 //! before the one before it, 141 of 213, 31 and 16 (the calibration by the single trial); before the
 //! two before it, 136 of 208, 29 of 41 and 15; before the three before them, 133 of 206, 28 and 15 (the table said 209, a
 //! count from an earlier commit); before the first two, 120 of 189, 25 held and 13 on their own
