@@ -192,8 +192,8 @@ fn the_palmar_pinch_turns_the_pads_towards_each_other() {
 
 /// Each touch sensor reads the whole normal force on its phalanx, knuckles included: at the end
 /// of the hold trials in which a knuckle carries load (the can's large diameter presses it with
-/// the middle finger's PIP knuckle, 6.1 N on the proximal end cap of middle_mp; the marker's
-/// tripod with the index's, 2.5 N), the reading of every finger channel equals the summed
+/// the middle finger's PIP knuckle, 5.5 N on the proximal end cap of middle_mp; the marker's
+/// tripod with the index's, 3.0 N), the reading of every finger channel equals the summed
 /// normal force of its geoms' contacts. (The wood block's prismatic 3 finger and the box's
 /// prismatic 4 finger loaded MCP knuckles until their row of fingertips was turned onto the
 /// face, see `preshape`; the card's lateral grasp and the wood block's tip pinch until the
