@@ -428,7 +428,8 @@ pub fn compute(
     //     The rest of each finger keeps clear of the object and its support: reaching a pad
     //     onto the rim, the ring finger's proximal phalanx pressed the jar lid's rim with 8 to
     //     13 N that no target asked for (precision disk grasps' static error 2.07 % of F_max,
-    //     1.30 % with this)
+    //     1.30 % with this; both recordings with the parallel extension turned as the prismatic
+    //     grasps, see the pinch frame)
     let precision_disk = g.family == Family::Disk && g.class == synergrasp_synergies::taxonomy::GraspClass::Precision;
     if let GraspTarget::Around { center, radius, approach, .. } = *target
         && precision_disk
