@@ -39,8 +39,7 @@ fn counted<T>(f: impl FnOnce() -> T) -> (T, usize) {
     (r, COUNT.load(Ordering::SeqCst))
 }
 
-// one test function: the counter is global, tests of one binary run in parallel
-#[test]
+// one binary without libtest (harness = false, see main): the counter is global
 fn steps_allocate_nothing() {
     for at in [ActionType::Dynamic, ActionType::Static, ActionType::Raw] {
         let mut env = GraspEnv::new(EnvConfig { action_type: at, ..EnvConfig::default() }).unwrap();
@@ -97,4 +96,11 @@ fn steps_allocate_nothing() {
         });
         assert_eq!(n, 0, "VecEnv: {n} allocations in 630 batch steps");
     });
+}
+
+// harness = false (Cargo.toml): libtest's main thread allocates while it waits for a test
+// (4 allocations, seen in CI), and the counter counts every thread
+fn main() {
+    steps_allocate_nothing();
+    println!("test steps_allocate_nothing ... ok");
 }

@@ -24,7 +24,6 @@ unsafe impl GlobalAlloc for Counting {
 #[global_allocator]
 static GLOBAL: Counting = Counting;
 
-#[test]
 fn epsilon_allocates_nothing_after_warm_up() {
     let mut rng = rng(11);
     let probs: Vec<_> = (0..16)
@@ -45,4 +44,11 @@ fn epsilon_allocates_nothing_after_warm_up() {
     let after = ALLOCS.load(Ordering::Relaxed);
     assert!(sum > 0.0);
     assert_eq!(after - before, 0, "allocations in {} warm calls", probs.len());
+}
+
+// harness = false (Cargo.toml): libtest's main thread allocates while it waits for a test
+// (4 allocations, seen in CI), and the counter counts every thread
+fn main() {
+    epsilon_allocates_nothing_after_warm_up();
+    println!("test epsilon_allocates_nothing_after_warm_up ... ok");
 }

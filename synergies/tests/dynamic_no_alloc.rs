@@ -8,7 +8,6 @@ use synergrasp_synergies::dynamic::{DynamicConfig, DynamicModel};
 mod counting_alloc;
 use counting_alloc::ALLOCS;
 
-#[test]
 fn decoder_step_does_not_allocate() {
     let m = DynamicModel::init(&DynamicConfig::default(), 32.4);
     let mut dec = m.decoder();
@@ -28,4 +27,11 @@ fn decoder_step_does_not_allocate() {
     assert!(acc.is_finite());
     assert!(before > 0, "the counting allocator is in use");
     assert_eq!(after - before, 0, "allocations in reset/step");
+}
+
+// harness = false (Cargo.toml): libtest's main thread allocates while it waits for a test
+// (4 allocations, seen in CI), and the counter counts every thread
+fn main() {
+    decoder_step_does_not_allocate();
+    println!("test decoder_step_does_not_allocate ... ok");
 }

@@ -12,7 +12,6 @@ use synergrasp_synergies::static_model::{StaticConfig, StaticModel};
 mod counting_alloc;
 use counting_alloc::ALLOCS;
 
-#[test]
 fn decoder_and_gmr_do_not_allocate() {
     let ds = common::synthetic_dataset(&["tripod", "lateral"], 10, 2);
     let (m, _) = StaticModel::fit(&ds, &StaticConfig::default()).unwrap();
@@ -33,4 +32,11 @@ fn decoder_and_gmr_do_not_allocate() {
     assert!(acc.is_finite());
     assert!(before > 0, "the counting allocator is in use");
     assert_eq!(after - before, 0, "allocations on the hot path");
+}
+
+// harness = false (Cargo.toml): libtest's main thread allocates while it waits for a test
+// (4 allocations, seen in CI), and the counter counts every thread
+fn main() {
+    decoder_and_gmr_do_not_allocate();
+    println!("test decoder_and_gmr_do_not_allocate ... ok");
 }

@@ -1,6 +1,6 @@
 //! A global allocator that counts allocations, for the no-allocation tests. Each test binary
-//! that includes it (with `#[path]`) gets its own counter; keep one measuring test per binary,
-//! since tests of one binary run in parallel and would count each other's allocations.
+//! that includes it (with `#[path]`) gets its own counter. It counts every thread, so these
+//! binaries run without libtest (`harness = false`), whose main thread allocates while it waits.
 
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::sync::atomic::{AtomicUsize, Ordering};
