@@ -1,6 +1,7 @@
 //! MuJoCo's warnings, collected by kind instead of printed one by one: the handler that the
 //! command line (`synergrasp`, which sums them up when a command ends) and the Python module
-//! (`synergrasp.mujoco_warnings()`) install.
+//! (`synergrasp.mujoco_warnings()`) install, and that every [`World`](crate::World) installs
+//! when the program has set none ([`install_unless_set`]).
 //!
 //! MuJoCo's default handler prints every warning to stdout and appends it to `MUJOCO_LOG.TXT` in
 //! the working directory. When a demonstration's or an episode's physics goes unstable, MuJoCo
@@ -43,6 +44,21 @@ pub fn install() {
     }
 }
 
+/// Installs the collecting handler unless a handler is set already (by the program, before its
+/// first world): every [`World`](crate::World) calls this when it is built, so that a Rust
+/// program's warnings are collected as the command line's and the Python module's are, instead
+/// of flooding stdout and leaving `MUJOCO_LOG.TXT` in the working directory (the test suite
+/// left one in `env/` and `tests/`, and printed 15 warnings). Looks once per process.
+pub fn install_unless_set() {
+    static ONCE: std::sync::Once = std::sync::Once::new();
+    ONCE.call_once(|| {
+        // SAFETY: a pointer-sized read of the static that MuJoCo reads when it warns
+        if unsafe { *std::ptr::addr_of!(mujoco_rs::mujoco_c::mju_user_warning) }.is_none() {
+            install();
+        }
+    });
+}
+
 /// The warnings collected so far: (kind, count), most frequent first.
 pub fn collected() -> Vec<(String, usize)> {
     let mut v: Vec<(String, usize)> = SEEN.lock().unwrap_or_else(|e| e.into_inner()).iter().map(|(k, &n)| (k.clone(), n)).collect();
@@ -69,5 +85,13 @@ mod tests {
         assert!(seen.contains(&("Nan, Inf or huge value in QACC at DOF 34. The simulation is unstable.".to_string(), 2)), "{seen:?}");
         // MuJoCo's default handler would have appended to the log in the working directory
         assert_eq!(std::fs::metadata(&log).ok().map(|m| m.len()), before);
+    }
+
+    #[test]
+    fn a_world_installs_the_collecting_handler() {
+        crate::World::new(&crate::hand::HandSpec::default(), "marker").unwrap();
+        // SAFETY: a pointer-sized read of the static MuJoCo reads when it warns
+        let handler = unsafe { *std::ptr::addr_of!(mujoco_rs::mujoco_c::mju_user_warning) };
+        assert_eq!(handler.map(|f| f as *const () as usize), Some(on_warning as *const () as usize));
     }
 }

@@ -156,8 +156,11 @@ pub(crate) fn compile(xml: &str, object: &str) -> Result<MjModel> {
 
 impl World {
     /// Builds the scene of `object`: compiles it, computes the pre-shapes and compiles again
-    /// with them as keyframes. The data is reset to the first pre-shape.
+    /// with them as keyframes. The data is reset to the first pre-shape. The first world of a
+    /// process installs the collecting warning handler unless the program has set its own
+    /// ([`mujoco_warnings::install_unless_set`](crate::mujoco_warnings::install_unless_set)).
     pub fn new(hand: &HandSpec, object: &str) -> Result<World> {
+        crate::mujoco_warnings::install_unless_set();
         hand.validate()?;
         let object = find_object(object)?;
         let bare = compile(&scene_xml(hand, &object, &[]), object.name)?;
