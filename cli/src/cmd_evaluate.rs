@@ -5,7 +5,8 @@
 //!
 //! JSON: `{"static": {"k", "rmse_n", "rmse_pct", "explained_variance": [18 ratios],
 //! "cumulative_explained_variance": [18], "components_95", "num_grasps", "max_force_n",
-//! "separation_accuracy", "dataset_hash", "per_type": {"<name>": {"n", "rmse_n", "rmse_pct"}}},
+//! "separation_accuracy", "dataset_hash", "per_type": {"<name>": {"n", "rmse_n", "rmse_pct"}},
+//! "per_pair": {"<object>/<grasp name>": {"n", "rmse_n", "rmse_pct", "squared_error_share"}}},
 //! "dynamic": {"latent", "epochs_trained", "rmse_n_test", "rmse_pct_test", "rmse_n_all",
 //! "rmse_pct_all", "rmse_pct_test_pooled", "rmse_pct_all_pooled", "num_test", "num_grasps",
 //! "max_force_n", "separation_accuracy", "dataset_hash", "tensors_sha256", "per_type": {..}}}`
@@ -23,7 +24,8 @@
 //! pct = 100 rmse_n / max_force_n. `rmse_pct_*_pooled` is the RMSE over all values of the
 //! split at once, the figure `synergrasp train-dynamic` prints: the root of the mean of the
 //! grasps' squared RMSEs, so never below the mean over grasps. `per_type` is over all grasps of
-//! each type.
+//! each type; `per_pair` over those of each (object, grasp type) pair, with the pair's share of
+//! the squared static error: where the error lies.
 //!
 //! For a data set with `targets` (the commanded forces), also `"recording": {"off_target_share",
 //! "loaded_within_10pct", "rmse_pct_off_target_zeroed", "per_type": {"<name>": {"n",
@@ -104,6 +106,20 @@ pub struct TypeError {
     pub rmse_pct: f64,
 }
 
+/// Reproduction error of one (object, grasp type) pair.
+#[derive(Clone, Debug, Serialize)]
+pub struct PairError {
+    /// Grasps of the pair.
+    pub n: usize,
+    /// Mean over its grasps of the grasp RMSE, N.
+    pub rmse_n: f64,
+    /// 100 rmse_n / max_force_n.
+    pub rmse_pct: f64,
+    /// Share of the data set's squared reproduction error (summed over all grasps, steps and
+    /// channels) that falls on the pair's grasps: where the error lies.
+    pub squared_error_share: f64,
+}
+
 /// The static model's figures.
 #[derive(Clone, Debug, Serialize)]
 pub struct StaticReport {
@@ -130,6 +146,9 @@ pub struct StaticReport {
     pub dataset_hash: String,
     /// Per grasp type, keyed by taxonomy name (sorted by name).
     pub per_type: BTreeMap<String, TypeError>,
+    /// Per (object, grasp type) pair, keyed `"<object>/<grasp type>"` (sorted; an object id
+    /// outside `synergrasp list objects` is named `object_<id>`).
+    pub per_pair: BTreeMap<String, PairError>,
 }
 
 /// The dynamic model's figures.
@@ -363,6 +382,28 @@ fn per_type(ds: &Dataset, rmse_n: &[f64]) -> BTreeMap<String, TypeError> {
     out
 }
 
+/// Per (object, grasp type) pair: the mean of `rmse_n` over its grasps and its share of the
+/// summed squared error (every grasp has 46 x 18 values, so the shares of the grasps' squared
+/// RMSEs are those of the squared errors).
+fn per_pair(ds: &Dataset, rmse_n: &[f64]) -> BTreeMap<String, PairError> {
+    let objects = synergrasp_env::objects::objects();
+    let object_name = |id: usize| objects.get(id).map_or_else(|| format!("object_{id}"), |o| o.name.to_string());
+    let mut pairs: BTreeMap<String, Vec<usize>> = BTreeMap::new();
+    for i in 0..ds.len() {
+        pairs.entry(format!("{}/{}", object_name(ds.object_id[i]), type_name(ds.grasp_type[i]))).or_default().push(i);
+    }
+    let total: f64 = rmse_n.iter().map(|r| r * r).sum();
+    pairs
+        .into_iter()
+        .map(|(key, idx)| {
+            let m = mean(&idx.iter().map(|&i| rmse_n[i]).collect::<Vec<_>>());
+            let sq: f64 = idx.iter().map(|&i| rmse_n[i] * rmse_n[i]).sum();
+            let share = if total > 0.0 { sq / total } else { 0.0 };
+            (key, PairError { n: idx.len(), rmse_n: m, rmse_pct: 100.0 * m / ds.max_force_n, squared_error_share: share })
+        })
+        .collect()
+}
+
 fn print_per_type(per_type: &BTreeMap<String, TypeError>) {
     println!("{:<20} {:>4} {:>9} {:>8}", "grasp type", "n", "rmse_n", "rmse_%");
     for (name, t) in per_type {
@@ -396,6 +437,7 @@ fn static_report(ds: &Dataset, model: &StaticModel) -> Result<StaticReport, Stri
         separation_accuracy: separation_accuracy(&finals, k, &ds.grasp_type).map_err(|e| e.to_string())?,
         dataset_hash: model.dataset_hash.clone(),
         per_type: per_type(ds, &rmse),
+        per_pair: per_pair(ds, &rmse),
     })
 }
 
@@ -469,6 +511,10 @@ fn evaluate(args: &EvaluateArgs) -> Result<(), String> {
     let cum: Vec<String> = report.cumulative_explained_variance.iter().map(|v| format!("{v:.4}")).collect();
     println!("cumulative explained variance: {}", cum.join(" "));
     print_per_type(&report.per_type);
+    let mut worst: Vec<(&String, &PairError)> = report.per_pair.iter().collect();
+    worst.sort_by(|a, b| b.1.squared_error_share.total_cmp(&a.1.squared_error_share));
+    let worst: Vec<String> = worst.iter().take(5).map(|(k, p)| format!("{k} {:.1} %", 100.0 * p.squared_error_share)).collect();
+    println!("pairs with the largest share of the squared error: {}", worst.join(", "));
     let recording = recording_report(&ds, &cfg)?;
     if let Some(r) = &recording {
         println!(

@@ -122,6 +122,26 @@ fn short_demos_run_is_a_valid_data_set_deterministic_across_threads_and_evaluate
     assert_eq!(pm["components_95"].as_f64().unwrap(), np[3]);
     assert!(close(pm["within_pair_variance_share"].as_f64().unwrap(), np[4]), "within-pair share {} vs numpy {}", pm["within_pair_variance_share"], np[4]);
     assert_eq!(pm["pairs"].as_f64().unwrap(), np[5]);
+    // per (object, grasp type) pair: the mean grasp RMSE and the share of the squared error,
+    // by numpy's SVD (in units of max force; `object_id grasp_type rmse share` per line)
+    let code = "import numpy, sys\nd = numpy.load(sys.argv[1])\nF = d['forces'].astype(numpy.float64)\nX = F.reshape(-1, 18)\nmu = X.mean(0)\nV = numpy.linalg.svd(X - mu, full_matrices=False)[2][:8]\nR = ((X - mu) @ V.T @ V + mu - X).reshape(len(F), -1)\nsq = (R ** 2).sum(1)\nr = numpy.sqrt((R ** 2).mean(1))\nfor o, g in sorted(set(zip(d['object_id'].tolist(), d['grasp_type'].tolist()))):\n    m = (d['object_id'] == o) & (d['grasp_type'] == g)\n    print(o, g, r[m].mean(), sq[m].sum() / sq.sum())";
+    let out = Command::new(python()).arg("-c").arg(code).arg(&a).output().unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let per_pair = st["per_pair"].as_object().unwrap();
+    let objects = synergrasp_env::objects::objects();
+    let mut seen = 0;
+    for line in String::from_utf8_lossy(&out.stdout).lines() {
+        let v: Vec<&str> = line.split_whitespace().collect();
+        let g = synergrasp_synergies::taxonomy::grasp_by_feix_id(v[1].parse().unwrap()).unwrap();
+        let key = format!("{}/{}", objects[v[0].parse::<usize>().unwrap()].name, g.name);
+        let p = per_pair.get(&key).unwrap_or_else(|| panic!("{key} missing from per_pair: {per_pair:?}"));
+        let (np_rmse, np_share): (f64, f64) = (v[2].parse().unwrap(), v[3].parse().unwrap());
+        assert!(close(p["rmse_n"].as_f64().unwrap(), np_rmse * ds.max_force_n), "{key}: rmse {} N vs numpy {} N", p["rmse_n"], np_rmse * ds.max_force_n);
+        assert!((p["squared_error_share"].as_f64().unwrap() - np_share).abs() < 1e-6, "{key}: share {} vs numpy {np_share}", p["squared_error_share"]);
+        seen += 1;
+    }
+    assert_eq!(seen, per_pair.len(), "numpy's pairs and evaluate's");
+    assert_eq!(per_pair.values().map(|p| p["n"].as_u64().unwrap()).sum::<u64>(), 24);
     // Fig. 11: grasp quality of demonstrated vs decoded forces on the recorded final contacts
     let chans = ds.final_contact_channel.as_ref().expect("demos record the contacts' channels");
     assert!(chans.iter().flatten().any(Option::is_some), "some final contact is on a touch sensor");
