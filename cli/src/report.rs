@@ -204,6 +204,12 @@ pub fn write(out: &Path, quick: bool, timings: &[(String, f64, bool)], wall_s: f
         )
         .unwrap();
     }
+    if let Some(pairs) = st["per_pair"].as_object() {
+        let mut v: Vec<(&String, f64, f64)> = pairs.iter().map(|(k, p)| (k, f(p, "squared_error_share"), f(p, "rmse_pct"))).collect();
+        v.sort_by(|a, b| b.1.total_cmp(&a.1));
+        let top: Vec<String> = v.iter().take(5).map(|(k, share, pct)| format!("{k} {:.1} % (its grasps {pct:.2} %)", 100.0 * share)).collect();
+        writeln!(w, "The pairs with the largest shares of the squared static k = 8 error (`per_pair` in `evaluate.json`): {}.\n", top.join(", ")).unwrap();
+    }
     for (file, caption) in [
         ("plots/fig2_synergy_trajectories.png", "Fig. 2: grasps as trajectories in the first static synergies"),
         ("plots/fig3_gmr_means.png", "Fig. 3: per-type GMR means E_g(t) with +-1 sd, static space"),
