@@ -200,6 +200,44 @@ fn rot(r: &[[f64; 3]; 3], v: &[f64; 3]) -> [f64; 3] {
     std::array::from_fn(|i| r[i][0] * v[0] + r[i][1] * v[1] + r[i][2] * v[2])
 }
 
+/// `epsilon_cone` of a random problem (of `seed`) and of the same problem turned: each is an
+/// upper bound of the same exact value, certified to within its relative gap (`CONE_GAP` =
+/// 1e-8, more where the search hit a cap), so the two intervals [v (1 - gap), v] overlap; and at
+/// least one of the two searches converges.
+fn rotated_cone_epsilons(seed: u64) -> Result<(), String> {
+    let mut rng = rng(seed);
+    let (contacts, params) = random_problem(&mut rng);
+    let r = rotation(&mut rng);
+    let turned: Vec<Contact> = contacts.iter().map(|c| Contact { position: rot(&r, &c.position), normal: rot(&r, &c.normal), force: c.force }).collect();
+    let tp = QualityParams { center: rot(&r, &params.center), ..params };
+    let mut s = QualitySolver::new();
+    let a = s.epsilon_cone(&contacts, &params).unwrap();
+    let ga = s.last_stats().gap;
+    let b = s.epsilon_cone(&turned, &tp).unwrap();
+    let gb = s.last_stats().gap;
+    let slack = 1e-12 * a.max(b);
+    if !(a >= b * (1.0 - gb) - slack && b >= a * (1.0 - ga) - slack) {
+        return Err(format!("seed {seed}: {a} (gap {ga}) vs {b} (gap {gb})"));
+    }
+    if !(ga.min(gb) <= 1e-8 + 1e-12 || a.max(b) < 1e-12) {
+        return Err(format!("seed {seed}: neither search converged, gaps {ga} and {gb}"));
+    }
+    Ok(())
+}
+
+#[test]
+fn rotation_leaves_epsilon_cone_unchanged_where_a_search_hits_its_cap() {
+    // A case that CI drew: unturned, the search spent its facet budget (531,893 facets) with a
+    // gap of 6.6, its upper bound 2e-8 (relative) above the turned problem's, which converged
+    // with 2,045 facets. With the two values compared to 1e-8 alone, this failed.
+    let mut s = QualitySolver::new();
+    let mut rng = rng(8746112188725738291);
+    let (contacts, params) = random_problem(&mut rng);
+    s.epsilon_cone(&contacts, &params).unwrap();
+    assert!(s.last_stats().gap > 1.0, "the unturned search no longer hits its cap: {:?}", s.last_stats());
+    rotated_cone_epsilons(8746112188725738291).unwrap();
+}
+
 proptest! {
     #![proptest_config(ProptestConfig { cases: 48, ..ProptestConfig::default() })]
 
@@ -217,15 +255,8 @@ proptest! {
 
     #[test]
     fn rotation_leaves_epsilon_cone_unchanged(seed in any::<u64>()) {
-        let mut rng = rng(seed);
-        let (contacts, params) = random_problem(&mut rng);
-        let r = rotation(&mut rng);
-        let turned: Vec<Contact> = contacts.iter().map(|c| Contact { position: rot(&r, &c.position), normal: rot(&r, &c.normal), force: c.force }).collect();
-        let tp = QualityParams { center: rot(&r, &params.center), ..params };
-        let mut s = QualitySolver::new();
-        let (a, b) = (s.epsilon_cone(&contacts, &params).unwrap(), s.epsilon_cone(&turned, &tp).unwrap());
-        // Both are certified to within a relative 1e-8 above the same exact value.
-        prop_assert!(rel(a, b) <= 1e-8 + 1e-12 || a.max(b) < 1e-12, "{} vs {}", a, b);
+        let r = rotated_cone_epsilons(seed);
+        prop_assert!(r.is_ok(), "{}", r.unwrap_err());
     }
 
     #[test]
