@@ -1,46 +1,14 @@
 //! The hot path allocates nothing after reset: GraspEnv::step (decoder, force control,
 //! physics, contacts, epsilon, observation) and VecEnv::step, counted with a global allocator.
 
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
-
 use synergrasp_env::{ActionType, EnvConfig, GraspEnv, VecEnv};
 
-struct Counting;
-static COUNT: AtomicUsize = AtomicUsize::new(0);
-static ON: AtomicBool = AtomicBool::new(false);
+#[path = "../../synergies/tests/support/counting_alloc.rs"]
+mod counting_alloc;
+use counting_alloc::{assert_counting, counted};
 
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, l: Layout) -> *mut u8 {
-        if ON.load(Ordering::Relaxed) {
-            COUNT.fetch_add(1, Ordering::Relaxed);
-        }
-        unsafe { System.alloc(l) }
-    }
-    unsafe fn realloc(&self, p: *mut u8, l: Layout, n: usize) -> *mut u8 {
-        if ON.load(Ordering::Relaxed) {
-            COUNT.fetch_add(1, Ordering::Relaxed);
-        }
-        unsafe { System.realloc(p, l, n) }
-    }
-    unsafe fn dealloc(&self, p: *mut u8, l: Layout) {
-        unsafe { System.dealloc(p, l) }
-    }
-}
-
-#[global_allocator]
-static A: Counting = Counting;
-
-fn counted<T>(f: impl FnOnce() -> T) -> (T, usize) {
-    COUNT.store(0, Ordering::SeqCst);
-    ON.store(true, Ordering::SeqCst);
-    let r = f();
-    ON.store(false, Ordering::SeqCst);
-    (r, COUNT.load(Ordering::SeqCst))
-}
-
-// one binary without libtest (harness = false, see main): the counter is global
 fn steps_allocate_nothing() {
+    assert_counting();
     for at in [ActionType::Dynamic, ActionType::Static, ActionType::Raw] {
         let mut env = GraspEnv::new(EnvConfig { action_type: at, ..EnvConfig::default() }).unwrap();
         let a = vec![0.2f32; env.action_dim()];
@@ -98,8 +66,7 @@ fn steps_allocate_nothing() {
     });
 }
 
-// harness = false (Cargo.toml): libtest's main thread allocates while it waits for a test
-// (4 allocations, seen in CI), and the counter counts every thread
+// without libtest (harness = false): see counting_alloc.rs
 fn main() {
     steps_allocate_nothing();
     println!("test steps_allocate_nothing ... ok");

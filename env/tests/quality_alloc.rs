@@ -1,28 +1,11 @@
 //! The hot path allocates nothing after warm-up (a counting global allocator).
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::sync::atomic::{AtomicUsize, Ordering};
-
 mod quality_common;
 use quality_common::*;
 use synergrasp_env::quality::{QualityParams, QualitySolver};
 
-struct Counting;
-static ALLOCS: AtomicUsize = AtomicUsize::new(0);
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, l: Layout) -> *mut u8 {
-        ALLOCS.fetch_add(1, Ordering::Relaxed);
-        unsafe { System.alloc(l) }
-    }
-    unsafe fn dealloc(&self, p: *mut u8, l: Layout) {
-        unsafe { System.dealloc(p, l) }
-    }
-    unsafe fn realloc(&self, p: *mut u8, l: Layout, n: usize) -> *mut u8 {
-        ALLOCS.fetch_add(1, Ordering::Relaxed);
-        unsafe { System.realloc(p, l, n) }
-    }
-}
-#[global_allocator]
-static GLOBAL: Counting = Counting;
+#[path = "../../synergies/tests/support/counting_alloc.rs"]
+mod counting_alloc;
+use counting_alloc::{assert_counting, counted};
 
 fn epsilon_allocates_nothing_after_warm_up() {
     let mut rng = rng(11);
@@ -35,19 +18,20 @@ fn epsilon_allocates_nothing_after_warm_up() {
             s.evaluate(c, p).unwrap();
         }
     }
-    let before = ALLOCS.load(Ordering::Relaxed);
-    let mut sum = 0.0;
-    for (c, p) in &probs {
-        let q = s.evaluate(c, p).unwrap();
-        sum += q.epsilon + q.epsilon_cone;
-    }
-    let after = ALLOCS.load(Ordering::Relaxed);
+    assert_counting();
+    let (sum, n) = counted(|| {
+        let mut sum = 0.0;
+        for (c, p) in &probs {
+            let q = s.evaluate(c, p).unwrap();
+            sum += q.epsilon + q.epsilon_cone;
+        }
+        sum
+    });
     assert!(sum > 0.0);
-    assert_eq!(after - before, 0, "allocations in {} warm calls", probs.len());
+    assert_eq!(n, 0, "allocations in {} warm calls", probs.len());
 }
 
-// harness = false (Cargo.toml): libtest's main thread allocates while it waits for a test
-// (4 allocations, seen in CI), and the counter counts every thread
+// without libtest (harness = false): see counting_alloc.rs
 fn main() {
     epsilon_allocates_nothing_after_warm_up();
     println!("test epsilon_allocates_nothing_after_warm_up ... ok");

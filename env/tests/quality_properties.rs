@@ -203,8 +203,8 @@ fn rot(r: &[[f64; 3]; 3], v: &[f64; 3]) -> [f64; 3] {
 /// `epsilon_cone` of a random problem (of `seed`) and of the same problem turned: each is an
 /// upper bound of the same exact value, certified to within its relative gap (`CONE_GAP` =
 /// 1e-8, more where the search hit a cap), so the two intervals [v (1 - gap), v] overlap; and at
-/// least one of the two searches converges.
-fn rotated_cone_epsilons(seed: u64) -> Result<(), String> {
+/// least one of the two searches converges. Returns the two searches' gaps.
+fn rotated_cone_epsilons(seed: u64) -> Result<(f64, f64), String> {
     let mut rng = rng(seed);
     let (contacts, params) = random_problem(&mut rng);
     let r = rotation(&mut rng);
@@ -222,7 +222,7 @@ fn rotated_cone_epsilons(seed: u64) -> Result<(), String> {
     if !(ga.min(gb) <= 1e-8 + 1e-12 || a.max(b) < 1e-12) {
         return Err(format!("seed {seed}: neither search converged, gaps {ga} and {gb}"));
     }
-    Ok(())
+    Ok((ga, gb))
 }
 
 #[test]
@@ -230,12 +230,8 @@ fn rotation_leaves_epsilon_cone_unchanged_where_a_search_hits_its_cap() {
     // A case that CI drew: unturned, the search spent its facet budget (531,893 facets) with a
     // gap of 6.6, its upper bound 2e-8 (relative) above the turned problem's, which converged
     // with 2,045 facets. With the two values compared to 1e-8 alone, this failed.
-    let mut s = QualitySolver::new();
-    let mut rng = rng(8746112188725738291);
-    let (contacts, params) = random_problem(&mut rng);
-    s.epsilon_cone(&contacts, &params).unwrap();
-    assert!(s.last_stats().gap > 1.0, "the unturned search no longer hits its cap: {:?}", s.last_stats());
-    rotated_cone_epsilons(8746112188725738291).unwrap();
+    let (unturned_gap, _) = rotated_cone_epsilons(8746112188725738291).unwrap();
+    assert!(unturned_gap > 1.0, "the unturned search no longer hits its cap: gap {unturned_gap}");
 }
 
 proptest! {

@@ -4,13 +4,11 @@
 
 mod common;
 
-use std::sync::atomic::Ordering;
-
 use synergrasp_synergies::static_model::{StaticConfig, StaticModel};
 
 #[path = "support/counting_alloc.rs"]
 mod counting_alloc;
-use counting_alloc::ALLOCS;
+use counting_alloc::{assert_counting, counted};
 
 fn decoder_and_gmr_do_not_allocate() {
     let ds = common::synthetic_dataset(&["tripod", "lateral"], 10, 2);
@@ -20,22 +18,22 @@ fn decoder_and_gmr_do_not_allocate() {
     let mut f = [0.0f32; 18];
     let mut mean = [0.0f64; 8];
     let mut cov = [0.0f64; 64];
-    let mut acc = 0.0f32;
-    let before = ALLOCS.load(Ordering::Relaxed);
-    for i in 0..1000 {
-        m.pca.decode_into(&s, &mut f);
-        gmr.mean_cov_into(i as f64 / 999.0, &mut mean, &mut cov);
-        gmr.mean_into(i as f64 / 999.0, &mut mean);
-        acc += f[3] + mean[0] as f32;
-    }
-    let after = ALLOCS.load(Ordering::Relaxed);
+    assert_counting();
+    let (acc, n) = counted(|| {
+        let mut acc = 0.0f32;
+        for i in 0..1000 {
+            m.pca.decode_into(&s, &mut f);
+            gmr.mean_cov_into(i as f64 / 999.0, &mut mean, &mut cov);
+            gmr.mean_into(i as f64 / 999.0, &mut mean);
+            acc += f[3] + mean[0] as f32;
+        }
+        acc
+    });
     assert!(acc.is_finite());
-    assert!(before > 0, "the counting allocator is in use");
-    assert_eq!(after - before, 0, "allocations on the hot path");
+    assert_eq!(n, 0, "allocations on the hot path");
 }
 
-// harness = false (Cargo.toml): libtest's main thread allocates while it waits for a test
-// (4 allocations, seen in CI), and the counter counts every thread
+// without libtest (harness = false): see counting_alloc.rs
 fn main() {
     decoder_and_gmr_do_not_allocate();
     println!("test decoder_and_gmr_do_not_allocate ... ok");

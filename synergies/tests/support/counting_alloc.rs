@@ -1,22 +1,33 @@
-//! A global allocator that counts allocations, for the no-allocation tests. Each test binary
-//! that includes it (with `#[path]`) gets its own counter. It counts every thread, so these
-//! binaries run without libtest (`harness = false`), whose main thread allocates while it waits.
+//! A global allocator that counts allocations (`alloc` and `realloc`) while [`counted`] runs,
+//! for the no-allocation tests of both crates (the env crate's include this file by path). It
+//! counts every thread, so these binaries run without libtest (`harness = false` in their
+//! Cargo.toml): libtest's main thread allocates while it waits for a test (the likely source of
+//! the 4 allocations that failed a CI run of the dynamic decoder's test).
 
 use std::alloc::{GlobalAlloc, Layout, System};
-use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 
-/// The system allocator, counting calls to `alloc`.
+/// The system allocator, counting calls to `alloc` and `realloc` while [`ON`] is set.
 pub struct Counting;
 
-/// Allocations so far.
-pub static ALLOCS: AtomicUsize = AtomicUsize::new(0);
+static COUNT: AtomicUsize = AtomicUsize::new(0);
+static ON: AtomicBool = AtomicBool::new(false);
 
 // SAFETY: forwards to the system allocator, only counting calls.
 unsafe impl GlobalAlloc for Counting {
     unsafe fn alloc(&self, l: Layout) -> *mut u8 {
-        ALLOCS.fetch_add(1, Ordering::Relaxed);
+        if ON.load(Ordering::Relaxed) {
+            COUNT.fetch_add(1, Ordering::Relaxed);
+        }
         // SAFETY: same contract as the caller's.
         unsafe { System.alloc(l) }
+    }
+    unsafe fn realloc(&self, p: *mut u8, l: Layout, n: usize) -> *mut u8 {
+        if ON.load(Ordering::Relaxed) {
+            COUNT.fetch_add(1, Ordering::Relaxed);
+        }
+        // SAFETY: same contract as the caller's.
+        unsafe { System.realloc(p, l, n) }
     }
     unsafe fn dealloc(&self, p: *mut u8, l: Layout) {
         // SAFETY: same contract as the caller's.
@@ -26,3 +37,19 @@ unsafe impl GlobalAlloc for Counting {
 
 #[global_allocator]
 static A: Counting = Counting;
+
+/// Runs `f` and returns its result with the allocations made meanwhile, on any thread.
+pub fn counted<T>(f: impl FnOnce() -> T) -> (T, usize) {
+    COUNT.store(0, Ordering::SeqCst);
+    ON.store(true, Ordering::SeqCst);
+    let r = f();
+    ON.store(false, Ordering::SeqCst);
+    (r, COUNT.load(Ordering::SeqCst))
+}
+
+/// Panics unless the counting allocator is this binary's allocator and counts.
+pub fn assert_counting() {
+    let (v, n) = counted(|| std::hint::black_box(Vec::<u8>::with_capacity(8)));
+    drop(v);
+    assert_eq!(n, 1, "the counting allocator is in use");
+}
