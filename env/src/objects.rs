@@ -466,6 +466,13 @@ pub fn objects() -> Vec<ObjectSpec> {
             affordances: vec![
                 ("parallel_extension", GraspTarget::Pinch { center: [-0.0743, 0.0, 0.045], opposition: [1.0, 0.0, 0.0], width: 0.006, approach: DOWN }),
                 ("precision_disk", GraspTarget::Around { center: [0.0, 0.0, 0.04], radius: 0.08, half_height: 0.015, approach: DOWN }),
+                // the fingers hooked over the rim from inside, the palm over the bowl: the rim's
+                // top edge carries the weight on the fingers and the tipping presses the wall below
+                // it into the curled fingertips outside. The rim pinches (thumb and fingers on
+                // either side of a wall 34 degrees off vertical, steeper than friction 0.5 holds)
+                // and the precision disk round the 16 cm rim hold from none of the calibration's
+                // offsets; this holds from 5 of 75 (`synergrasp calibrate --object bowl`)
+                ("fixed_hook", GraspTarget::Wrap { center: [-0.0781, 0.0, 0.0506], axis: [0.0, -1.0, 0.0], radius: 0.003, approach: DOWN }),
             ],
         },
         ObjectSpec {
