@@ -476,18 +476,21 @@ pub fn objects() -> Vec<ObjectSpec> {
             ],
         },
         ObjectSpec {
-            index: 0, name: "bottle", description: "plastic bottle, 7 cm x 20 cm with a 2.8 cm neck",
+            index: 0, name: "bottle", description: "plastic bottle, 7 cm x 26 cm with a 2.8 cm x 9 cm neck",
             mass: 0.25, friction: 0.5,
-            parts: vec![cyl(0.035, 0.17), Part::Cylinder { center: [0.0, 0.0, 0.195], radius: 0.014, half_height: 0.025 }],
+            parts: vec![cyl(0.035, 0.17), Part::Cylinder { center: [0.0, 0.0, 0.215], radius: 0.014, half_height: 0.045 }],
             rest_xy: [0.0, 0.0], stand: None,
             affordances: vec![
                 ("medium_wrap", side_wrap(0.09, 0.035)),
                 ("large_diameter", side_wrap(0.09, 0.035)),
-                // round the neck (z 0.17 to 0.22), the hand's centre 4 cm above the shoulder so
-                // that its ulnar side (3.6 cm below the centre) clears it: centred at 0.19, the
-                // ulnar half of the palm stood 2 cm deep in the shoulder, the palm was backed off
-                // and no calibration offset held; at 0.21, 11 of 75 hold
-                ("small_diameter", side_wrap(0.21, 0.014)),
+                // round the neck (z 0.17 to 0.26), the hand's centre half way up it, so that its
+                // ulnar and radial sides (3.6 cm either side of the centre) clear the shoulder and
+                // the top. On a neck 5 cm long (to 0.22) the hand, centred 4 cm above the shoulder,
+                // held the neck with the ring and little fingers and the palm alone: the index stood
+                // above its top and the middle finger at its edge (the recording's bottle small diameters
+                // 3.49 % of F_max, 14.9 % of the squared static error); with this every finger's
+                // pad reads (3.37 %, 14.8 %; the thumb still closes over the index)
+                ("small_diameter", side_wrap(0.215, 0.014)),
             ],
         },
         ObjectSpec {
