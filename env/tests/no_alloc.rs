@@ -68,6 +68,5 @@ fn steps_allocate_nothing() {
 
 // without libtest (harness = false): see counting_alloc.rs
 fn main() {
-    steps_allocate_nothing();
-    println!("test steps_allocate_nothing ... ok");
+    counting_alloc::run_tests(&[("steps_allocate_nothing", steps_allocate_nothing)]);
 }

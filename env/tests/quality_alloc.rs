@@ -33,6 +33,5 @@ fn epsilon_allocates_nothing_after_warm_up() {
 
 // without libtest (harness = false): see counting_alloc.rs
 fn main() {
-    epsilon_allocates_nothing_after_warm_up();
-    println!("test epsilon_allocates_nothing_after_warm_up ... ok");
+    counting_alloc::run_tests(&[("epsilon_allocates_nothing_after_warm_up", epsilon_allocates_nothing_after_warm_up)]);
 }

@@ -30,6 +30,5 @@ fn decoder_step_does_not_allocate() {
 
 // without libtest (harness = false): see counting_alloc.rs
 fn main() {
-    decoder_step_does_not_allocate();
-    println!("test decoder_step_does_not_allocate ... ok");
+    counting_alloc::run_tests(&[("decoder_step_does_not_allocate", decoder_step_does_not_allocate)]);
 }

@@ -35,6 +35,5 @@ fn decoder_and_gmr_do_not_allocate() {
 
 // without libtest (harness = false): see counting_alloc.rs
 fn main() {
-    decoder_and_gmr_do_not_allocate();
-    println!("test decoder_and_gmr_do_not_allocate ... ok");
+    counting_alloc::run_tests(&[("decoder_and_gmr_do_not_allocate", decoder_and_gmr_do_not_allocate)]);
 }

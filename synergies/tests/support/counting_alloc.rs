@@ -53,3 +53,50 @@ pub fn assert_counting() {
     drop(v);
     assert_eq!(n, 1, "the counting allocator is in use");
 }
+
+/// Runs the binary's tests the way libtest's command line asks, so that `cargo test NAME`,
+/// `--exact`, `--list` and `--ignored` (cargo-nextest lists with `--list --format terse`) work
+/// without libtest: a test runs when it matches every filter given (a substring, or the whole
+/// name with `--exact`); `--ignored` runs none (these tests are never ignored); other flags are
+/// accepted and ignored. A failing test panics, which fails the binary.
+pub fn run_tests(tests: &[(&str, fn())]) {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let flag = |f: &str| args.iter().any(|a| a == f);
+    // the values of libtest's options that take one are not filters
+    let takes_value = ["--format", "--test-threads", "--skip", "--color", "--logfile", "-Z", "--shuffle-seed", "--report-time"];
+    let mut filters = Vec::new();
+    let mut skip = Vec::new();
+    let mut i = 0;
+    while i < args.len() {
+        let a = &args[i];
+        if a == "--skip" {
+            skip.extend(args.get(i + 1).cloned());
+            i += 2;
+            continue;
+        }
+        if takes_value.contains(&a.as_str()) {
+            i += 2;
+            continue;
+        }
+        if !a.starts_with('-') {
+            filters.push(a.clone());
+        }
+        i += 1;
+    }
+    let matches = |name: &str, f: &str| if flag("--exact") { name == f } else { name.contains(f) };
+    let selected: Vec<&(&str, fn())> = tests
+        .iter()
+        .filter(|(name, _)| filters.iter().all(|f| matches(name, f)) && !skip.iter().any(|s| matches(name, s)) && !flag("--ignored"))
+        .collect();
+    if flag("--list") {
+        for (name, _) in &selected {
+            println!("{name}: test");
+        }
+        return;
+    }
+    for (name, test) in &selected {
+        test();
+        println!("test {name} ... ok");
+    }
+    println!("test result: ok. {} passed; 0 failed; 0 ignored; 0 measured; {} filtered out", selected.len(), tests.len() - selected.len());
+}
