@@ -81,3 +81,34 @@ fn vertex_centroid_offset_of_a_shifted_cube_is_measured_from_its_centre() {
     assert!((off - 1.0).abs() < 1e-12, "{off}");
     assert_eq!(classic, 0.0);
 }
+
+#[test]
+fn vertex_centroid_ignores_thousands_of_interior_and_boundary_points() {
+    // The cube [0, 2]^6 again, its 64 vertices among 3,000 points that are not vertices: strictly
+    // inside, or on a face (one coordinate at 0 or 2), in a shuffled order. Only the vertices may
+    // count: their mean is (1, .., 1), 1 from every facet. (The constraint generation of the
+    // vertex test meets here many LPs whose working set must grow before they decide.)
+    let mut state = 0x9e3779b97f4a7c15u64;
+    let mut uniform = move || {
+        state ^= state << 13;
+        state ^= state >> 7;
+        state ^= state << 17;
+        (state >> 11) as f64 / (1u64 << 53) as f64
+    };
+    let mut pts: Vec<[f64; 6]> = (0..64).map(|b| std::array::from_fn(|k| if b >> k & 1 == 1 { 2.0 } else { 0.0 })).collect();
+    for i in 0..3000 {
+        let mut p: [f64; 6] = std::array::from_fn(|_| 0.05 + 1.9 * uniform());
+        if i % 3 == 0 {
+            p[i % 6] = if i % 2 == 0 { 0.0 } else { 2.0 };
+        }
+        pts.push(p);
+    }
+    for i in (1..pts.len()).rev() {
+        let j = (uniform() * (i + 1) as f64) as usize;
+        pts.swap(i, j);
+    }
+    let mut solver = QualitySolver::new();
+    let (off, classic) = centroid_offset(&mut solver, &pts).unwrap();
+    assert!((off - 1.0).abs() < 1e-9, "{off}");
+    assert_eq!(classic, 0.0);
+}

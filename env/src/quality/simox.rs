@@ -128,19 +128,70 @@ fn push_cone(p: &[f64; 3], outward: &[f64; 3], params: &SimoxParams, factor: f64
     }
 }
 
+/// Separation margin above which a point counts as extreme (above the LP solver's noise).
+const EXTREME_MARGIN: f64 = 1e-7;
+
 /// Whether `points[k]` is an extreme point of the hull of `points`: the LP
-/// max t s.t. u . (w_j - w_k) + t <= 0 for all j != k, -1 <= u <= 1 has t > 0.
-fn is_extreme(points: &[W6], k: usize, scale: f64) -> Result<bool> {
+/// max t s.t. u . (w_j - w_k) / scale + t <= 0 for all j != k, -1 <= u <= 1 has t > [`EXTREME_MARGIN`].
+///
+/// Solved by constraint generation, because the bowl's object wrench space (6,336 points from
+/// the surface samples of its 33 parts) took 316 s with all n - 1 rows in each of its n LPs,
+/// 18.5 s so (`synergrasp evaluate` on the shipped recording: 5 min 16 s, now 22 s, its JSON
+/// the same bit for bit).
+/// The LP over a working set of the other points (first those furthest along the direction from
+/// `mean` to `points[k]`) is a relaxation, so its t bounds the full LP's from above: at or below
+/// the margin, the point is not extreme. Otherwise the points whose separation its solution
+/// violates most join the set; when it violates none by more than `VIOLATION`, its u is feasible
+/// for the full LP with t - `VIOLATION`, and the point is extreme if that clears the margin (a
+/// closer call is decided on all rows, as before).
+fn is_extreme(points: &[W6], k: usize, scale: f64, mean: &W6) -> Result<bool> {
+    const VIOLATION: f64 = 1e-9;
+    const BATCH: usize = 24;
     let n = points.len();
-    // Variables x = (u_0..u_5, t); rows: n - 1 separations, 12 box rows, all nonnegative cone.
-    let rows = n - 1 + 12;
+    let d: W6 = std::array::from_fn(|i| points[k][i] - mean[i]);
+    let along = |j: usize| (0..6).map(|i| points[j][i] * d[i]).sum::<f64>();
+    let mut order: Vec<usize> = (0..n).filter(|&j| j != k).collect();
+    order.sort_by(|&a, &b| along(b).total_cmp(&along(a)));
+    let mut set: Vec<usize> = order.into_iter().take(BATCH).collect();
+    let mut in_set = vec![false; n];
+    for &j in &set {
+        in_set[j] = true;
+    }
+    loop {
+        let (u, t) = separation(points, k, scale, &set)?;
+        if t <= EXTREME_MARGIN {
+            return Ok(false);
+        }
+        if set.len() == n - 1 {
+            return Ok(true);
+        }
+        let slack = |j: usize| (0..6).map(|c| u[c] * (points[j][c] - points[k][c]) / scale).sum::<f64>() + t;
+        let mut violated: Vec<(f64, usize)> = (0..n).filter(|&j| j != k && !in_set[j]).map(|j| (slack(j), j)).filter(|v| v.0 > VIOLATION).collect();
+        if violated.is_empty() {
+            if t - VIOLATION > EXTREME_MARGIN {
+                return Ok(true);
+            }
+            violated = (0..n).filter(|&j| j != k && !in_set[j]).map(|j| (0.0, j)).collect();
+        }
+        violated.sort_by(|a, b| b.0.total_cmp(&a.0));
+        let take = if violated.iter().all(|v| v.0 == 0.0) { violated.len() } else { BATCH };
+        for &(_, j) in violated.iter().take(take) {
+            set.push(j);
+            in_set[j] = true;
+        }
+    }
+}
+
+/// The LP of [`is_extreme`] over the rows of the points `rows` (indices into `points`, not `k`):
+/// its optimal (u, t).
+fn separation(points: &[W6], k: usize, scale: f64, rows_of: &[usize]) -> Result<([f64; 6], f64)> {
+    // Variables x = (u_0..u_5, t); rows: the separations, 12 box rows, all nonnegative cone.
+    let rows = rows_of.len() + 12;
     let mut trip = (Vec::new(), Vec::new(), Vec::new());
     let mut b = Vec::with_capacity(rows);
     let mut row = 0;
-    for (j, w) in points.iter().enumerate() {
-        if j == k {
-            continue;
-        }
+    for &j in rows_of {
+        let w = &points[j];
         for c in 0..6 {
             let v = (w[c] - points[k][c]) / scale;
             if v != 0.0 {
@@ -172,8 +223,8 @@ fn is_extreme(points: &[W6], k: usize, scale: f64) -> Result<bool> {
         .map_err(|e| QualityError::Solver(format!("{e:?}")))?;
     s.solve();
     match s.solution.status {
-        // t is bounded by the box on u; a separation margin above solver noise means extreme.
-        SolverStatus::Solved | SolverStatus::AlmostSolved => Ok(s.solution.x[6] > 1e-7),
+        // t is bounded by the box on u
+        SolverStatus::Solved | SolverStatus::AlmostSolved => Ok((std::array::from_fn(|c| s.solution.x[c]), s.solution.x[6])),
         st => Err(QualityError::Solver(format!("vertex test: clarabel stopped with {st:?}"))),
     }
 }
@@ -194,8 +245,9 @@ pub fn centroid_offset(solver: &mut QualitySolver, points: &[[f64; 6]]) -> Resul
     let scale = uniq.iter().map(|p| p.iter().map(|x| x * x).sum::<f64>().sqrt()).fold(0.0, f64::max);
     let mut c = [0.0; 6];
     let mut count = 0.0;
+    let mean: W6 = std::array::from_fn(|i| uniq.iter().map(|p| p[i]).sum::<f64>() / uniq.len() as f64);
     for k in 0..uniq.len() {
-        if is_extreme(&uniq, k, scale)? {
+        if is_extreme(&uniq, k, scale, &mean)? {
             for i in 0..6 {
                 c[i] += uniq[k][i];
             }
@@ -282,5 +334,47 @@ impl SimoxObject {
         let (gws, classic) = centroid_offset(solver, &pts)?;
         let epsilon = if self.ows > 0.0 { gws / self.ows } else { gws };
         Ok(SimoxQuality { epsilon, gws, classic, force_closure: classic > 0.0 })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The constraint generation decides as the LP over all rows did, on a cloud where most
+    /// points are extreme and on one where most are not.
+    #[test]
+    fn vertex_test_agrees_with_the_lp_over_all_rows() {
+        let mut state = 0x2545f4914f6cdd1du64;
+        let mut uniform = move || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            (state >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        };
+        let sphere: Vec<W6> = (0..300)
+            .map(|_| {
+                let v: W6 = std::array::from_fn(|_| uniform());
+                let l = v.iter().map(|x| x * x).sum::<f64>().sqrt();
+                std::array::from_fn(|i| v[i] / l * (1.0 + 0.2 * uniform()))
+            })
+            .collect();
+        let mut mixed = sphere[..40].to_vec();
+        for _ in 0..260 {
+            let (a, b, c) = ((uniform() + 0.5) * 39.0, (uniform() + 0.5) * 39.0, uniform() + 0.5);
+            mixed.push(std::array::from_fn(|i| c * sphere[a as usize][i] + (1.0 - c) * sphere[b as usize][i]));
+        }
+        for points in [sphere, mixed] {
+            let scale = points.iter().map(|p| p.iter().map(|x| x * x).sum::<f64>().sqrt()).fold(0.0, f64::max);
+            let mean: W6 = std::array::from_fn(|i| points.iter().map(|p| p[i]).sum::<f64>() / points.len() as f64);
+            let mut extreme = 0;
+            for k in 0..points.len() {
+                let all: Vec<usize> = (0..points.len()).filter(|&j| j != k).collect();
+                let full = separation(&points, k, scale, &all).unwrap().1 > EXTREME_MARGIN;
+                assert_eq!(is_extreme(&points, k, scale, &mean).unwrap(), full, "point {k}");
+                extreme += full as usize;
+            }
+            assert!(extreme > 20 && extreme < points.len(), "{extreme} extreme of {}", points.len());
+        }
     }
 }
