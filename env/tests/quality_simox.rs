@@ -1,6 +1,8 @@
 //! The Simox mode against the reference table of `reference/simox-epsilon-and-hand.md`
 //! (cylinder r = 30 mm, h = 120 mm, 32 sides, contacts on its side).
 use synergrasp_env::quality::simox::{SimoxObject, SimoxParams, SurfaceSample, centroid_offset};
+use rand::{RngExt, SeedableRng};
+use rand_chacha::ChaCha8Rng;
 use synergrasp_env::quality::{Contact, QualitySolver};
 
 const R: f64 = 0.03;
@@ -88,13 +90,8 @@ fn vertex_centroid_ignores_thousands_of_interior_and_boundary_points() {
     // inside, or on a face (one coordinate at 0 or 2), in a shuffled order. Only the vertices may
     // count: their mean is (1, .., 1), 1 from every facet. (The constraint generation of the
     // vertex test meets here many LPs whose working set must grow before they decide.)
-    let mut state = 0x9e3779b97f4a7c15u64;
-    let mut uniform = move || {
-        state ^= state << 13;
-        state ^= state >> 7;
-        state ^= state << 17;
-        (state >> 11) as f64 / (1u64 << 53) as f64
-    };
+    let mut rng = ChaCha8Rng::seed_from_u64(1);
+    let mut uniform = move || rng.random::<f64>();
     let mut pts: Vec<[f64; 6]> = (0..64).map(|b| std::array::from_fn(|k| if b >> k & 1 == 1 { 2.0 } else { 0.0 })).collect();
     for i in 0..3000 {
         let mut p: [f64; 6] = std::array::from_fn(|_| 0.05 + 1.9 * uniform());

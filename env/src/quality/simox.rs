@@ -345,13 +345,9 @@ mod tests {
     /// points are extreme and on one where most are not.
     #[test]
     fn vertex_test_agrees_with_the_lp_over_all_rows() {
-        let mut state = 0x2545f4914f6cdd1du64;
-        let mut uniform = move || {
-            state ^= state << 13;
-            state ^= state >> 7;
-            state ^= state << 17;
-            (state >> 11) as f64 / (1u64 << 53) as f64 - 0.5
-        };
+        use rand::{RngExt, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(2);
+        let mut uniform = move || rng.random::<f64>() - 0.5;
         let sphere: Vec<W6> = (0..300)
             .map(|_| {
                 let v: W6 = std::array::from_fn(|_| uniform());
@@ -364,6 +360,7 @@ mod tests {
             let (a, b, c) = ((uniform() + 0.5) * 39.0, (uniform() + 0.5) * 39.0, uniform() + 0.5);
             mixed.push(std::array::from_fn(|i| c * sphere[a as usize][i] + (1.0 - c) * sphere[b as usize][i]));
         }
+        let mut counts = Vec::new();
         for points in [sphere, mixed] {
             let scale = points.iter().map(|p| p.iter().map(|x| x * x).sum::<f64>().sqrt()).fold(0.0, f64::max);
             let mean: W6 = std::array::from_fn(|i| points.iter().map(|p| p[i]).sum::<f64>() / points.len() as f64);
@@ -374,7 +371,9 @@ mod tests {
                 assert_eq!(is_extreme(&points, k, scale, &mean).unwrap(), full, "point {k}");
                 extreme += full as usize;
             }
-            assert!(extreme > 20 && extreme < points.len(), "{extreme} extreme of {}", points.len());
+            counts.push(extreme);
         }
+        // mostly vertices, then mostly not: both answers are tested
+        assert!(counts[0] > 200 && counts[1] > 0 && counts[1] < 100, "{counts:?} extreme of 300 each");
     }
 }
