@@ -135,9 +135,9 @@ const EXTREME_MARGIN: f64 = 1e-7;
 /// max t s.t. u . (w_j - w_k) / scale + t <= 0 for all j != k, -1 <= u <= 1 has t > [`EXTREME_MARGIN`].
 ///
 /// Solved by constraint generation, because the bowl's object wrench space (6,336 points from
-/// the surface samples of its 33 parts) took 316 s with all n - 1 rows in each of its n LPs,
-/// 18.5 s so (`synergrasp evaluate` on the shipped recording: 5 min 16 s, now 22 s, its JSON
-/// the same bit for bit).
+/// the surface samples of its 33 parts) took 316 s with all n - 1 rows in each of its n LPs and
+/// takes 18.5 s so (`synergrasp evaluate` on the shipped recording: 5 min 16 s before, 22 s
+/// now, its JSON the same bit for bit).
 /// The LP over a working set of the other points (first those furthest along the direction from
 /// `mean` to `points[k]`) is a relaxation, so its t bounds the full LP's from above: at or below
 /// the margin, the point is not extreme. Otherwise the points whose separation its solution
@@ -171,11 +171,12 @@ fn is_extreme(points: &[W6], k: usize, scale: f64, mean: &W6) -> Result<bool> {
             if t - VIOLATION > EXTREME_MARGIN {
                 return Ok(true);
             }
-            violated = (0..n).filter(|&j| j != k && !in_set[j]).map(|j| (0.0, j)).collect();
+            // too close to call on the working set: on all rows
+            set = (0..n).filter(|&j| j != k).collect();
+            continue;
         }
         violated.sort_by(|a, b| b.0.total_cmp(&a.0));
-        let take = if violated.iter().all(|v| v.0 == 0.0) { violated.len() } else { BATCH };
-        for &(_, j) in violated.iter().take(take) {
+        for &(_, j) in violated.iter().take(BATCH) {
             set.push(j);
             in_set[j] = true;
         }

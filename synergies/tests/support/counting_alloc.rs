@@ -56,8 +56,8 @@ pub fn assert_counting() {
 
 /// Runs the binary's tests the way libtest's command line asks, so that `cargo test NAME`,
 /// `--exact`, `--list` and `--ignored` (cargo-nextest lists with `--list --format terse`) work
-/// without libtest: a test runs when it matches every filter given (a substring, or the whole
-/// name with `--exact`); `--ignored` runs none (these tests are never ignored); other flags are
+/// without libtest: a test runs when it matches one of the filters given, if any (a substring,
+/// or the whole name with `--exact`), and no `--skip`; `--ignored` runs none (these tests are never ignored); other flags are
 /// accepted and ignored. A failing test panics, which fails the binary.
 pub fn run_tests(tests: &[(&str, fn())]) {
     let args: Vec<String> = std::env::args().skip(1).collect();
@@ -86,7 +86,7 @@ pub fn run_tests(tests: &[(&str, fn())]) {
     let matches = |name: &str, f: &str| if flag("--exact") { name == f } else { name.contains(f) };
     let selected: Vec<&(&str, fn())> = tests
         .iter()
-        .filter(|(name, _)| filters.iter().all(|f| matches(name, f)) && !skip.iter().any(|s| matches(name, s)) && !flag("--ignored"))
+        .filter(|(name, _)| (filters.is_empty() || filters.iter().any(|f| matches(name, f))) && !skip.iter().any(|s| matches(name, s)) && !flag("--ignored"))
         .collect();
     if flag("--list") {
         for (name, _) in &selected {
