@@ -1,8 +1,9 @@
 //! The Simox mode against the reference table of `reference/simox-epsilon-and-hand.md`
 //! (cylinder r = 30 mm, h = 120 mm, 32 sides, contacts on its side).
-use synergrasp_env::quality::simox::{SimoxObject, SimoxParams, SurfaceSample, centroid_offset};
+use rand::seq::SliceRandom;
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
+use synergrasp_env::quality::simox::{SimoxObject, SimoxParams, SurfaceSample, centroid_offset};
 use synergrasp_env::quality::{Contact, QualitySolver};
 
 const R: f64 = 0.03;
@@ -91,19 +92,15 @@ fn vertex_centroid_ignores_thousands_of_interior_and_boundary_points() {
     // count: their mean is (1, .., 1), 1 from every facet. (The constraint generation of the
     // vertex test meets here many LPs whose working set must grow before they decide.)
     let mut rng = ChaCha8Rng::seed_from_u64(1);
-    let mut uniform = move || rng.random::<f64>();
     let mut pts: Vec<[f64; 6]> = (0..64).map(|b| std::array::from_fn(|k| if b >> k & 1 == 1 { 2.0 } else { 0.0 })).collect();
     for i in 0..3000 {
-        let mut p: [f64; 6] = std::array::from_fn(|_| 0.05 + 1.9 * uniform());
+        let mut p: [f64; 6] = std::array::from_fn(|_| 0.05 + 1.9 * rng.random::<f64>());
         if i % 3 == 0 {
             p[i % 6] = if i % 2 == 0 { 0.0 } else { 2.0 };
         }
         pts.push(p);
     }
-    for i in (1..pts.len()).rev() {
-        let j = (uniform() * (i + 1) as f64) as usize;
-        pts.swap(i, j);
-    }
+    pts.shuffle(&mut rng);
     let mut solver = QualitySolver::new();
     let (off, classic) = centroid_offset(&mut solver, &pts).unwrap();
     assert!((off - 1.0).abs() < 1e-9, "{off}");

@@ -63,7 +63,7 @@ pub fn run_tests(tests: &[(&str, fn())]) {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let flag = |f: &str| args.iter().any(|a| a == f);
     // the values of libtest's options that take one are not filters
-    let takes_value = ["--format", "--test-threads", "--skip", "--color", "--logfile", "-Z", "--shuffle-seed", "--report-time"];
+    let takes_value = ["--format", "--test-threads", "--skip", "--color", "--logfile", "-Z", "--shuffle-seed"];
     let mut filters = Vec::new();
     let mut skip = Vec::new();
     let mut i = 0;
