@@ -27,7 +27,7 @@ pub struct CalibrateArgs {
     #[arg(long, value_enum, default_value_t)]
     pub coactivation: crate::CoactivationArg,
     /// Calibrate only this object's grasps (repeat for several); the other objects' entries are
-    /// copied from the table the library embeds. Default: every object (in parallel: 11 min on 2 cores).
+    /// copied from the table the library embeds. Default: every object (in parallel: 13 min on 2 cores).
     #[arg(long = "object", value_name = "NAME")]
     pub objects: Vec<String>,
 }
@@ -140,9 +140,15 @@ pub const ROBUSTNESS_DEMOS: u64 = 8;
 pub const ENOUGH_HELD: u64 = 6;
 
 /// How many of a pair's candidates, best first by the single trial ([`Candidate::trial_key`]),
-/// get the [`ROBUSTNESS_DEMOS`] demonstrations. (18 candidates: the recording's static error
-/// 1.020 % instead of 1.028 %, and the calibration 11 min 57 s instead of 10 min 25 s.)
-pub const ROBUSTNESS_CANDIDATES: usize = 12;
+/// get the [`ROBUSTNESS_DEMOS`] demonstrations: past the first dozen the single trial's order
+/// says little about which place the demonstrator's variation treats best. Measured with 24
+/// instead of 12 (`synergrasp calibrate`, then `synergrasp demos` and `synergrasp evaluate`):
+/// 4 of the 35 offsets move (the marker's small diameter, the bottle's large diameter, the box's
+/// palmar pinch, the tennis ball's precision sphere), the recording's static error is 0.966 %
+/// of F_max instead of 1.010 % (0.980 % instead of 1.021 % with `--seed 1`, 0.883 % instead of
+/// 0.921 % with `--seed 2`), and the calibration takes 12 min 53 s here (10 min 25 s with 12, measured before the
+/// bowl's hook). (Earlier, 18 instead of 12: 1.020 % instead of 1.028 %.)
+pub const ROBUSTNESS_CANDIDATES: usize = 24;
 
 /// The seed of the calibration's demonstration `i` (a range of its own: the recording's seeds
 /// are SplitMix64 hashes, see `synergrasp_policies::record`).

@@ -22,9 +22,9 @@
 //! the flag `--out env/assets/preshapes.json`, a rebuild, which embeds the table, then
 //! `synergrasp check` with the flag):
 //!
-//! | mode | fixed object: loaded channels in contact within 10 % | grasps held of 44 (41 for the other modes) | held on their own pattern |
+//! | mode | fixed object: loaded channels in contact within 10 % | grasps held of 45 (41 for the other modes) | held on their own pattern |
 //! |---|---|---|---|
-//! | co-activation in pad grasps (default) | 138 of 215 | 35 | 18 |
+//! | co-activation in pad grasps (default) | 146 of 227 | 36 | 20 |
 //! | co-activation always | 139 of 193 | 20 | 8 |
 //! | never | 96 of 182 | 25 | 5 |
 //! | extensors | 158 of 191 | 18 | 9 |
@@ -38,7 +38,11 @@
 //! CMC abducting out of the palm (the large diameter afforded by the can and the bottle too),
 //! with the prismatic 3 and 4 finger's row of fingertips turned onto the face, the precision
 //! disk's other phalanges kept clear of the object, and the calibration ranking by the spread
-//! of the demonstrations' forces once 6 of 8 hold; 20 of the 35 track. Before the last three,
+//! of the demonstrations' forces once 6 of 8 hold, with the bowl's hook afforded and with 24
+//! instead of 12 candidates getting the calibration's demonstrations; 22 of the 36 track.
+//! Before the last one, 143 of 231, 36 and 20, 22 tracking; as last measured before the bowl's
+//! hook and the bottle's longer neck, 138 of 215, 35 of 44 and 18, 20 tracking. Before the three
+//! before those two,
 //! 146 of 224, 35 and 17, 23 tracking; before the thumb's change, 135 of 199, 31 of 42 and 15,
 //! 25 of the 31 tracking;
 //! before the one before it, 141 of 213, 31 and 16 (the calibration by the single trial); before the
