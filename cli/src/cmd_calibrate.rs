@@ -140,14 +140,15 @@ pub const ROBUSTNESS_DEMOS: u64 = 8;
 pub const ENOUGH_HELD: u64 = 6;
 
 /// How many of a pair's candidates, best first by the single trial ([`Candidate::trial_key`]),
-/// get the [`ROBUSTNESS_DEMOS`] demonstrations: past the first dozen the single trial's order
-/// says little about which place the demonstrator's variation treats best. Measured with 24
-/// instead of 12 (`synergrasp calibrate`, then `synergrasp demos` and `synergrasp evaluate`):
-/// 4 of the 35 offsets move (the marker's small diameter, the bottle's large diameter, the box's
-/// palmar pinch, the tennis ball's precision sphere), the recording's static error is 0.966 %
-/// of F_max instead of 1.010 % (0.980 % instead of 1.021 % with `--seed 1`, 0.883 % instead of
-/// 0.921 % with `--seed 2`), and the calibration takes 12 min 53 s here (10 min 25 s with 12, measured before the
-/// bowl's hook). (Earlier, 18 instead of 12: 1.020 % instead of 1.028 %.)
+/// get the [`ROBUSTNESS_DEMOS`] demonstrations. The single trial is one grasp at the nominal
+/// object and pose, so its order is a rough guide to where the demonstrator's varied grasps
+/// hold and agree: measured with 24 instead of 12 (`synergrasp calibrate`, then `synergrasp
+/// demos` and `synergrasp evaluate`), 4 of the 35 pairs pick a candidate the single trial ranks
+/// 13th to 24th (the marker's small diameter, the bottle's large diameter, the box's palmar
+/// pinch, the tennis ball's precision sphere), and the recording's static error is 0.966 % of
+/// F_max instead of 1.010 % (0.980 % instead of 1.021 % with `--seed 1`, 0.883 % instead of
+/// 0.921 % with `--seed 2`). The calibration then takes 12 min 53 s here (with 12, last timed
+/// at 10 min 25 s). (Earlier, 18 instead of 12: 1.020 % instead of 1.028 %.)
 pub const ROBUSTNESS_CANDIDATES: usize = 24;
 
 /// The seed of the calibration's demonstration `i` (a range of its own: the recording's seeds
