@@ -489,8 +489,8 @@ pub fn objects() -> Vec<ObjectSpec> {
                 // shoulder, held the neck with the ring and little fingers and the palm alone: the
                 // index stood above its top and the middle finger at its edge (the recording's
                 // bottle small diameters 3.49 % of F_max, 14.9 % of the squared static error);
-                // with this every finger's pad reads (3.37 %, 14.8 %; the thumb still closes over
-                // the index)
+                // with this every finger's pad reads (3.37 %, 14.8 %, measured at commit e8605dc;
+                // the thumb still closes over the index)
                 ("small_diameter", side_wrap(0.215, 0.014)),
             ],
         },

@@ -183,8 +183,8 @@ fn is_extreme(points: &[W6], k: usize, scale: f64, mean: &W6) -> Result<bool> {
     }
 }
 
-/// The LP of [`is_extreme`] over the rows of the points `rows` (indices into `points`, not `k`):
-/// its optimal (u, t).
+/// The LP of [`is_extreme`] over the separation rows of the points `rows_of` (indices into
+/// `points`, not `k`): its optimal (u, t).
 fn separation(points: &[W6], k: usize, scale: f64, rows_of: &[usize]) -> Result<([f64; 6], f64)> {
     // Variables x = (u_0..u_5, t); rows: the separations, 12 box rows, all nonnegative cone.
     let rows = rows_of.len() + 12;

@@ -57,8 +57,9 @@ pub fn assert_counting() {
 /// Runs the binary's tests the way libtest's command line asks, so that `cargo test NAME`,
 /// `--exact`, `--list` and `--ignored` (cargo-nextest lists with `--list --format terse`) work
 /// without libtest: a test runs when it matches one of the filters given, if any (a substring,
-/// or the whole name with `--exact`), and no `--skip`; `--ignored` runs none (these tests are never ignored); other flags are
-/// accepted and ignored. A failing test panics, which fails the binary.
+/// or the whole name with `--exact`), and no `--skip`; `--ignored` runs none (these tests are
+/// never ignored); other flags are accepted and ignored. A failing test panics, which fails the
+/// binary.
 pub fn run_tests(tests: &[(&str, fn())]) {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let flag = |f: &str| args.iter().any(|a| a == f);
