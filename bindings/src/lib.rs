@@ -589,6 +589,8 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(default_config_json, m)?)?;
     m.add_function(wrap_pyfunction!(validate_config, m)?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    // the shipped assets this module embeds, in the checkout it was built from: no command writes there
+    m.add("SHIPPED_ASSETS_DIR", concat!(env!("CARGO_MANIFEST_DIR"), "/../env/assets"))?;
     // pyo3's exception for a Rust panic (a BaseException), so that Python code can name it
     m.add("PanicException", m.py().get_type::<PanicException>())?;
     Ok(())

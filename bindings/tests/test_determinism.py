@@ -23,7 +23,7 @@ def test_python_replays_the_rust_rollout_bitwise(tmp_path, synergrasp_bin, actio
 
     path = tmp_path / "trajectory.json"
     subprocess.run(
-        [synergrasp_bin, "rollout", "--policy", "random", "--action-type", action_type, "--episodes", "2", "--seed", "3", "--trajectory", path, "--json"],
+        [synergrasp_bin, "rollout", "--policy", "random", "--action-type", action_type, "--episodes", "2", "--seed", "3", "--save-trajectory", path, "--json"],
         check=True, capture_output=True,
     )
     episodes = json.loads(path.read_text())

@@ -1,4 +1,7 @@
-"""Rendering (offscreen, through the mujoco Python package) and scene_xml()."""
+"""Rendering (offscreen, through the mujoco Python package in a renderer process) and scene_xml()."""
+import os
+import signal
+
 import mujoco
 import numpy as np
 import pytest
@@ -56,3 +59,14 @@ def test_vector_env_renders_one_frame_per_env():
     frames = venv.render()
     assert len(frames) == 2 and all(f.shape == (30, 40, 3) for f in frames)
     venv.close()
+
+
+def test_a_renderer_process_that_dies_is_an_error_and_the_next_render_starts_another():
+    env = synergrasp.GraspEnv(action_type="static", object="can", render_mode="rgb_array", width=32, height=24)
+    env.reset(seed=0)
+    first = env.render()
+    os.kill(env._renderer._proc._proc.pid, signal.SIGKILL)  # as an OpenGL abort would end it
+    with pytest.raises(synergrasp.RenderError, match="killed by signal 9"):
+        env.render()
+    assert np.array_equal(env.render(), first)  # a new process, the same state, the same frame
+    env.close()

@@ -22,6 +22,9 @@ pub struct AblateArgs {
     /// The demonstrations (overrides the configuration's `data`).
     #[arg(long)]
     pub data: Option<PathBuf>,
+    /// Write into --out even when it is not empty (its files of the same names are replaced).
+    #[arg(long)]
+    pub force: bool,
 }
 
 /// Loads a configuration file.
@@ -56,6 +59,10 @@ pub fn ablate(cfg: &AblationConfig, out: &Path) -> Result<Vec<Cell>, String> {
 
 /// Runs the subcommand.
 pub fn run_cmd(args: &AblateArgs) -> ExitCode {
+    if let Err(e) = crate::output::Policy::new(args.force).folder("--out", &args.out) {
+        eprintln!("synergrasp ablate: {e}");
+        return ExitCode::from(2);
+    }
     let mut cfg = match load_config(args.config.as_deref()) {
         Ok(c) => c,
         Err(e) => {

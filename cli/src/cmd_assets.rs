@@ -11,10 +11,20 @@ pub struct AssetsArgs {
     /// `env/assets`).
     #[arg(long)]
     pub out: std::path::PathBuf,
+    /// Write into --out even when it is not empty (files of the same names are replaced; this
+    /// is how `env/assets` is regenerated).
+    #[arg(long)]
+    pub force: bool,
 }
 
 /// Runs the subcommand.
 pub fn run(args: &AssetsArgs) -> ExitCode {
+    // writing the shipped assets is this command's job
+    let outputs = crate::output::Policy { force: args.force, into_assets: true };
+    if let Err(e) = outputs.folder("--out", &args.out) {
+        eprintln!("synergrasp assets: {e}");
+        return ExitCode::from(2);
+    }
     let files = match asset_files(&HandSpec::default()) {
         Ok(f) => f,
         Err(e) => {

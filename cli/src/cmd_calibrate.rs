@@ -17,7 +17,10 @@ pub struct CalibrateArgs {
     /// Target force of the hold trial on every loaded channel, N (the power disk's palm pads
     /// get half, see `trial_pattern`).
     #[arg(long, default_value_t = synergrasp_env::world::TRIAL_FORCE_N)]
-    pub force: f64,
+    pub target_force: f64,
+    /// Overwrite --out if it exists (as regenerating `env/assets/preshapes.json` does).
+    #[arg(long)]
+    pub force: bool,
     /// Use the tendon actuators both ways (flexor-extensor pairs), see ForceControlConfig.
     #[arg(long)]
     pub extensors: bool,
@@ -71,6 +74,11 @@ pub struct CalibrateArgs {
 /// demonstrations a hold rate is a coarse estimate: the marker's palmar pinch holds in 3 to 5 of
 /// 8 from either of its two best offsets, depending on the seeds.
 pub fn run(args: &CalibrateArgs) -> ExitCode {
+    // writing the embedded table is this command's job
+    if let Err(e) = (crate::output::Policy { force: args.force, into_assets: true }).file("--out", &args.out) {
+        eprintln!("synergrasp calibrate: {e}");
+        return ExitCode::from(2);
+    }
     for name in &args.objects {
         if let Err(e) = synergrasp_env::world::find_object(name) {
             eprintln!("synergrasp calibrate: {e}");
@@ -254,10 +262,10 @@ fn calibrate_object(args: &CalibrateArgs, object: &str) -> Vec<Calibrated> {
                 .map(|&offset| {
                     let key = world.preshape_with_offset(g, offset).expect("afforded");
                     world.set_state(&key);
-                    if world.touch().iter().any(|&f| f > START_FORCE_FACTOR * args.force) {
+                    if world.touch().iter().any(|&f| f > START_FORCE_FACTOR * args.target_force) {
                         return (false, false, false, f64::INFINITY);
                     }
-                    let t = world.hold_trial_from_here(g, args.force).expect("afforded");
+                    let t = world.hold_trial_from_here(g, args.target_force).expect("afforded");
                     (t.held, t.held && t.tracks(), t.held && t.on_pattern(), t.displacement)
                 })
                 .collect();

@@ -12,7 +12,7 @@ pub struct CheckArgs {
     /// Target normal force on every loaded channel, N (the power disk's palm pads get half,
     /// see `trial_pattern`).
     #[arg(long, default_value_t = synergrasp_env::world::TRIAL_FORCE_N)]
-    pub force: f64,
+    pub target_force: f64,
     /// Use the tendon actuators both ways (flexor-extensor pairs), see ForceControlConfig.
     #[arg(long)]
     pub extensors: bool,
@@ -24,12 +24,15 @@ pub struct CheckArgs {
     /// Only this object (default: all).
     #[arg(long)]
     pub object: Option<String>,
-    /// Write the table as JSON to this file.
+    /// Also write the table as JSON to this file.
     #[arg(long)]
-    pub json: Option<std::path::PathBuf>,
+    pub save_json: Option<std::path::PathBuf>,
+    /// Overwrite the --save-json file if it exists.
+    #[arg(long)]
+    pub force: bool,
     /// Instead of the hold trials, measure force tracking on the fixed object (welded in
     /// place): the steady-state error of every loaded channel in contact after a step of
-    /// `--force` N, per (object, grasp type).
+    /// `--target-force` N, per (object, grasp type).
     #[arg(long)]
     pub tracking: bool,
 }
@@ -39,6 +42,10 @@ pub fn run(args: &CheckArgs) -> ExitCode {
     if let Some(name) = &args.object
         && let Err(e) = synergrasp_env::world::find_object(name)
     {
+        eprintln!("synergrasp check: {e}");
+        return ExitCode::from(2);
+    }
+    if let Err(e) = crate::output::Policy::new(args.force).maybe_file("--save-json", args.save_json.as_ref()) {
         eprintln!("synergrasp check: {e}");
         return ExitCode::from(2);
     }
@@ -56,7 +63,7 @@ pub fn run(args: &CheckArgs) -> ExitCode {
         if args.tracking {
             let (mut n, mut within) = (0, 0);
             for (g, _) in &o.affordances {
-                let t = world.tracking_trial(g, args.force).expect("afforded grasp");
+                let t = world.tracking_trial(g, args.target_force).expect("afforded grasp");
                 let errs = t.tracking_errors();
                 n += errs.len();
                 within += errs.iter().filter(|(_, e)| e.abs() < 0.10).count();
@@ -67,7 +74,7 @@ pub fn run(args: &CheckArgs) -> ExitCode {
             continue;
         }
         for (g, _) in &o.affordances {
-            let t = world.hold_trial(g, args.force).expect("afforded grasp");
+            let t = world.hold_trial(g, args.target_force).expect("afforded grasp");
             let worst = t
                 .tracking_error()
                 .map(|(c, e)| format!("{} {:+.0}%", CHANNELS[c].name, 100.0 * e))
@@ -85,7 +92,7 @@ pub fn run(args: &CheckArgs) -> ExitCode {
     }
     let held = trials.iter().filter(|t| t.held).count();
     println!("{held} of {} grasps held the object for 2 s after a 10 cm lift", trials.len());
-    if let Some(path) = &args.json
+    if let Some(path) = &args.save_json
         && let Err(e) = std::fs::write(path, serde_json::to_string_pretty(&trials).expect("plain values"))
     {
         eprintln!("synergrasp check: cannot write {}: {e}", path.display());

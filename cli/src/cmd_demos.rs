@@ -36,9 +36,12 @@ pub struct DemosArgs {
     /// Demonstrator settings as a JSON file (fields of DemoConfig; missing ones default).
     #[arg(long)]
     pub config: Option<PathBuf>,
-    /// Write the recording summary (per type and pair counts) as JSON.
+    /// Also write the recording summary (per type and pair counts) as JSON to this file.
     #[arg(long)]
-    pub summary: Option<PathBuf>,
+    pub save_summary: Option<PathBuf>,
+    /// Overwrite the output files if they exist.
+    #[arg(long)]
+    pub force: bool,
     /// Threads (default: all cores). The data set does not depend on it.
     #[arg(long)]
     pub threads: Option<usize>,
@@ -91,6 +94,9 @@ fn record(args: &DemosArgs) -> Result<(), String> {
     if args.grasps == 0 {
         return Err("--grasps must be at least 1".into());
     }
+    let outputs = crate::output::Policy::new(args.force);
+    outputs.file("--out", &args.out)?;
+    outputs.maybe_file("--save-summary", args.save_summary.as_ref())?;
     let demo: DemoConfig = match &args.config {
         Some(p) => serde_json::from_str(&std::fs::read_to_string(p).map_err(|e| format!("cannot read {}: {e}", p.display()))?)
             .map_err(|e| format!("{}: {e}", p.display()))?,
@@ -129,7 +135,7 @@ fn record(args: &DemosArgs) -> Result<(), String> {
     if !rec.not_recordable.is_empty() {
         println!("not recordable (no afforded object holds in the pilot): {}", rec.not_recordable.join(", "));
     }
-    if let Some(p) = &args.summary {
+    if let Some(p) = &args.save_summary {
         std::fs::write(p, serde_json::to_string_pretty(s).expect("plain values")).map_err(|e| format!("cannot write {}: {e}", p.display()))?;
     }
     Ok(())

@@ -67,15 +67,18 @@ pub struct EvaluateArgs {
     /// The data set (.npz).
     #[arg(long)]
     pub data: PathBuf,
-    /// Write the figures as JSON here.
+    /// Output: the figures as JSON, written to this file.
     #[arg(long)]
-    pub json: PathBuf,
-    /// Write PNG plots into this folder (created).
+    pub out: PathBuf,
+    /// Also write PNG plots into this folder (created).
     #[arg(long)]
-    pub plots: Option<PathBuf>,
-    /// Save the fitted static model (safetensors) here.
+    pub save_plots: Option<PathBuf>,
+    /// Also write the fitted static model (safetensors) to this file.
     #[arg(long)]
-    pub model: Option<PathBuf>,
+    pub save_static_model: Option<PathBuf>,
+    /// Overwrite existing output files (and write into a non-empty plots folder).
+    #[arg(long)]
+    pub force: bool,
     /// Number of static synergies.
     #[arg(long, default_value_t = 8)]
     pub k: usize,
@@ -88,7 +91,7 @@ pub struct EvaluateArgs {
     /// (the data set hashes are compared): its test split indexes that data set.
     #[arg(long)]
     pub dynamic: Option<PathBuf>,
-    /// The dynamic model's per-type models (`synergrasp train-dynamic --temporal`); they must
+    /// The dynamic model's per-type models (`synergrasp train-dynamic --save-temporal`); they must
     /// belong to --dynamic. Without it they are fitted here with the default settings, as
     /// train-dynamic does.
     #[arg(long, requires = "dynamic")]
@@ -494,6 +497,12 @@ fn dynamic_report(ds: &Dataset, model: &DynamicModel) -> Result<DynamicReport, S
 }
 
 fn evaluate(args: &EvaluateArgs) -> Result<(), String> {
+    let outputs = crate::output::Policy::new(args.force);
+    outputs.file("--out", &args.out)?;
+    outputs.maybe_file("--save-static-model", args.save_static_model.as_ref())?;
+    if let Some(dir) = &args.save_plots {
+        outputs.folder("--save-plots", dir)?;
+    }
     let ds = Dataset::load(&args.data).map_err(|e| e.to_string())?;
     let mut cfg = StaticConfig { k: args.k, ..StaticConfig::default() };
     cfg.gmm.seed = args.seed;
@@ -563,11 +572,11 @@ fn evaluate(args: &EvaluateArgs) -> Result<(), String> {
         ),
     }
     let json = serde_json::to_string_pretty(&Report { static_: report.clone(), recording: recording.clone(), pair_means, dynamic: dyn_report.clone(), grasp_quality: quality.clone() }).expect("plain values");
-    std::fs::write(&args.json, json).map_err(|e| format!("cannot write {}: {e}", args.json.display()))?;
-    if let Some(p) = &args.model {
+    std::fs::write(&args.out, json).map_err(|e| format!("cannot write {}: {e}", args.out.display()))?;
+    if let Some(p) = &args.save_static_model {
         model.save(p).map_err(|e| e.to_string())?;
     }
-    if let Some(dir) = &args.plots {
+    if let Some(dir) = &args.save_plots {
         std::fs::create_dir_all(dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
         plots::all(dir, &ds, &model, &report, args.seed)?;
         if let (Some((m, t)), Some(d)) = (&dynamic, &dyn_report) {

@@ -26,11 +26,12 @@ pub struct ReproduceArgs {
     /// Run every stage even when its inputs have not changed.
     #[arg(long)]
     pub force: bool,
-    /// Also write the report's tables into this README, between its results markers (the
-    /// project's README.md: `synergrasp reproduce --readme README.md`), so that its figures are
-    /// the run's and none is copied by hand.
+    /// Also replace the results section of this README (between its results markers; the
+    /// project's README.md: `synergrasp reproduce --update-readme README.md`) with the report's
+    /// tables, so that its figures are the run's and none is copied by hand. The rest of the
+    /// file is kept; a file without the markers is refused.
     #[arg(long)]
-    pub readme: Option<PathBuf>,
+    pub update_readme: Option<PathBuf>,
 }
 
 struct Stage {
@@ -77,15 +78,20 @@ pub fn run(args: &ReproduceArgs) -> ExitCode {
 
 fn reproduce(args: &ReproduceArgs) -> Result<(), String> {
     let out = &args.out;
+    // the folder is reproduce's own (its stages.json says so): it replaces its stages' outputs
+    // there; any other non-empty folder is refused
+    crate::output::Policy::new(out.join("stages.json").is_file()).folder("--out", out).map_err(|e| {
+        if e.contains("not empty") { format!("--out {}: the folder is not empty and is not a reproduce folder (no stages.json); choose a new or empty folder", out.display()) } else { e }
+    })?;
     std::fs::create_dir_all(out).map_err(|e| format!("cannot create {}: {e}", out.display()))?;
     let p = |name: &str| out.join(name);
     let s = |p: PathBuf| p.display().to_string();
     let (epochs, episodes, bench_episodes) = if args.quick { (100, 5, 5) } else { (1500, 20, 30) };
     let stages = vec![
-        Stage { name: "world check", args: vec!["check".into(), "--json".into(), s(p("world_check.json"))], inputs: vec![], outputs: vec![p("world_check.json")], stdout: None },
+        Stage { name: "world check", args: vec!["check".into(), "--save-json".into(), s(p("world_check.json"))], inputs: vec![], outputs: vec![p("world_check.json")], stdout: None },
         Stage {
             name: "demonstrations",
-            args: vec!["demos".into(), "--out".into(), s(p("demos.npz")), "--summary".into(), s(p("demos_summary.json"))],
+            args: vec!["demos".into(), "--out".into(), s(p("demos.npz")), "--save-summary".into(), s(p("demos_summary.json"))],
             inputs: vec![],
             outputs: vec![p("demos.npz"), p("demos_summary.json")],
             stdout: None,
@@ -98,13 +104,13 @@ fn reproduce(args: &ReproduceArgs) -> Result<(), String> {
                 s(p("demos.npz")),
                 "--out".into(),
                 s(p("dynamic.safetensors")),
-                "--temporal".into(),
+                "--save-temporal".into(),
                 s(p("dynamic_temporal.safetensors")),
                 "--epochs-pretrain".into(),
                 epochs.to_string(),
                 "--epochs-full".into(),
                 epochs.to_string(),
-                "--json".into(),
+                "--save-json".into(),
                 s(p("dynamic.json")),
             ],
             inputs: vec![p("demos.npz")],
@@ -117,11 +123,11 @@ fn reproduce(args: &ReproduceArgs) -> Result<(), String> {
                 "evaluate".into(),
                 "--data".into(),
                 s(p("demos.npz")),
-                "--json".into(),
+                "--out".into(),
                 s(p("evaluate.json")),
-                "--plots".into(),
+                "--save-plots".into(),
                 s(p("plots")),
-                "--model".into(),
+                "--save-static-model".into(),
                 s(p("static.safetensors")),
                 "--dynamic".into(),
                 s(p("dynamic.safetensors")),
@@ -175,6 +181,9 @@ fn reproduce(args: &ReproduceArgs) -> Result<(), String> {
         let t = Instant::now();
         let mut cmd = Command::new(&exe);
         cmd.args(&st.args);
+        if st.stdout.is_none() {
+            cmd.arg("--force"); // its outputs are this folder's, made by the last run of the stage
+        }
         let status = if let Some(path) = &st.stdout {
             let o = cmd.stderr(std::process::Stdio::inherit()).output().map_err(|e| format!("{}: {e}", st.name))?;
             std::fs::write(path, &o.stdout).map_err(|e| format!("cannot write {}: {e}", path.display()))?;
@@ -191,7 +200,7 @@ fn reproduce(args: &ReproduceArgs) -> Result<(), String> {
         timings.push((st.name.into(), t.elapsed().as_secs_f64(), false));
     }
     let report = crate::report::write(out, args.quick, &timings, total.elapsed().as_secs_f64())?;
-    if let Some(readme) = &args.readme {
+    if let Some(readme) = &args.update_readme {
         let text = std::fs::read_to_string(readme).map_err(|e| format!("cannot read {}: {e}", readme.display()))?;
         let section = crate::report::readme_section(&std::fs::read_to_string(&report).map_err(|e| format!("cannot read {}: {e}", report.display()))?);
         let spliced = crate::report::splice_readme(&text, &section).map_err(|e| format!("{}: {e}", readme.display()))?;

@@ -50,7 +50,10 @@ pub struct RolloutArgs {
     /// Also write every step (observation, action, reward, terminated, truncated, the info's
     /// epsilon, is_success and displacement_m) of every episode as JSON to this file, to compare trajectories.
     #[arg(long)]
-    pub trajectory: Option<std::path::PathBuf>,
+    pub save_trajectory: Option<std::path::PathBuf>,
+    /// Overwrite the --save-trajectory file if it exists.
+    #[arg(long)]
+    pub force: bool,
 }
 
 
@@ -129,6 +132,9 @@ pub fn run(args: &RolloutArgs) -> ExitCode {
         eprintln!("synergrasp rollout: {e}");
         ExitCode::from(2)
     };
+    if let Err(e) = crate::output::Policy::new(args.force).maybe_file("--save-trajectory", args.save_trajectory.as_ref()) {
+        return fail(&e);
+    }
     let cfg = match env_config(args.config.as_deref(), args.action_type, args.action_mode, args.synergies, &args.object, &args.grasp_type) {
         Ok(c) => c,
         Err(e) => return fail(&e),
@@ -143,7 +149,7 @@ pub fn run(args: &RolloutArgs) -> ExitCode {
     };
     let bar = ProgressBar::new(args.episodes as u64);
     bar.set_style(ProgressStyle::with_template("{bar:30} {pos}/{len} episodes {elapsed_precise} eta {eta}").expect("valid template"));
-    let report = if let Some(path) = &args.trajectory {
+    let report = if let Some(path) = &args.save_trajectory {
         // the same episodes as `rollout`, recorded
         let mut episodes = Vec::new();
         let mut action = vec![0.0f32; env.action_dim()];

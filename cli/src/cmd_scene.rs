@@ -19,10 +19,17 @@ pub struct SceneArgs {
     /// Body height of the MMM hand model in m (hand length = 0.108 x this).
     #[arg(long, default_value_t = 1.75)]
     pub body_height: f64,
+    /// Overwrite --out if it exists.
+    #[arg(long)]
+    pub force: bool,
 }
 
 /// Runs the subcommand.
 pub fn run(args: &SceneArgs) -> ExitCode {
+    if let Err(e) = crate::output::Policy::new(args.force).file("--out", &args.out) {
+        eprintln!("synergrasp scene: {e}");
+        return ExitCode::from(2);
+    }
     let hand = HandSpec { body_height: args.body_height, ..HandSpec::default() };
     let xml = World::new(&hand, &args.object).and_then(|w| w.scene_xml_for(&args.grasp));
     match xml {

@@ -1,5 +1,5 @@
-//! `synergrasp train-dynamic --data FILE.npz --out MODEL.safetensors [--temporal FILE]`: the
-//! dynamic synergies, and with `--temporal` their per-type GMR and pooled statistics in the latent
+//! `synergrasp train-dynamic --data FILE.npz --out MODEL.safetensors [--save-temporal FILE]`: the
+//! dynamic synergies, and with `--save-temporal` their per-type GMR and pooled statistics in the latent
 //! space ([`DynamicTemporal`], default GMM and sampling settings) as a second file.
 use std::process::ExitCode;
 
@@ -46,10 +46,13 @@ pub struct TrainDynamicArgs {
     /// (safetensors; the header records this model's checksum, so that a mismatched pair is
     /// refused on load). `synergrasp evaluate --dynamic-temporal` and the environment read it.
     #[arg(long)]
-    pub temporal: Option<std::path::PathBuf>,
-    /// Write the summary (RMSE per split, separation accuracy) as JSON here too.
+    pub save_temporal: Option<std::path::PathBuf>,
+    /// Also write the summary (RMSE per split, separation accuracy) as JSON to this file.
     #[arg(long)]
-    pub json: Option<std::path::PathBuf>,
+    pub save_json: Option<std::path::PathBuf>,
+    /// Overwrite the output files if they exist.
+    #[arg(long)]
+    pub force: bool,
 }
 
 /// Runs the subcommand.
@@ -58,6 +61,14 @@ pub fn run(args: &TrainDynamicArgs) -> ExitCode {
         eprintln!("synergrasp train-dynamic: {e}");
         ExitCode::from(2)
     };
+    let outputs = crate::output::Policy::new(args.force);
+    if let Err(e) = outputs
+        .file("--out", &args.out)
+        .and_then(|()| outputs.maybe_file("--save-temporal", args.save_temporal.as_ref()))
+        .and_then(|()| outputs.maybe_file("--save-json", args.save_json.as_ref()))
+    {
+        return fail(&e);
+    }
     let ds = match Dataset::load(&args.data) {
         Ok(d) => d,
         Err(e) => return fail(&e),
@@ -105,7 +116,7 @@ pub fn run(args: &TrainDynamicArgs) -> ExitCode {
         "dataset_hash": model.dataset_hash,
         "tensors_sha256": model.tensors_sha256(),
     });
-    if let Some(path) = &args.temporal {
+    if let Some(path) = &args.save_temporal {
         let temporal = match DynamicTemporal::fit(&model, &ds, &GmmConfig::default(), &SampleConfig::default()) {
             Ok(t) => t,
             Err(e) => return fail(&e),
@@ -141,7 +152,7 @@ pub fn run(args: &TrainDynamicArgs) -> ExitCode {
     }
     let text = serde_json::to_string_pretty(&report).expect("plain values");
     println!("{text}");
-    if let Some(path) = &args.json
+    if let Some(path) = &args.save_json
         && let Err(e) = std::fs::write(path, text + "\n")
     {
         return fail(&format!("cannot write {}: {e}", path.display()));

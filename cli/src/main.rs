@@ -19,6 +19,7 @@ mod cmd_train_dynamic;
 mod fonts;
 mod grasp_quality;
 mod mujoco_warnings;
+mod output;
 mod report;
 
 pub use fonts::plot_font;

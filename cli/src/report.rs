@@ -288,7 +288,7 @@ pub fn write(out: &Path, quick: bool, timings: &[(String, f64, bool)], wall_s: f
 }
 
 /// First line of the README's generated results section.
-pub const README_BEGIN: &str = "<!-- results: written by `synergrasp reproduce --readme README.md` from results/REPORT.md; edits here are overwritten -->";
+pub const README_BEGIN: &str = "<!-- results: written by `synergrasp reproduce --update-readme README.md` from results/REPORT.md; edits here are overwritten -->";
 /// Last line of the README's generated results section.
 pub const README_END: &str = "<!-- end of results -->";
 

@@ -18,7 +18,7 @@ fn short_demos_run_is_a_valid_data_set_deterministic_across_threads_and_evaluate
     let dir = temp_dir("demos");
     let (a, b) = (dir.join("a.npz"), dir.join("b.npz"));
     let summary = dir.join("summary.json");
-    let o = synergrasp(&["demos", "--out", s(&a), "--grasps", "24", "--pilot", "1", "--seed", "5", "--threads", "2", "--summary", s(&summary)]);
+    let o = synergrasp(&["demos", "--out", s(&a), "--grasps", "24", "--pilot", "1", "--seed", "5", "--threads", "2", "--save-summary", s(&summary)]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let stdout = String::from_utf8_lossy(&o.stdout);
     assert!(stdout.contains("grasps recorded") && stdout.contains("dropped"), "{stdout}");
@@ -61,7 +61,7 @@ fn short_demos_run_is_a_valid_data_set_deterministic_across_threads_and_evaluate
 
     // evaluate: the JSON keys, the model file and the four PNGs
     let (json, plots, model) = (dir.join("eval.json"), dir.join("plots"), dir.join("static.safetensors"));
-    let o = synergrasp(&["evaluate", "--data", s(&a), "--json", s(&json), "--plots", s(&plots), "--model", s(&model)]);
+    let o = synergrasp(&["evaluate", "--data", s(&a), "--out", s(&json), "--save-plots", s(&plots), "--save-static-model", s(&model)]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let v: serde_json::Value = serde_json::from_slice(&std::fs::read(&json).unwrap()).unwrap();
     let st = &v["static"];
@@ -187,7 +187,7 @@ fn short_demos_run_is_a_valid_data_set_deterministic_across_threads_and_evaluate
 #[test]
 fn demos_and_evaluate_errors_name_the_problem() {
     let dir = temp_dir("errors");
-    let o = synergrasp(&["evaluate", "--data", s(&dir.join("missing.npz")), "--json", s(&dir.join("e.json"))]);
+    let o = synergrasp(&["evaluate", "--data", s(&dir.join("missing.npz")), "--out", s(&dir.join("e.json"))]);
     assert!(!o.status.success());
     assert!(String::from_utf8_lossy(&o.stderr).contains("missing.npz"));
     let o = synergrasp(&["demos", "--out", s(&dir.join("x.npz")), "--grasps", "0"]);

@@ -20,7 +20,7 @@ fn rollout_json_is_deterministic_and_the_trajectory_matches_it() {
     }
     assert!(a["steps_per_s"].as_f64().unwrap() > 0.0);
     let mut with_traj: Vec<&str> = args.to_vec();
-    with_traj.extend(["--trajectory", s(&traj)]);
+    with_traj.extend(["--save-trajectory", s(&traj)]);
     let c = json(&synergrasp(&with_traj));
     assert_eq!(a["mean_return"], c["mean_return"]);
     let t: serde_json::Value = serde_json::from_slice(&std::fs::read(&traj).unwrap()).unwrap();

@@ -27,7 +27,7 @@ fn train_dynamic_writes_a_loadable_model_and_its_figures() {
     let (model, json) = (dir.join("m.safetensors"), dir.join("r.json"));
     let out = Command::new(env!("CARGO_BIN_EXE_synergrasp"))
         .args(["train-dynamic", "--data", data.to_str().unwrap(), "--out", model.to_str().unwrap()])
-        .args(["--epochs-pretrain", "3", "--epochs-full", "2", "--json", json.to_str().unwrap()])
+        .args(["--epochs-pretrain", "3", "--epochs-full", "2", "--save-json", json.to_str().unwrap()])
         .output()
         .unwrap();
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));

@@ -22,7 +22,7 @@ pub struct SynergyModels {
     /// The (object, grasp type) pairs the demonstrations behind the models hold (their pilot
     /// held at least once), when known: the shipped models know theirs
     /// (`env/assets/models/demos_summary.json`); models loaded from files know them when a
-    /// `demos_summary.json` (of `synergrasp demos --summary`) lies next to the dynamic model.
+    /// `demos_summary.json` (of `synergrasp demos --save-summary`) lies next to the dynamic model.
     pub recorded_pairs: Option<Vec<(String, String)>>,
 }
 
@@ -90,7 +90,7 @@ const SHIPPED_DYNAMIC: &[u8] = include_bytes!("../assets/models/dynamic.safetens
 const SHIPPED_TEMPORAL: &[u8] = include_bytes!("../assets/models/dynamic_temporal.safetensors");
 const SHIPPED_SUMMARY: &str = include_str!("../assets/models/demos_summary.json");
 
-/// The pairs whose pilot demonstrations held at least once, from a `synergrasp demos --summary`
+/// The pairs whose pilot demonstrations held at least once, from a `synergrasp demos --save-summary`
 /// file (its `pilot` rows: object, grasp type, held, tried).
 pub fn recorded_pairs(summary_json: &str) -> Result<Vec<(String, String)>> {
     #[derive(serde::Deserialize)]
@@ -115,4 +115,28 @@ pub fn shipped() -> Result<Arc<SynergyModels>> {
     })
     .clone()
     .map_err(|message| EnvError::Model { message })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_build_checks_the_formats_the_readers_expect() {
+        // build.rs refuses a shipped file whose header names another kind; its names must be
+        // the ones the readers check
+        assert_eq!(env!("SHIPPED_STATIC_FORMAT"), synergrasp_synergies::model_io::STATIC_FORMAT);
+        assert_eq!(env!("SHIPPED_DYNAMIC_FORMAT"), synergrasp_synergies::dynamic::io::DYNAMIC_FORMAT);
+        assert_eq!(env!("SHIPPED_TEMPORAL_FORMAT"), synergrasp_synergies::dynamic::temporal::TEMPORAL_FORMAT);
+    }
+
+    #[test]
+    fn the_shipped_models_parse_and_belong_together() {
+        let m = shipped().unwrap();
+        assert!(m.recorded_pairs.as_ref().is_some_and(|p| !p.is_empty()));
+        // each slot's bytes are refused by the other slots' readers
+        assert!(StaticModel::from_bytes(SHIPPED_DYNAMIC).is_err());
+        assert!(DynamicModel::from_bytes(SHIPPED_STATIC).is_err());
+        assert!(DynamicTemporal::from_bytes(SHIPPED_STATIC).is_err());
+    }
 }

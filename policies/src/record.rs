@@ -137,7 +137,7 @@ pub struct TypeSummary {
     pub not_holding: Vec<String>,
 }
 
-/// What a recording did (`synergrasp demos --summary` writes it as JSON).
+/// What a recording did (`synergrasp demos --save-summary` writes it as JSON).
 #[derive(Clone, Debug, Serialize)]
 pub struct Summary {
     /// The seed.

@@ -89,7 +89,7 @@ fn a_temporal_model_refuses_another_dynamic_model() {
     let other = trained(1);
     assert_ne!(other.tensors_sha256(), m.tensors_sha256());
     let e = t.check_matches(&other).unwrap_err().to_string();
-    assert!(e.contains(&m.tensors_sha256()) && e.contains(&other.tensors_sha256()) && e.contains("--temporal"), "{e}");
+    assert!(e.contains(&m.tensors_sha256()) && e.contains(&other.tensors_sha256()) && e.contains("--save-temporal"), "{e}");
     let p = common::temp_path("temporal.safetensors");
     t.save(&p).unwrap();
     let e = DynamicTemporal::load_for(&p, &other).unwrap_err().to_string();

@@ -10,6 +10,7 @@ import numpy as np
 import numpy.typing as npt
 
 __version__: str
+SHIPPED_ASSETS_DIR: str  # env/assets of the checkout the module was built from
 
 class PanicException(BaseException):
     """pyo3's exception for a Rust panic."""

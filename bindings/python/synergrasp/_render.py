@@ -1,19 +1,18 @@
-"""Offscreen rendering of a synergrasp scene through the ``mujoco`` Python package.
+"""Offscreen rendering of a synergrasp scene, in a process of its own.
 
 The Rust environment owns the simulation; for a frame, the scene's compiled MJCF
-(``scene_xml()``) is loaded once per scenario into a ``mujoco.MjModel``, the Rust world's
-``qpos`` and mocap pose are copied into a ``mujoco.MjData``, ``mj_forward`` places the bodies and
-``mujoco.Renderer`` draws them. Which OpenGL the ``mujoco`` package uses is chosen by the
-``MUJOCO_GL`` environment variable *before* ``mujoco`` is first imported: ``egl`` (a GPU without a
-display), ``osmesa`` (CPU only, Mesa's libOSMesa; installed by ``scripts/setup``) or ``glfw``
-(a desktop with a display, the default).
+(``scene_xml()``, sent once per scenario) and the Rust world's ``qpos`` and mocap pose go to a
+renderer process (:mod:`synergrasp._render_worker`), where the ``mujoco`` package places the
+bodies and ``mujoco.Renderer`` draws them. The renderer has a process of its own because OpenGL
+can take a process down: a failed backend aborts it on the next try (libc++abi's "recursive
+initialization"), and Mesa's LLVM (OSMesa, EGL's llvmpipe) crashes beside triton's, which torch
+loads (mujoco#644). In its own process neither touches the caller, whatever it imported in which
+order: a failure is a :class:`~synergrasp.errors.RenderError`, every time it is tried.
 
-Mesa's OSMesa and triton (which torch imports lazily, e.g. when stable-baselines3 builds its
-optimiser) each carry an LLVM; importing triton after libOSMesa is loaded crashes the process
-(segmentation fault; seen with Debian's libosmesa6 and triton 3.9). So with ``MUJOCO_GL=osmesa``
-the first renderer imports triton, when it is installed, before it imports ``mujoco``; the reverse
-order is safe. Code that imports ``mujoco`` itself under ``MUJOCO_GL=osmesa`` and trains with
-torch afterwards should ``import triton`` (or ``import torch._dynamo``) first.
+The OpenGL backend is ``MUJOCO_GL`` where the caller set it; otherwise the first that draws of
+``glfw`` (only with a display: ``DISPLAY`` or ``WAYLAND_DISPLAY`` set), ``egl`` (a GPU, or Mesa's
+llvmpipe without one) and ``osmesa`` (Mesa on the CPU; ``scripts/setup`` installs it). The one
+found is kept for the rest of the process.
 
 Object randomisation of size (``size_scale_range``, off by default) changes the Rust model's
 geoms; the frame shows the nominal size.
@@ -21,68 +20,178 @@ geoms; the frame shows the nominal size.
 
 from __future__ import annotations
 
-import importlib.util
 import os
+import pickle
+import select
+import struct
+import subprocess
 import sys
+import tempfile
 from typing import Any, Callable
 
 import numpy as np
 
+from .errors import RenderError
 
-def _import_mujoco() -> Any:
-    """``import mujoco``, with triton imported first under OSMesa (see the module docstring)."""
-    if (
-        os.environ.get("MUJOCO_GL", "").strip().lower() == "osmesa"
-        and "mujoco" not in sys.modules  # once it is, libOSMesa is loaded: importing triton now would crash
-        and "triton" not in sys.modules
-        and importlib.util.find_spec("triton") is not None
-    ):
-        import triton  # noqa: F401
-    import mujoco
+_WORKER = os.path.join(os.path.dirname(os.path.abspath(__file__)), "_render_worker.py")
+# Seconds to wait for the renderer process: its start (Python, numpy, mujoco and an OpenGL
+# context) takes about a second here; a frame, milliseconds.
+START_TIMEOUT_S = 120.0
+FRAME_TIMEOUT_S = 60.0
+# How to get an offscreen backend, for the error that says none works.
+_INSTALL_HINT = (
+    "install Mesa's offscreen OpenGL (Debian/Ubuntu: `apt-get install libosmesa6` for MUJOCO_GL=osmesa, "
+    "or `libegl1 libgl1-mesa-dri` for MUJOCO_GL=egl; scripts/setup installs libosmesa6), "
+    "or set MUJOCO_GL to a backend that works here (egl with a GPU driver, glfw with a display)"
+)
 
-    return mujoco
+_backend: str | None = None  # the backend that drew a frame in this process
+
+
+def backend_candidates() -> list[str]:
+    """The ``MUJOCO_GL`` values to try, in order: the caller's choice alone, else the defaults."""
+    chosen = os.environ.get("MUJOCO_GL", "").strip().lower()
+    if chosen:
+        return [chosen]
+    display = bool(os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY"))
+    return (["glfw"] if display else []) + ["egl", "osmesa"]
+
+
+class _Process:
+    """One renderer process with one backend; raises RenderError when it fails or dies."""
+
+    def __init__(self, backend: str, width: int, height: int) -> None:
+        self.backend = backend
+        env = dict(os.environ, MUJOCO_GL=backend)
+        if backend in ("egl", "osmesa"):
+            env["PYOPENGL_PLATFORM"] = backend  # PyOpenGL must agree with mujoco's context
+        self._stderr = tempfile.TemporaryFile()
+        self._proc = subprocess.Popen(
+            [sys.executable, _WORKER], stdin=subprocess.PIPE, stdout=subprocess.PIPE, stderr=self._stderr, env=env, close_fds=True, bufsize=0
+        )
+        self.request(("init", width, height), START_TIMEOUT_S)
+
+    def request(self, msg: tuple[Any, ...], timeout_s: float) -> Any:
+        try:
+            b = pickle.dumps(msg, protocol=pickle.HIGHEST_PROTOCOL)
+            assert self._proc.stdin is not None and self._proc.stdout is not None
+            self._proc.stdin.write(struct.pack("<I", len(b)) + b)
+            self._proc.stdin.flush()
+            head = self._read(4, timeout_s)
+            (n,) = struct.unpack("<I", head)
+            status, value = pickle.loads(self._read(n, timeout_s))
+        except (OSError, EOFError, TimeoutError, pickle.UnpicklingError, struct.error) as e:
+            reason = self._death(e)
+            self.close()
+            raise RenderError(f"MUJOCO_GL={self.backend}: {reason}") from None
+        if status != "ok":
+            raise RenderError(f"MUJOCO_GL={self.backend}: {value}")
+        return value
+
+    def _read(self, n: int, timeout_s: float) -> bytes:
+        out = self._proc.stdout
+        assert out is not None
+        parts, got = [], 0
+        while got < n:
+            if not select.select([out], [], [], timeout_s)[0]:
+                raise TimeoutError(f"no answer in {timeout_s:.0f} s")
+            chunk = out.read(n - got)
+            if not chunk:
+                raise EOFError("the renderer process ended")
+            parts.append(chunk)
+            got += len(chunk)
+        return b"".join(parts)
+
+    def _death(self, e: Exception) -> str:
+        """What ended the process: its exit status and the last lines it wrote to stderr."""
+        try:
+            code = self._proc.wait(timeout=5)
+        except subprocess.TimeoutExpired:
+            return str(e)
+        self._stderr.seek(0)
+        tail = self._stderr.read().decode(errors="replace").strip().splitlines()[-3:]
+        how = f"killed by signal {-code}" if code < 0 else f"exit status {code}"
+        return f"the renderer process ended ({how}): " + (" | ".join(tail) or str(e))
+
+    def close(self) -> None:
+        if self._proc.poll() is None:
+            try:
+                b = pickle.dumps(("close",))
+                assert self._proc.stdin is not None
+                self._proc.stdin.write(struct.pack("<I", len(b)) + b)
+                self._proc.stdin.close()
+                self._proc.wait(timeout=5)
+            except (OSError, subprocess.TimeoutExpired):
+                self._proc.kill()
+                self._proc.wait()
+        for f in (self._proc.stdin, self._proc.stdout):
+            if f is not None and not f.closed:
+                try:
+                    f.close()
+                except OSError:
+                    pass
+        self._stderr.close()
+
+
+def _start(width: int, height: int) -> _Process:
+    """A renderer process with the kept backend, or the first of the candidates that draws."""
+    global _backend
+    candidates = [_backend] if _backend else backend_candidates()
+    failures = []
+    for backend in candidates:
+        try:
+            proc = _Process(backend, width, height)
+        except RenderError as e:
+            failures.append(str(e))
+            continue
+        _backend = backend
+        return proc
+    raise RenderError("no OpenGL backend could render offscreen (" + "; ".join(failures) + "): " + _INSTALL_HINT)
 
 
 class SceneRenderer:
-    """Draws frames of the scenes of one environment, one ``mujoco.MjModel`` per scenario."""
+    """Draws frames of the scenes of one environment, in its own renderer process."""
 
     def __init__(self, width: int, height: int, camera: str | int | None) -> None:
-        self._mujoco = _import_mujoco()  # only when rendering: MUJOCO_GL is read at import
         self.width, self.height, self.camera = int(width), int(height), camera
-        self._scenes: dict[Any, tuple[Any, Any]] = {}
-        self._key: Any = None
-        self._renderer: Any = None
+        self._proc: _Process | None = None
+        self._sent: set[Any] = set()  # the scenes the process has compiled
+
+    @property
+    def backend(self) -> str | None:
+        """The ``MUJOCO_GL`` backend of the renderer process, once it has started."""
+        return None if self._proc is None else self._proc.backend
 
     def render(self, key: Any, scene_xml: Callable[[], str], qpos: np.ndarray, mocap_pos: np.ndarray, mocap_quat: np.ndarray) -> np.ndarray:
-        """An RGB frame, shape (height, width, 3), uint8, of the state given."""
-        mj = self._mujoco
-        if key not in self._scenes:
-            model = mj.MjModel.from_xml_string(scene_xml())
-            model.vis.global_.offwidth = max(model.vis.global_.offwidth, self.width)
-            model.vis.global_.offheight = max(model.vis.global_.offheight, self.height)
-            self._scenes[key] = (model, mj.MjData(model))
-        model, data = self._scenes[key]
-        if model.nq != qpos.shape[0] or model.nmocap != mocap_pos.shape[0]:
-            raise RuntimeError(f"the scene's MJCF has nq={model.nq}, nmocap={model.nmocap}; the environment's world has nq={qpos.shape[0]}, nmocap={mocap_pos.shape[0]}")
-        if self._key != key:
-            if self._renderer is not None:
-                self._renderer.close()
-            self._renderer = mj.Renderer(model, height=self.height, width=self.width)
-            self._key = key
-        data.qpos[:] = qpos
-        data.mocap_pos[:] = mocap_pos
-        data.mocap_quat[:] = mocap_quat
-        mj.mj_forward(model, data)
-        camera = self.camera
-        if camera is None:
-            camera = "front" if mj.mj_name2id(model, mj.mjtObj.mjOBJ_CAMERA, "front") >= 0 else -1
-        self._renderer.update_scene(data, camera=camera)
-        return self._renderer.render()
+        """An RGB frame, shape (height, width, 3), uint8, of the state given.
+
+        Raises:
+            RenderError: no backend renders here, or the renderer process failed (a later call
+                starts a new one).
+        """
+        if self._proc is None:
+            self._proc = _start(self.width, self.height)
+            self._sent.clear()
+        xml = None if key in self._sent else scene_xml()
+        request = ("frame", key, xml, np.asarray(qpos, np.float64), np.asarray(mocap_pos, np.float64), np.asarray(mocap_quat, np.float64), self.camera)
+        try:
+            pixels = self._proc.request(request, FRAME_TIMEOUT_S)
+        except RenderError:
+            if self._proc._proc.poll() is not None:  # the process is gone: the next call starts another
+                self._proc = None
+            raise
+        self._sent.add(key)
+        return np.frombuffer(pixels, np.uint8).reshape(self.height, self.width, 3).copy()
 
     def close(self) -> None:
-        """Frees the OpenGL context."""
-        if self._renderer is not None:
-            self._renderer.close()
-            self._renderer = None
-        self._scenes.clear()
-        self._key = None
+        """Ends the renderer process."""
+        if self._proc is not None:
+            self._proc.close()
+            self._proc = None
+        self._sent.clear()
+
+    def __del__(self) -> None:
+        try:
+            self.close()
+        except Exception:
+            pass

@@ -135,8 +135,11 @@ class GraspEnv(gymnasium.Env[np.ndarray, np.ndarray]):
 
     and, for rendering only: ``render_mode`` (None or ``"rgb_array"``), ``width`` and ``height``
     of the frame (480 x 480), ``camera`` (a camera name or id of the scene; None: the scene's
-    ``front`` camera). Rendering uses the ``mujoco`` Python package offscreen; without a GPU set
-    ``MUJOCO_GL=osmesa`` (or ``egl`` with one) before ``mujoco`` is imported.
+    ``front`` camera). Frames are drawn offscreen by the ``mujoco`` Python package in a renderer
+    process of its own, with ``MUJOCO_GL`` where set, else the first backend that works of
+    ``glfw`` (with a display), ``egl`` and ``osmesa``; whatever OpenGL does there, this process
+    survives it, and a failure is a :class:`~synergrasp.errors.RenderError` that says what to
+    install.
 
     Attributes besides Gymnasium's: ``frame_skip`` (physics steps per control step),
     ``dt`` (seconds per control step), ``max_episode_steps`` (46), ``observation_structure``

@@ -21,6 +21,8 @@ exception                       also a                       raised for
 :class:`ModelError`             RuntimeError                 a synergy model file missing, corrupt or
                                                              not fitting the others
 :class:`CompileError`           RuntimeError                 MuJoCo refusing a scene
+:class:`RenderError`            RuntimeError                 no OpenGL backend that renders here, or
+                                                             the renderer process failing
 ==============================  ===========================  ==========================================
 
 An unknown keyword argument to :class:`synergrasp.GraspEnv` (and so to ``gymnasium.make``) is a
@@ -50,6 +52,7 @@ __all__ = [
     "ModelError",
     "InvalidActionError",
     "NeedsResetError",
+    "RenderError",
 ]
 
 
@@ -91,3 +94,9 @@ class NeedsResetError(SynergraspError, gymnasium.error.ResetNeeded):
     """``step`` called before the first ``reset``, or after the episode ended (terminated or
     truncated): call ``reset``. Also a ``gymnasium.error.ResetNeeded``, the error Gymnasium's
     ``OrderEnforcing`` wrapper raises for the first case."""
+
+
+class RenderError(SynergraspError, RuntimeError):
+    """``render()`` could not draw a frame: no OpenGL backend works on this machine (the message
+    names each one tried, why it failed, and what to install or set), or the renderer process
+    failed. The environment is unaffected; a later ``render()`` tries again."""

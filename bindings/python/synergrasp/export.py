@@ -31,6 +31,7 @@ from typing import Any
 import numpy as np
 
 from ._mlp_format import FORMAT, MlpActor
+from ._outputs import OutputError, check_file
 
 __all__ = ["ExportError", "actor_from_policy", "export", "load_policy", "main"]
 
@@ -246,7 +247,8 @@ def _parser() -> argparse.ArgumentParser:
         epilog="Exit status: 0 on success, 2 on an error (the message says what is wrong).",
     )
     p.add_argument("model", type=Path, help="the saved model (model.zip of `python -m synergrasp.train`)")
-    p.add_argument("out", type=Path, help="the safetensors file to write")
+    p.add_argument("out", type=Path, help="the safetensors file to write (an existing one only with --force)")
+    p.add_argument("--force", action="store_true", help="overwrite OUT if it exists")
     p.add_argument(
         "--vecnormalize",
         type=Path,
@@ -274,8 +276,9 @@ def main(argv: list[str] | None = None) -> int:
         print("python -m synergrasp.export: --vecnormalize and --no-vecnormalize exclude each other", file=sys.stderr)
         return 2
     try:
+        check_file("OUT", args.out, args.force)
         summary = export(args.model, args.out, vn)
-    except ExportError as e:
+    except (ExportError, OutputError) as e:
         print(f"python -m synergrasp.export: {e}", file=sys.stderr)
         return 2
     if args.json:

@@ -36,6 +36,8 @@ from typing import Any
 
 import numpy as np
 
+from ._outputs import OutputError, check_folder
+
 __all__ = ["build_parser", "env_kwargs", "evaluate", "main", "train"]
 
 ALGOS = ("PPO", "A2C", "SAC", "TD3")
@@ -94,7 +96,8 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument("--algo", choices=ALGOS, default="PPO", type=str.upper, help="the SB3 algorithm; PPO and A2C can be exported to the Rust Mlp policy")
     run.add_argument("--timesteps", type=_int, default=100_000, help="environment steps to train for (all environments together; 100k and 1e5 work)")
     run.add_argument("--seed", type=int, default=0, help="seed of the model (torch, numpy) and of the training environments (env i gets seed + i)")
-    run.add_argument("--out", type=Path, required=True, help="output folder (created; files in it are overwritten)")
+    run.add_argument("--out", type=Path, required=True, help="output folder (created; a non-empty one only with --force)")
+    run.add_argument("--force", action="store_true", help="write into a non-empty --out (its files of the same names are replaced)")
     run.add_argument("--num-envs", type=int, default=4, help="environments stepped together in one call into Rust (rayon in parallel)")
     run.add_argument("--threads", type=int, default=1, help="torch threads (torch.set_num_threads); 1 is fastest for these small networks")
     run.add_argument("--device", default="cpu", help="torch device of the networks")
@@ -502,6 +505,11 @@ def train(args: argparse.Namespace) -> dict[str, Any]:
 def main(argv: list[str] | None = None) -> int:
     """The command line (see ``--help``); returns the exit status."""
     args = build_parser().parse_args(argv)
+    try:
+        check_folder("--out", args.out, args.force)
+    except OutputError as e:
+        print(f"python -m synergrasp.train: {e}", file=sys.stderr)
+        return 2
     train(args)
     return 0
 

@@ -252,7 +252,7 @@ impl DynamicTemporal {
                 "dynamic temporal model",
                 format!(
                     "fitted in the latent space of the dynamic model with tensors_sha256 {}, but the dynamic model given has {sha} \
-                     (trained on data set {}): use the temporal file written with that model (`synergrasp train-dynamic --temporal`)",
+                     (trained on data set {}): use the temporal file written with that model (`synergrasp train-dynamic --save-temporal`)",
                     self.dynamic_model_sha256, model.dataset_hash
                 ),
             ));
@@ -351,7 +351,7 @@ impl DynamicTemporal {
         let (format, version) = (v.get("format").and_then(|f| f.as_str()).unwrap_or("?"), v.get("version").and_then(|f| f.as_u64()));
         if format != TEMPORAL_FORMAT || version != Some(TEMPORAL_VERSION as u64) {
             return Err(ferr(format!(
-                "format {format} version {}; this build reads {TEMPORAL_FORMAT} version {TEMPORAL_VERSION} (written by `synergrasp train-dynamic --temporal`)",
+                "format {format} version {}; this build reads {TEMPORAL_FORMAT} version {TEMPORAL_VERSION} (written by `synergrasp train-dynamic --save-temporal`)",
                 version.map_or("?".into(), |v| v.to_string())
             )));
         }

@@ -38,12 +38,13 @@ from typing import Any
 import numpy as np
 
 from .. import train as train_mod
+from .._outputs import check_folder
 
 __all__ = ["build_parser", "curves", "main", "parse_space", "run_ablation", "space_args"]
 
 DEFAULT_SPACES = "raw,static-2,static-4,static-8,dynamic"
 #: Keys of ``run.json``'s ``args`` that do not change a run's result (compared to decide a skip).
-_IGNORED_ARGS = ("out", "no_progress", "verbose", "log_formats")
+_IGNORED_ARGS = ("out", "force", "no_progress", "verbose", "log_formats")
 
 
 def parse_space(name: str) -> dict[str, Any]:
@@ -305,6 +306,9 @@ def run_ablation(args: argparse.Namespace) -> dict[str, Any]:
     if args.eval_episodes <= 0:
         raise SystemExit("--eval-episodes must be positive (the table reports the final evaluation)")
     out: Path = args.out
+    # the folder is the ablation's own once it has runs/ (a rerun reuses the finished runs);
+    # any other non-empty folder is refused
+    check_folder("--out", out, force=(out / "runs").is_dir())
     out.mkdir(parents=True, exist_ok=True)
     seeds = list(range(args.first_seed, args.first_seed + args.seeds))
     plan = [(space, seed) for space in args.spaces for seed in seeds]
