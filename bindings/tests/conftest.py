@@ -1,5 +1,4 @@
 """Shared set-up of the Python tests (run by scripts/test after scripts/setup installed the package)."""
-import os
 import pathlib
 import subprocess
 

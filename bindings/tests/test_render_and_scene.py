@@ -70,3 +70,26 @@ def test_a_renderer_process_that_dies_is_an_error_and_the_next_render_starts_ano
         env.render()
     assert np.array_equal(env.render(), first)  # a new process, the same state, the same frame
     env.close()
+
+
+def test_a_forked_copy_renders_with_a_renderer_process_of_its_own():
+    env = synergrasp.GraspEnv(action_type="static", object="can", render_mode="rgb_array", width=32, height=24)
+    env.reset(seed=0)
+    first = env.render()
+    parent_pid = env._renderer._proc._proc.pid
+    r, w = os.pipe()
+    pid = os.fork()
+    if pid == 0:  # the child: its frame must come from a new renderer process, the parent's untouched
+        ok = np.array_equal(env.render(), first) and env._renderer._proc._proc.pid != parent_pid
+        env.close()
+        os.write(w, b"1" if ok else b"0")
+        os._exit(0)
+    import select
+
+    ready = select.select([r], [], [], 120)[0]  # a hung child fails the test instead of hanging it
+    if not ready:
+        os.kill(pid, signal.SIGKILL)
+    os.waitpid(pid, 0)
+    assert ready and os.read(r, 1) == b"1"
+    assert np.array_equal(env.render(), first) and env._renderer._proc._proc.pid == parent_pid
+    env.close()

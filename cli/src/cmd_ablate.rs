@@ -59,10 +59,6 @@ pub fn ablate(cfg: &AblationConfig, out: &Path) -> Result<Vec<Cell>, String> {
 
 /// Runs the subcommand.
 pub fn run_cmd(args: &AblateArgs) -> ExitCode {
-    if let Err(e) = crate::output::Policy::new(args.force).folder("--out", &args.out) {
-        eprintln!("synergrasp ablate: {e}");
-        return ExitCode::from(2);
-    }
     let mut cfg = match load_config(args.config.as_deref()) {
         Ok(c) => c,
         Err(e) => {
@@ -75,6 +71,10 @@ pub fn run_cmd(args: &AblateArgs) -> ExitCode {
     }
     if let Some(d) = &args.data {
         cfg.data = d.clone();
+    }
+    if let Err(e) = crate::output::Policy::new(args.force).folder("--out", &args.out) {
+        eprintln!("synergrasp ablate: {e}");
+        return ExitCode::from(2);
     }
     match ablate(&cfg, &args.out) {
         Ok(cells) => {

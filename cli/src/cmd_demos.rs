@@ -94,14 +94,14 @@ fn record(args: &DemosArgs) -> Result<(), String> {
     if args.grasps == 0 {
         return Err("--grasps must be at least 1".into());
     }
-    let outputs = crate::output::Policy::new(args.force);
-    outputs.file("--out", &args.out)?;
-    outputs.maybe_file("--save-summary", args.save_summary.as_ref())?;
     let demo: DemoConfig = match &args.config {
         Some(p) => serde_json::from_str(&std::fs::read_to_string(p).map_err(|e| format!("cannot read {}: {e}", p.display()))?)
             .map_err(|e| format!("{}: {e}", p.display()))?,
         None => DemoConfig::default(),
     };
+    let outputs = crate::output::Policy::new(args.force);
+    outputs.file("--out", &args.out)?;
+    outputs.maybe_file("--save-summary", args.save_summary.as_ref())?;
     let cfg = RecordConfig {
         seed: args.seed,
         grasps: args.grasps,

@@ -497,13 +497,13 @@ fn dynamic_report(ds: &Dataset, model: &DynamicModel) -> Result<DynamicReport, S
 }
 
 fn evaluate(args: &EvaluateArgs) -> Result<(), String> {
+    let ds = Dataset::load(&args.data).map_err(|e| e.to_string())?;
     let outputs = crate::output::Policy::new(args.force);
     outputs.file("--out", &args.out)?;
     outputs.maybe_file("--save-static-model", args.save_static_model.as_ref())?;
     if let Some(dir) = &args.save_plots {
         outputs.folder("--save-plots", dir)?;
     }
-    let ds = Dataset::load(&args.data).map_err(|e| e.to_string())?;
     let mut cfg = StaticConfig { k: args.k, ..StaticConfig::default() };
     cfg.gmm.seed = args.seed;
     let (model, _) = StaticModel::fit(&ds, &cfg).map_err(|e| e.to_string())?;

@@ -132,9 +132,6 @@ pub fn run(args: &RolloutArgs) -> ExitCode {
         eprintln!("synergrasp rollout: {e}");
         ExitCode::from(2)
     };
-    if let Err(e) = crate::output::Policy::new(args.force).maybe_file("--save-trajectory", args.save_trajectory.as_ref()) {
-        return fail(&e);
-    }
     let cfg = match env_config(args.config.as_deref(), args.action_type, args.action_mode, args.synergies, &args.object, &args.grasp_type) {
         Ok(c) => c,
         Err(e) => return fail(&e),
@@ -147,6 +144,9 @@ pub fn run(args: &RolloutArgs) -> ExitCode {
         Ok(p) => p,
         Err(e) => return fail(&e),
     };
+    if let Err(e) = crate::output::Policy::new(args.force).maybe_file("--save-trajectory", args.save_trajectory.as_ref()) {
+        return fail(&e);
+    }
     let bar = ProgressBar::new(args.episodes as u64);
     bar.set_style(ProgressStyle::with_template("{bar:30} {pos}/{len} episodes {elapsed_precise} eta {eta}").expect("valid template"));
     let report = if let Some(path) = &args.save_trajectory {

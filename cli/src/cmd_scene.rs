@@ -26,12 +26,9 @@ pub struct SceneArgs {
 
 /// Runs the subcommand.
 pub fn run(args: &SceneArgs) -> ExitCode {
-    if let Err(e) = crate::output::Policy::new(args.force).file("--out", &args.out) {
-        eprintln!("synergrasp scene: {e}");
-        return ExitCode::from(2);
-    }
     let hand = HandSpec { body_height: args.body_height, ..HandSpec::default() };
     let xml = World::new(&hand, &args.object).and_then(|w| w.scene_xml_for(&args.grasp));
+    let xml = xml.map_err(|e| e.to_string()).and_then(|xml| crate::output::Policy::new(args.force).file("--out", &args.out).map(|()| xml));
     match xml {
         Ok(xml) => match std::fs::write(&args.out, xml) {
             Ok(()) => ExitCode::SUCCESS,

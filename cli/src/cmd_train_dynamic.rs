@@ -61,6 +61,10 @@ pub fn run(args: &TrainDynamicArgs) -> ExitCode {
         eprintln!("synergrasp train-dynamic: {e}");
         ExitCode::from(2)
     };
+    let ds = match Dataset::load(&args.data) {
+        Ok(d) => d,
+        Err(e) => return fail(&e),
+    };
     let outputs = crate::output::Policy::new(args.force);
     if let Err(e) = outputs
         .file("--out", &args.out)
@@ -69,10 +73,6 @@ pub fn run(args: &TrainDynamicArgs) -> ExitCode {
     {
         return fail(&e);
     }
-    let ds = match Dataset::load(&args.data) {
-        Ok(d) => d,
-        Err(e) => return fail(&e),
-    };
     let cfg = DynamicConfig {
         epochs_pretrain: args.epochs_pretrain,
         epochs_full: args.epochs_full,

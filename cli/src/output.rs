@@ -1,5 +1,6 @@
 //! Where commands may write. Every option that writes is named as an output (`--out`,
-//! `--save-…`); each is checked here before any work starts, so that a refusal costs nothing:
+//! `--save-…`); each is checked here after the inputs are read and before any work starts, so
+//! that a refusal costs nothing:
 //! - an existing file is not overwritten, nor a non-empty folder written into, without `--force`
 //!   (a mistyped input path must not destroy the input);
 //! - nothing is written into the shipped assets (`env/assets/`, embedded by the next build)

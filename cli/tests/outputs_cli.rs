@@ -5,6 +5,23 @@ mod common;
 use common::{s, synergrasp, temp_dir};
 use std::path::Path;
 
+use synergrasp_synergies::Dataset;
+
+/// A data set of 12 grasps of one type (evaluate refuses its outputs before fitting it).
+fn small_dataset() -> Dataset {
+    let mut ds = Dataset::new(10.0);
+    for g in 0..12 {
+        let mut p = [[0.0f32; 18]; 46];
+        for (i, frame) in p.iter_mut().enumerate() {
+            frame[g % 3] = 0.5 * i as f32 / 45.0;
+        }
+        ds.forces.push(p);
+        ds.grasp_type.push(9);
+        ds.object_id.push(0);
+    }
+    ds
+}
+
 /// The long options of a subcommand, from its `--help`.
 fn options(cmd: &str) -> Vec<String> {
     let o = synergrasp(&[cmd, "--help"]);
@@ -63,16 +80,18 @@ fn an_existing_file_is_kept_without_force() {
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     assert!(std::fs::read_to_string(&kept).unwrap().starts_with("<mujoco"));
 
-    // evaluate refuses before it reads anything: the data need not exist
+    // evaluate refuses once its data is read, before it fits anything
+    let data = dir.join("d.npz");
+    small_dataset().save(&data).unwrap();
     let json = dir.join("e.json");
     std::fs::write(&json, "{}").unwrap();
-    let o = synergrasp(&["evaluate", "--data", s(&dir.join("missing.npz")), "--out", s(&json)]);
+    let o = synergrasp(&["evaluate", "--data", s(&data), "--out", s(&json)]);
     assert_eq!(o.status.code(), Some(1));
     assert!(String::from_utf8_lossy(&o.stderr).contains("pass --force"), "{}", String::from_utf8_lossy(&o.stderr));
     assert_eq!(std::fs::read_to_string(&json).unwrap(), "{}");
     let model = dir.join("static.safetensors");
     std::fs::write(&model, "a model").unwrap();
-    let o = synergrasp(&["evaluate", "--data", s(&dir.join("missing.npz")), "--out", s(&dir.join("new.json")), "--save-static-model", s(&model)]);
+    let o = synergrasp(&["evaluate", "--data", s(&data), "--out", s(&dir.join("new.json")), "--save-static-model", s(&model)]);
     assert!(String::from_utf8_lossy(&o.stderr).contains("--save-static-model"), "{}", String::from_utf8_lossy(&o.stderr));
     assert_eq!(std::fs::read_to_string(&model).unwrap(), "a model");
     assert!(!dir.join("new.json").exists(), "nothing written before the refusal");
@@ -93,7 +112,9 @@ fn the_shipped_assets_are_refused_even_with_force() {
     let before = std::fs::read(&shipped).unwrap();
     let dir = temp_dir("assets");
     // the case: the flag read as an input, given the shipped dynamic model
-    let o = synergrasp(&["evaluate", "--data", s(&dir.join("missing.npz")), "--out", s(&dir.join("e.json")), "--save-static-model", s(&shipped), "--force"]);
+    let data = dir.join("d.npz");
+    small_dataset().save(&data).unwrap();
+    let o = synergrasp(&["evaluate", "--data", s(&data), "--out", s(&dir.join("e.json")), "--save-static-model", s(&shipped), "--force"]);
     assert!(!o.status.success());
     let e = String::from_utf8_lossy(&o.stderr);
     assert!(e.contains("shipped assets"), "{e}");

@@ -16,55 +16,15 @@
 //! ([`Coactivation::PadGrasps`]) the pad grasps co-activate and the grasps that wrap, hook or
 //! cup the object do not. With `extensors`, every actuator acts both ways (a flexor-extensor
 //! pair): all of a digit's tendons take part and a channel without a target that touches is
-//! driven to zero force. Measured on the world check: tracking a 5 N step on the fixed object
-//! from the shipped pre-shapes (`synergrasp check --tracking [--coactivation always|never |
-//! --extensors]`), and holding after each mode's own calibration (`synergrasp calibrate` with
-//! the flag `--out env/assets/preshapes.json`, a rebuild, which embeds the table, then
-//! `synergrasp check` with the flag):
+//! driven to zero force.
 //!
-//! | mode | fixed object: loaded channels in contact within 10 % | grasps held of 45 (41 for the other modes) | held on their own pattern |
-//! |---|---|---|---|
-//! | co-activation in pad grasps (default) | 146 of 227 | 36 | 20 |
-//! | co-activation always | 139 of 193 | 20 | 8 |
-//! | never | 96 of 182 | 25 | 5 |
-//! | extensors | 158 of 191 | 18 | 9 |
-//!
-//! (The default's row is measured with the shipped calibration, which also searches round the
-//! place where the pads miss their targets least (`synergrasp calibrate`), with the wraps' thumb
-//! opening in the palm plane, the lateral grasp's turn and the precision disk's pads put on the
-//! rim, with the distal touch sites reaching round the whole knuckle and the bowl's wall closed,
-//! with the hook's fingers curled round the handle and the mug's precision disk afforded, and
-//! with offsets chosen by how often the calibration's demonstrations hold, and with the thumb's
-//! CMC abducting out of the palm (the large diameter afforded by the can and the bottle too),
-//! with the prismatic 3 and 4 finger's row of fingertips turned onto the face, the precision
-//! disk's other phalanges kept clear of the object, and the calibration ranking by the spread
-//! of the demonstrations' forces once 6 of 8 hold, with the bowl's hook afforded and with 24
-//! instead of 12 candidates getting the calibration's demonstrations; 22 of the 36 track.
-//! Before the last one, 143 of 231, 36 and 20, 22 tracking; as last measured before the bowl's
-//! hook and the bottle's longer neck, 138 of 215, 35 of 44 and 18, 20 tracking. Before the three
-//! before those two,
-//! 146 of 224, 35 and 17, 23 tracking; before the thumb's change, 135 of 199, 31 of 42 and 15,
-//! 25 of the 31 tracking;
-//! before the one before it, 141 of 213, 31 and 16 (the calibration by the single trial); before the
-//! two before it, 136 of 208, 29 of 41 and 15; before the three before them, 133 of 206, 28 and 15 (the table said 209, a
-//! count from an earlier commit); before the first two, 120 of 189, 25 held and 13 on their own
-//! pattern (`HoldTrial::on_pattern`, counted on `synergrasp check --json`); before the second
-//! lattice, 122 of 192, 21 and 8. The three other modes' held columns were measured with the
-//! one-lattice calibration, before the touch sites covered the knuckles, at commit 5b2180a.)
-//!
-//! Why the default: with co-activation in every grasp, 6 of the 7 analysed grasp types hold with
-//! every loaded channel in contact within 10 % (all but the lateral grasp, before its turn);
-//! never, the palmar pinch does not track (on the box its thumb pad carries 34 % of the target,
-//! the index pad 25 %, after the `never` calibration); with extensors neither the parallel extension nor the
-//! power disk does. But in the demonstrator's varied grasps the jar lid's power disk then holds
-//! in none of the pilot grasps (`synergrasp demos` at commit 3519e72, where co-activation in
-//! every grasp was the default), and the power grasps track as well without it; the unloaded
-//! phalanges that a wrap curls onto the object help it hold. With co-activation in the pad
-//! grasps only, the 6 types still track and the power disk is recorded; at commit 5b2180a (3
-//! pilot grasps, the touch sites short of the knuckles) that gave 11 grasp types, and 8 static
-//! synergies reproduced the demonstrations to 1.26 % of the largest force instead of 2.17 %
-//! with pull-only control (the pad grasps' fingers no longer press with their unloaded
-//! phalanges). The shipped models' figures are in `env/assets/models/README.md`.
+//! Why the default: co-activation in every grasp makes the pad grasps track their targets but
+//! leaves the jar lid's power disk holding in none of the pilot demonstrations; pull-only control
+//! lets the pad grasps' fingers press with their unloaded phalanges; extensors lose the parallel
+//! extension and the power disk. Co-activating in the pad grasps only keeps the pad grasps
+//! tracking and the power grasps holding, since the unloaded phalanges a wrap curls onto the
+//! object help it hold. The measurements behind this, and how to repeat them:
+//! `docs/decisions/force-control-modes.md`.
 //!
 //! **Feedback.** A PI loop on each channel's touch sensor, low-pass filtered, corrects the
 //! commanded force: f_cmd = f* + Kp (f* - f) + Ki int (f* - f) dt. It integrates only while the

@@ -7,12 +7,10 @@
 //! the working directory. When a demonstration's or an episode's physics goes unstable, MuJoCo
 //! warns and resets the state; synergrasp sees that in `mjData.warning` and drops the
 //! demonstration (`synergrasp demos` counts them) or ends the episode (`info.sim_unstable`), so
-//! the messages are expected. The default recording raises 6 of them (that of commit 6e61ebd 5,
-//! that of commit 36a7184 1; that of commit c00e650 18, in 12 of its 747 attempts; that of commit a950299 25, in
-//! 20 grasps of light pinched objects, the marker, the tennis ball, the apple, and in 19 of them
-//! no touch sensor had read the object for 2 to 36 control steps before, so it had left the
-//! hand), which flooded the progress bar and left the log file behind. This handler counts them
-//! per kind instead ([`collected`]).
+//! the messages are expected, and many: the default recording raises 6, earlier recordings up
+//! to 25, each flooding the progress bar and leaving the log file behind. This handler counts
+//! them per kind instead ([`collected`]); where they came from in past recordings (light pinched
+//! objects that had already left the hand): `docs/decisions/mujoco-warnings.md`.
 
 use std::collections::BTreeMap;
 use std::ffi::{CStr, c_char};

@@ -485,12 +485,8 @@ pub fn objects() -> Vec<ObjectSpec> {
                 ("large_diameter", side_wrap(0.09, 0.035)),
                 // round the neck (z 0.17 to 0.26), the hand's centre half way up it, so that its
                 // ulnar and radial sides (3.6 cm either side of the centre) clear the shoulder and
-                // the top. On a neck 5 cm long (to 0.22) the hand, centred 4 cm above the
-                // shoulder, held the neck with the ring and little fingers and the palm alone: the
-                // index stood above its top and the middle finger at its edge (the recording's
-                // bottle small diameters 3.49 % of F_max, 14.9 % of the squared static error);
-                // with this every finger's pad reads (3.37 %, 14.8 %, measured at commit e8605dc;
-                // the thumb still closes over the index)
+                // the top: on a shorter neck the index stood above its top and the middle finger
+                // at its edge (docs/decisions/bottle-neck.md)
                 ("small_diameter", side_wrap(0.215, 0.014)),
             ],
         },

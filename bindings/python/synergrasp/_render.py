@@ -155,6 +155,7 @@ class SceneRenderer:
     def __init__(self, width: int, height: int, camera: str | int | None) -> None:
         self.width, self.height, self.camera = int(width), int(height), camera
         self._proc: _Process | None = None
+        self._owner = os.getpid()  # a forked copy must not talk to its parent's renderer process
         self._sent: set[Any] = set()  # the scenes the process has compiled
 
     @property
@@ -169,6 +170,8 @@ class SceneRenderer:
             RenderError: no backend renders here, or the renderer process failed (a later call
                 starts a new one).
         """
+        if self._owner != os.getpid():  # forked: the renderer process is the parent's
+            self._proc, self._owner = None, os.getpid()
         if self._proc is None:
             self._proc = _start(self.width, self.height)
             self._sent.clear()
@@ -185,9 +188,9 @@ class SceneRenderer:
 
     def close(self) -> None:
         """Ends the renderer process."""
-        if self._proc is not None:
+        if self._proc is not None and self._owner == os.getpid():
             self._proc.close()
-            self._proc = None
+        self._proc = None
         self._sent.clear()
 
     def __del__(self) -> None:
