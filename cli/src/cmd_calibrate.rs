@@ -74,16 +74,16 @@ pub struct CalibrateArgs {
 /// demonstrations a hold rate is a coarse estimate: the marker's palmar pinch holds in 3 to 5 of
 /// 8 from either of its two best offsets, depending on the seeds.
 pub fn run(args: &CalibrateArgs) -> ExitCode {
-    // writing the embedded table is this command's job
-    if let Err(e) = (crate::output::Policy { force: args.force, into_assets: true }).file("--out", &args.out) {
-        eprintln!("synergrasp calibrate: {e}");
-        return ExitCode::from(2);
-    }
     for name in &args.objects {
         if let Err(e) = synergrasp_env::world::find_object(name) {
             eprintln!("synergrasp calibrate: {e}");
             return ExitCode::from(2);
         }
+    }
+    // writing the embedded table is this command's job
+    if let Err(e) = (crate::output::Policy { force: args.force, into_assets: true }).file("--out", &args.out) {
+        eprintln!("synergrasp calibrate: {e}");
+        return ExitCode::from(2);
     }
     let chosen = |name: &str| args.objects.is_empty() || args.objects.iter().any(|n| n == name);
     // the objects are independent: one world per object, calibrated in parallel (rayon); the
