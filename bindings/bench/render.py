@@ -3,8 +3,8 @@
 For each backend (``MUJOCO_GL`` = ``egl`` and ``osmesa``, each in a fresh process without a
 display), an environment with ``render_mode="rgb_array"`` renders ``--frames`` frames at each size,
 interleaved with control steps of the zero action so that each frame is of a new state, against
-``mujoco.Renderer`` drawing the same scene in that process directly (no renderer process, no
-frame sent through a pipe). ``fps`` is synergrasp's, ``direct_fps`` the direct renderer's, and
+``mujoco.Renderer`` drawing the same scene with the same settings (Mesa's shadow map size) in
+that process directly (no renderer process, no frame sent through a pipe). ``fps`` is synergrasp's, ``direct_fps`` the direct renderer's, and
 their ratio what the renderer's own process costs. The start (the renderer process and its
 OpenGL context) is timed apart.
 
@@ -32,7 +32,9 @@ for w, h in sizes:
     env.reset(seed=0)
     t = time.perf_counter(); env.render(); start = time.perf_counter() - t
     import mujoco  # after synergrasp's renderer started: the direct renderer of the same scene
+    from synergrasp._render_worker import SOFTWARE_SHADOW_SIZE
     model = mujoco.MjModel.from_xml_string(env.scene_xml())
+    model.vis.quality.shadowsize = min(model.vis.quality.shadowsize, SOFTWARE_SHADOW_SIZE)  # as the renderer on Mesa
     model.vis.global_.offwidth, model.vis.global_.offheight = max(w, model.vis.global_.offwidth), max(h, model.vis.global_.offheight)
     data, direct = mujoco.MjData(model), mujoco.Renderer(model, height=h, width=w)
     ours = theirs = 0.0

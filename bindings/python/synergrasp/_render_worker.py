@@ -19,19 +19,14 @@ Requests are tuples; every request gets one reply, ``("ok", value)`` or ``("erro
 import os
 import sys
 
-# by path, Python puts this file's folder (the synergrasp package) first on sys.path; its
-# module names must not shadow the standard library's or numpy's
-_here = os.path.dirname(os.path.abspath(__file__))
-sys.path[:] = [p for p in sys.path if os.path.abspath(p or ".") != _here]
+if __name__ == "__main__":
+    # by path, Python puts this file's folder (the synergrasp package) first on sys.path; its
+    # module names must not shadow the standard library's or numpy's
+    _here = os.path.dirname(os.path.abspath(__file__))
+    sys.path[:] = [p for p in sys.path if os.path.abspath(p or ".") != _here]
 
 import pickle  # noqa: E402
 import struct  # noqa: E402
-
-# The protocol's channel is a duplicate of stdout; stdout itself goes to stderr, so that nothing
-# MuJoCo or OpenGL prints can corrupt a message.
-_out = os.fdopen(os.dup(1), "wb")
-os.dup2(2, 1)
-_in = os.fdopen(os.dup(0), "rb")
 
 # A scene with a floor, a light and a camera: the init request draws one frame of it, so that a
 # backend that cannot render fails there, before any real scene is sent.
@@ -39,18 +34,24 @@ _PROBE_XML = """<mujoco><worldbody><light pos="0 0 1"/><geom type="plane" size="
 <camera name="c" pos="0 -1 1" xyaxes="1 0 0 0 0.7 0.7"/></worldbody></mujoco>"""
 
 
-def _read():
-    head = _in.read(4)
+# Mesa's software rasterisers draw MuJoCo's default 4096-pixel shadow map at 7 frames/s (480 x
+# 480, 2 cores); at 2048 pixels, 15 frames/s, the picture the same but for the shadows' edges.
+SOFTWARE_SHADOW_SIZE = 2048
+_SOFTWARE_RENDERERS = ("llvmpipe", "softpipe", "swrast")
+
+
+def _read(src):
+    head = src.read(4)
     if len(head) < 4:
         return None
     (n,) = struct.unpack("<I", head)
-    return pickle.loads(_in.read(n))
+    return pickle.loads(src.read(n))
 
 
-def _write(msg):
+def _write(dst, msg):
     b = pickle.dumps(msg, protocol=pickle.HIGHEST_PROTOCOL)
-    _out.write(struct.pack("<I", len(b)) + b)
-    _out.flush()
+    dst.write(struct.pack("<I", len(b)) + b)
+    dst.flush()
 
 
 class _Worker:
@@ -62,6 +63,7 @@ class _Worker:
         self.scenes = {}
         self.key = None
         self.renderer = None
+        self.software = False
 
     def init(self, width, height):
         self.width, self.height = int(width), int(height)
@@ -71,11 +73,17 @@ class _Worker:
         self.mj.mj_forward(model, data)
         self.renderer.update_scene(data, camera="c")
         self.renderer.render()
+        from OpenGL import GL  # the context is current: which rasteriser draws
+
+        name = (GL.glGetString(GL.GL_RENDERER) or b"").decode(errors="replace")
+        self.software = any(s in name.lower() for s in _SOFTWARE_RENDERERS)
         return os.environ.get("MUJOCO_GL", "")
 
     def _use(self, key, model):
         if self.renderer is not None:
             self.renderer.close()
+        if self.software:
+            model.vis.quality.shadowsize = min(model.vis.quality.shadowsize, SOFTWARE_SHADOW_SIZE)
         model.vis.global_.offwidth = max(model.vis.global_.offwidth, self.width)
         model.vis.global_.offheight = max(model.vis.global_.offheight, self.height)
         self.renderer = self.mj.Renderer(model, height=self.height, width=self.width)
@@ -109,9 +117,14 @@ class _Worker:
 
 
 def main():
+    # The protocol's channel is a duplicate of stdout; stdout itself goes to stderr, so that
+    # nothing MuJoCo or OpenGL prints can corrupt a message.
+    out = os.fdopen(os.dup(1), "wb")
+    os.dup2(2, 1)
+    src = os.fdopen(os.dup(0), "rb")
     worker = None
     while True:
-        req = _read()
+        req = _read(src)
         if req is None or req[0] == "close":
             break
         try:
@@ -123,9 +136,9 @@ def main():
                 reply = worker.frame(*req[1:])
             else:
                 raise ValueError(f"unknown request {req[0]!r}")
-            _write(("ok", reply))
+            _write(out, ("ok", reply))
         except Exception as e:  # reported to the caller, which raises RenderError with it
-            _write(("error", f"{type(e).__name__}: {e}"))
+            _write(out, ("error", f"{type(e).__name__}: {e}"))
     if worker is not None:
         worker.close()
 
