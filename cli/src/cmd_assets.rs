@@ -2,7 +2,7 @@
 use std::process::ExitCode;
 
 use synergrasp_env::hand::HandSpec;
-use synergrasp_env::scene::asset_files;
+use synergrasp_env::assets::asset_files;
 
 /// Arguments of `synergrasp assets`.
 #[derive(clap::Args, Debug)]

@@ -11,7 +11,7 @@ use synergrasp_synergies::CHANNELS;
 pub struct CheckArgs {
     /// Target normal force on every loaded channel, N (the power disk's palm pads get half,
     /// see `trial_pattern`).
-    #[arg(long, default_value_t = synergrasp_env::world::TRIAL_FORCE_N)]
+    #[arg(long, default_value_t = synergrasp_env::trials::TRIAL_FORCE_N)]
     pub target_force: f64,
     /// Use the tendon actuators both ways (flexor-extensor pairs), see ForceControlConfig.
     #[arg(long)]

@@ -38,6 +38,8 @@ use synergrasp_synergies::channels::Region;
 use synergrasp_synergies::taxonomy::{Family, GraspType};
 use synergrasp_synergies::{CHANNELS, NUM_CHANNELS};
 
+use crate::ids::{Ids, names};
+
 /// Settings of the force controller.
 #[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 #[serde(default, deny_unknown_fields)]
@@ -116,6 +118,15 @@ struct Solve {
     dof: usize,
 }
 
+/// A tendon-driven dof and its joint's spring.
+#[derive(Clone, Copy, Debug)]
+struct DrivenDof {
+    dof: usize,
+    stiffness: f64,
+    qpos: usize,
+    spring_ref: f64,
+}
+
 /// The force controller of one world. Built once per model; `reset` per episode.
 #[derive(Clone, Debug)]
 pub struct ForceController {
@@ -136,8 +147,8 @@ pub struct ForceController {
     arm: Vec<f64>,
     /// Back-substitution order, distal first within each digit.
     order: Vec<Solve>,
-    /// Dofs driven by tendons, with their stiffness and spring reference qpos address.
-    driven: Vec<(usize, f64, usize, f64)>,
+    /// Dofs driven by tendons, whose springs the feed-forward compensates.
+    driven: Vec<DrivenDof>,
     ctrl_max: f64,
     nv: usize,
     // state
@@ -154,37 +165,28 @@ pub struct ForceController {
 }
 
 impl ForceController {
-    /// Builds the controller for a model made by the scene builder.
-    pub fn new(model: &MjModel, cfg: ForceControlConfig, grasp: &GraspType) -> ForceController {
+    /// Builds the controller for a model made by the scene builder, with its [`Ids`].
+    pub fn new(model: &MjModel, ids: &Ids, cfg: ForceControlConfig, grasp: &GraspType) -> ForceController {
         let f = model.ffi();
         let id = |t: MjtObj, n: &str| model.name_to_id(t, n).unwrap_or_else(|| panic!("{t:?} {n} missing"));
-        let mut geom_channel = vec![None; f.ngeom as usize];
-        for (g, slot) in geom_channel.iter_mut().enumerate() {
-            if let Some(name) = model.id_to_name(MjtObj::mjOBJ_GEOM, g) {
-                let base = name.strip_prefix("rh_").map(|n| n.trim_end_matches("_pad"));
-                *slot = base.and_then(|n| CHANNELS.iter().position(|c| c.name == n)).map(|c| c as u8);
-            }
-        }
-        let site: [usize; NUM_CHANNELS] = std::array::from_fn(|i| id(MjtObj::mjOBJ_SITE, &format!("rh_{}_site", CHANNELS[i].name)));
+        let geom_channel = ids.geom_channel.clone();
+        let site = ids.touch_site;
         let site_body = site.map(|s| unsafe { *f.site_bodyid.add(s) } as usize);
-        let touch_adr = std::array::from_fn(|i| {
-            let s = id(MjtObj::mjOBJ_SENSOR, &format!("rh_{}_touch", CHANNELS[i].name));
-            unsafe { *f.sensor_adr.add(s) as usize }
-        });
-        let actuator = std::array::from_fn(|i| id(MjtObj::mjOBJ_ACTUATOR, &format!("rh_A_{}", CHANNELS[i].name)));
+        let touch_adr = ids.touch_adr;
+        let actuator = ids.tendon_actuator;
         let nv = f.nv as usize;
         let mut arm = vec![0.0; NUM_CHANNELS * nv];
         for (i, c) in CHANNELS.iter().enumerate() {
-            let t = id(MjtObj::mjOBJ_TENDON, &format!("rh_T_{}", c.name));
+            let t = ids.tendon[i];
             let (adr, num) = unsafe { (*f.tendon_adr.add(t) as usize, *f.tendon_num.add(t) as usize) };
             for w in adr..adr + num {
                 // SAFETY: w < nwrap; a fixed tendon's wraps are joints (type 1) with a coefficient
                 let (ty, obj, coef) = unsafe { (*f.wrap_type.add(w), *f.wrap_objid.add(w) as usize, *f.wrap_prm.add(w)) };
-                assert_eq!(ty, 1, "tendon rh_T_{} must be a fixed tendon", c.name);
+                assert_eq!(ty, 1, "tendon {} must be a fixed tendon", names::tendon(c.name));
                 arm[i * nv + unsafe { *f.jnt_dofadr.add(obj) as usize }] = coef;
             }
         }
-        let dof = |joint: &str| unsafe { *f.jnt_dofadr.add(id(MjtObj::mjOBJ_JOINT, &format!("rh_{joint}"))) as usize };
+        let dof = |joint: &str| unsafe { *f.jnt_dofadr.add(id(MjtObj::mjOBJ_JOINT, &names::part(joint))) as usize };
         let mut order = Vec::new();
         for digit in ["index", "middle", "ring", "little"] {
             for (part, joint) in [("dp", "dip"), ("mp", "pip"), ("pp", "mcp")] {
@@ -201,10 +203,10 @@ impl ForceController {
         for j in 0..f.njnt as usize {
             let name = model.id_to_name(MjtObj::mjOBJ_JOINT, j).unwrap_or("");
             let tendon_driven = ["_mcp", "_pip", "_dip", "_ip", "_cmc_flex", "_slide"].iter().any(|s| name.ends_with(s));
-            if name.starts_with("rh_") && tendon_driven {
+            if name.starts_with(names::PREFIX) && tendon_driven {
                 let (d, q) = unsafe { (*f.jnt_dofadr.add(j) as usize, *f.jnt_qposadr.add(j) as usize) };
                 let (k, r) = unsafe { (*f.jnt_stiffness.add(j), *f.qpos_spring.add(q)) };
-                driven.push((d, k, q, r));
+                driven.push(DrivenDof { dof: d, stiffness: k, qpos: q, spring_ref: r });
             }
         }
         let a0 = actuator[0];
@@ -310,8 +312,8 @@ impl ForceController {
         }
         {
             let q = data.qpos();
-            for &(dof, k, qa, r) in &self.driven {
-                self.tau[dof] += k * (q[qa] - r);
+            for d in &self.driven {
+                self.tau[d.dof] += d.stiffness * (q[d.qpos] - d.spring_ref);
             }
         }
         // per hand region (`Region` order: thumb .. little, palm), for co-activation: whether

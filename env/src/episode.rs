@@ -9,6 +9,42 @@ use crate::control::ForceController;
 use crate::error::Result;
 use crate::world::World;
 
+/// The largest displacement of the object in the palm frame from the lift's start for a hold
+/// (m): a centimetre, about a finger pad's width.
+pub const HOLD_TOLERANCE_M: f64 = 0.01;
+
+/// How far the mount has risen (m) at fraction `s` (0..1) of a lift of `height_m`: the
+/// smoothstep, which starts and ends at rest. The hold trial and the episode protocol lift by it.
+pub fn mount_lift(height_m: f64, s: f64) -> f64 {
+    height_m * s * s * (3.0 - 2.0 * s)
+}
+
+/// What the hold rule judges, measured from the lift's start.
+#[derive(Clone, Copy, Debug)]
+pub struct HoldEvidence {
+    /// Largest distance of the object from its place in the palm (m).
+    pub displacement_m: f64,
+    /// How far the object's centre rose (m).
+    pub object_rise_m: f64,
+    /// How far the mount rose (m).
+    pub mount_rise_m: f64,
+    /// The touch readings' sum (N).
+    pub touch_total_n: f64,
+    /// The object's weight (N).
+    pub weight_n: f64,
+}
+
+impl HoldEvidence {
+    /// The hold rule of the episodes and the hold trial: the object stayed within `tolerance_m`
+    /// of its place in the palm, rose more than half as far as the mount, and the touch sensors
+    /// read at least its weight in all, a necessary condition for the sensed contacts to carry
+    /// it (friction and support are at most the normal forces they come with, with friction
+    /// coefficients up to 1): a grasp that hangs the object on a part without a sensor fails.
+    pub fn held(&self, tolerance_m: f64) -> bool {
+        self.displacement_m < tolerance_m && self.object_rise_m > 0.5 * self.mount_rise_m && self.touch_total_n >= self.weight_n
+    }
+}
+
 /// The protocol's numbers.
 #[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 #[serde(default, deny_unknown_fields)]
@@ -28,7 +64,7 @@ pub struct Protocol {
 
 impl Default for Protocol {
     fn default() -> Self {
-        Protocol { control_steps: 46, frame_skip: 20, lift_from_step: 31, lift_height_m: 0.10, hold_tolerance_m: 0.01 }
+        Protocol { control_steps: 46, frame_skip: 20, lift_from_step: 31, lift_height_m: 0.10, hold_tolerance_m: HOLD_TOLERANCE_M }
     }
 }
 
@@ -56,7 +92,7 @@ impl GraspRun {
 
     /// Starts an episode from the world's current state (after `mj_forward`).
     pub fn from_here(world: &World, grasp: &GraspType, protocol: Protocol) -> GraspRun {
-        let ctl = ForceController::new(world.data.model(), world.control.clone(), grasp);
+        let ctl = ForceController::new(world.data.model(), &world.ids, world.control.clone(), grasp);
         let mut run = GraspRun { protocol, ctl, step: 0, mount_z0: 0.0, object_z0: 0.0, reference: None, displacement: 0.0, current: 0.0, timing: None };
         run.restart(world, grasp);
         run
@@ -94,7 +130,7 @@ impl GraspRun {
             let lift_start = p.lift_from_step * p.frame_skip;
             if physics >= lift_start {
                 let s = ((physics - lift_start + 1) as f64 / lift_steps as f64).min(1.0);
-                world.data.mocap_pos_mut()[0][2] = self.mount_z0 + crate::world::mount_lift(p.lift_height_m, s);
+                world.data.mocap_pos_mut()[0][2] = self.mount_z0 + mount_lift(p.lift_height_m, s);
             }
             self.ctl.apply(&mut world.data, targets);
             match &mut self.timing {
@@ -119,15 +155,17 @@ impl GraspRun {
         world.touch()
     }
 
-    /// Whether the object is held: after the lift's start it stayed within the tolerance of
-    /// its place in the palm, it rose at least half the lift height, and the touch sensors read
-    /// at least its weight now ([`World::touch_carries_the_weight`]).
+    /// Whether the object is held: the lift has started and [`HoldEvidence::held`] holds with
+    /// the protocol's tolerance, the mount's rise so far and the touch readings now.
     pub fn held(&self, world: &World) -> bool {
-        let lift = world.data.xipos()[world.ids.object_body][2] - self.object_z0;
-        self.reference.is_some()
-            && self.displacement < self.protocol.hold_tolerance_m
-            && lift > 0.5 * self.protocol.lift_height_m * self.lift_fraction()
-            && world.touch_carries_the_weight()
+        let evidence = HoldEvidence {
+            displacement_m: self.displacement,
+            object_rise_m: world.data.xipos()[world.ids.object_body][2] - self.object_z0,
+            mount_rise_m: self.protocol.lift_height_m * self.lift_fraction(),
+            touch_total_n: world.touch().iter().sum(),
+            weight_n: world.object_weight(),
+        };
+        self.reference.is_some() && evidence.held(self.protocol.hold_tolerance_m)
     }
 
     /// Starts (or stops, `false`) timing the `mj_step` calls, from zero.

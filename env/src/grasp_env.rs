@@ -15,7 +15,8 @@ use crate::hand::HandSpec;
 use crate::models::SynergyModels;
 use crate::quality::mujoco::{HandContact, object_contacts};
 use crate::quality::{Contact, QualitySolver};
-use crate::world::{HandJoint, ObjectNominal, World};
+use crate::randomise::{HandJoint, ObjectNominal};
+use crate::world::World;
 
 /// One named slice of the observation vector.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
@@ -46,7 +47,7 @@ pub struct StepInfo {
     pub force_closure: bool,
     /// Whether the object is held: after the lift's start it stayed within 1 cm of its place
     /// in the palm and rose at least half of the lift so far, and the touch sensors read at least
-    /// its weight ([`crate::World::touch_carries_the_weight`]). At the last step: the grasp held.
+    /// its weight ([`crate::episode::HoldEvidence::held`]). At the last step: the grasp held.
     pub is_success: bool,
     /// Whether the object was dropped (the episode terminates).
     pub dropped: bool,
@@ -534,11 +535,11 @@ impl GraspEnv {
             i += 1;
         };
         let (qpos, qvel) = (d.qpos(), d.qvel());
-        for &(q, _, _, _) in &slot.joints {
-            put(qpos[q]);
+        for j in &slot.joints {
+            put(qpos[j.qpos]);
         }
-        for &(_, v, _, _) in &slot.joints {
-            put(qvel[v]);
+        for j in &slot.joints {
+            put(qvel[j.dof]);
         }
         let touch = w.touch();
         for c in 0..NUM_CHANNELS {

@@ -20,6 +20,8 @@ use std::fmt::Write;
 
 use synergrasp_synergies::CHANNELS;
 
+use crate::ids::names;
+
 /// Parameters of the generated hand.
 #[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 #[serde(default, deny_unknown_fields)]
@@ -77,7 +79,7 @@ const FINGERS: [FingerGeom; 4] = [
 /// pad normals made 121 to 129 degrees at 1.8 to 5 cm apart (the thumb pad faces back towards
 /// its base when it curls, and the untwisted index pad faces that base too); with 20 degrees
 /// 153 to 156, with 35 and 50 degrees they oppose exactly (a search over the thumb's and the
-/// index's joints: `scripts/pinch_opposition.py` prints the table).
+/// index's joints: `tools/pinch_opposition.py` prints the table).
 pub const INDEX_PAD_TWIST: f64 = 50.0;
 
 /// Thumb lengths (fractions of hand length): metacarpal, proximal, distal phalanx.
@@ -212,9 +214,9 @@ impl HandSpec {
         let w = &mut rest;
         writeln!(w, "  <tendon>").unwrap();
         for (ch, joints) in tendon_routes(l) {
-            writeln!(w, r#"    <fixed name="rh_T_{ch}">"#).unwrap();
+            writeln!(w, r#"    <fixed name="{}">"#, names::tendon(ch)).unwrap();
             for (joint, coef) in joints {
-                writeln!(w, r#"      <joint joint="rh_{joint}" coef="{}"/>"#, f(coef)).unwrap();
+                writeln!(w, r#"      <joint joint="{}" coef="{}"/>"#, names::part(&joint), f(coef)).unwrap();
             }
             writeln!(w, "    </fixed>").unwrap();
         }
@@ -224,16 +226,17 @@ impl HandSpec {
         writeln!(w, "  </equality>").unwrap();
         writeln!(w, "  <actuator>").unwrap();
         for c in CHANNELS.iter() {
-            writeln!(w, r#"    <motor name="rh_A_{n}" tendon="rh_T_{n}" ctrllimited="true" ctrlrange="{} {}"/>"#,
-                f(-self.max_tendon_force), f(self.max_tendon_force), n = c.name).unwrap();
+            writeln!(w, r#"    <motor name="{}" tendon="{}" ctrllimited="true" ctrlrange="{} {}"/>"#,
+                names::tendon_motor(c.name), names::tendon(c.name), f(-self.max_tendon_force), f(self.max_tendon_force)).unwrap();
         }
         for (joint, kp) in POSTURE_SERVOS {
-            writeln!(w, r#"    <position name="rh_P_{joint}" joint="rh_{joint}" kp="{}" dampratio="1" inheritrange="1"/>"#, f(kp)).unwrap();
+            writeln!(w, r#"    <position name="{}" joint="{}" kp="{}" dampratio="1" inheritrange="1"/>"#,
+                names::posture_servo(joint), names::part(joint), f(kp)).unwrap();
         }
         writeln!(w, "  </actuator>").unwrap();
         writeln!(w, "  <sensor>").unwrap();
         for c in CHANNELS.iter() {
-            writeln!(w, r#"    <touch name="rh_{n}_touch" site="rh_{n}_site"/>"#, n = c.name).unwrap();
+            writeln!(w, r#"    <touch name="{}" site="{}"/>"#, names::touch_sensor(c.name), names::touch_site(c.name)).unwrap();
         }
         writeln!(w, "  </sensor>").unwrap();
         HandMjcf { default, body, rest }
@@ -310,7 +313,7 @@ fn palm_pad(w: &mut String, ch: &str, x: f64, y: f64, pl: f64, hw: f64, ht: f64,
     writeln!(w, r#"      <body name="rh_{ch}" pos="{} {} {}" childclass="rh_pad">"#, f(x), f(y), f(-ht)).unwrap();
     writeln!(w, r#"        <joint name="rh_{ch}_slide" range="{} {}"/>"#, f(-travel / 2.0), f(travel / 2.0)).unwrap();
     writeln!(w, r#"        <geom name="rh_{ch}" size="{} {} {}" pos="0 0 {}"/>"#, f(sx), f(sy), f(sz), f(-sz)).unwrap();
-    writeln!(w, r#"        <site name="rh_{ch}_site" size="{} {} {}" pos="0 0 {}"/>"#,
+    writeln!(w, r#"        <site name="{}" size="{} {} {}" pos="0 0 {}"/>"#, names::touch_site(ch),
         f(sx + 0.002), f(sy + 0.002), f(sz + 0.003), f(-sz)).unwrap();
     writeln!(w, "      </body>").unwrap();
 }
@@ -335,7 +338,7 @@ fn phalanx(w: &mut String, ind: &str, name: &str, len: f64, r: f64, channel: Opt
         // joint's end (with the 3 mm margin alone, a contact on the back of the thumb tip's
         // knuckle cap, 0.28 N in the wood block's tip pinch, was counted by no channel)
         let a = if tip { 0.12 * len } else { 0.0 };
-        writeln!(w, r#"{ind}<site name="rh_{ch}_site" fromto="{} 0 0 {} 0 0" size="{}"/>"#,
+        writeln!(w, r#"{ind}<site name="{}" fromto="{} 0 0 {} 0 0" size="{}"/>"#, names::touch_site(ch),
             f(a), f(reach), f(r + 0.003 + a)).unwrap();
     }
 }

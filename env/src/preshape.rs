@@ -25,19 +25,24 @@ use crate::error::Result;
 use crate::hand::{HandSpec, POSTURE_SERVOS};
 use crate::objects::{GraspTarget, ObjectSpec};
 use crate::scene::Keyframe;
-use crate::world::{DIGITS, Ids};
+use crate::ids::{DIGITS, Ids, names};
+use crate::optimise::nelder_mead;
 
 /// Clearance (m) between every digit and the object (or the table) in a pre-shape.
 pub const GAP: f64 = 0.002;
 
 /// Turn of the hand in the lateral grasp about the index's middle phalanx, degrees, the outer
-/// side of the curled index up. Level (0), the stiff card rests on the proximal phalanx's end at
-/// the PIP knuckle (its radius 5 % larger) and on the middle phalanx's DIP end, and the thumb
-/// pressing between them loads the middle phalanx with only its lever's share (1.4 of 5 N,
-/// `synergrasp check`). Turned 15 degrees, the calibrated card holds with both loaded channels
-/// in contact within 10 % (3 holding neighbours); 5, 10, 20, 25 and 30 degrees found no such
-/// offset (`synergrasp calibrate --object card` per turn, a development build).
+/// side of the curled index up: level, the stiff card rests on two knuckles and the thumb loads the
+/// middle phalanx with only its lever's share (`docs/decisions/preshape-postures.md`).
 pub const LATERAL_TILT_DEG: f64 = 15.0;
+
+/// How deep (m) a digit placed by inverse kinematics may start inside the object: closing it
+/// from open instead would move its pad off the target (`docs/decisions/preshape-postures.md`).
+pub const IK_PENETRATION_M: f64 = 0.003;
+
+/// A large diameter's thumb goal: turned this far (degrees) from the cylinder's wrist side away
+/// from the palm, the smallest inverse-kinematics miss among the goals that hold.
+pub const THUMB_WRAP_TURN_DEG: f64 = 20.0;
 
 /// Joint angles of one digit, open and closed, in degrees: (joint suffix, open, closed).
 type DigitPosture = Vec<(&'static str, f64, f64)>;
@@ -95,25 +100,14 @@ fn posture(g: &GraspType) -> Posture {
     let (thumb, fingers): (DigitPosture, DigitPosture) = match g.family {
         // a large diameter: the thumb closes abducted out of the palm, round the cylinder's
         // wrist side opposite the fingers (its closed posture by inverse kinematics, step 4d),
-        // from open in the palm plane, as in the other wraps: opened 45 degrees out of the palm
-        // it stood in the bottle and the pitcher, their palms were backed off 4.2 and 5.9 cm,
-        // and the calibration found holds from 19, 12 and 4 of its 150 offsets on the can, the
-        // bottle and the pitcher, from 26, 87 and 23 with this
+        // from open in the palm plane (opened out of the palm it stands in the object)
         Family::Wrap if g.name == "large_diameter" => (thumb([0.0, -15.0, 0.0, 0.0, 0.0], [45.0, 0.0, 0.0, 40.0, 20.0]), finger((0.0, 90.0), (0.0, 100.0), (0.0, 80.0))),
         // a wrap's thumb opens in the palm plane, spread radially, and closes over the fingers
-        // as `thumb_over`: opened as `thumb_over` (its metacarpal 22 degrees out of the palm)
-        // it stood in the object, 22 mm deep in the bottle and 20 mm in the hammer's handle, and
-        // the palm was backed off 2 to 2.4 cm, so that only the fingertips reached the object
-        // and pushed it out of the hand (measured at the rule-based place; with it the hammer's
-        // two wraps hold from 34 and 43 of the calibration's 75 offsets, none before)
+        // as `thumb_over` (opened as `thumb_over` it stands in the object and backs the palm off)
         Family::Wrap => (thumb([0.0, -20.0, 21.0, 0.0, 0.0], over_closed), finger((0.0, 90.0), (0.0, 100.0), (0.0, 80.0))),
         // a hook: the knuckles stay nearly straight and the middle and distal joints curl round
-        // the handle, placed in their crook (step 2). Closing the knuckles to 60 degrees, with
-        // the handle at the knuckles as in a wrap, drove the fingertips through the pitcher
-        // handle's 2.4 cm gap onto its body, which tipped away, and the handle slipped out of
-        // the hand: no calibration offset held. With this the pitcher's hook holds on its own
-        // pattern (2 of the calibration's 75 offsets) and 16 of 16 demonstrations hold
-        // (`demo_probe pitcher fixed_hook` with seeds 1 to 16)
+        // the handle, placed in their crook (step 2); closed knuckles drive the fingertips
+        // through the handle's gap onto the body
         Family::Hook => (thumb_away.clone(), finger((0.0, 5.0), (0.0, 95.0), (0.0, 70.0))),
         Family::Sphere | Family::Disk => {
             for (f, a) in [("index", 12.0), ("middle", 3.0), ("ring", -6.0), ("little", -15.0)] {
@@ -188,7 +182,7 @@ pub fn compute(
     let mut ik_cost = 0.0;
     let mut data = MjData::new(model);
     let qadr = |name: &str| -> usize {
-        let j = model.name_to_id(MjtObj::mjOBJ_JOINT, &format!("rh_{name}")).unwrap_or_else(|| panic!("joint rh_{name}"));
+        let j = model.name_to_id(MjtObj::mjOBJ_JOINT, &names::part(name)).unwrap_or_else(|| panic!("joint {}", names::part(name)));
         unsafe { *model.ffi().jnt_qposadr.add(j) as usize }
     };
     let p = posture(g);
@@ -233,7 +227,7 @@ pub fn compute(
                 let pips: Vec<Vector3<f64>> = (1..5)
                     .filter(|&d| digit_loaded(g, d))
                     .map(|d| {
-                        let b = model.name_to_id(MjtObj::mjOBJ_BODY, &format!("rh_{}_mp", DIGITS[d])).unwrap_or_else(|| panic!("body rh_{}_mp", DIGITS[d]));
+                        let b = model.name_to_id(MjtObj::mjOBJ_BODY, &names::part(&format!("{}_mp", DIGITS[d]))).unwrap_or_else(|| panic!("body of {}_mp", DIGITS[d]));
                         Vector3::from(data.xpos()[b])
                     })
                     .collect();
@@ -242,8 +236,7 @@ pub fn compute(
                 (r, pip - Vector3::new(reach, 0.0, reach), v3(center) + rest)
             } else {
                 // a large diameter lies at the knuckles, so that the thumb's base stands clear of
-                // its wrist side (on the can, 0.8 palm lengths held with no thumb goal in a first
-                // trial of the present axes, 0.9 to 1.1 with every goal tried, see step 4d)
+                // its wrist side
                 let along = if g.name == "large_diameter" { 1.0 } else { 0.80 };
                 let local = Vector3::new(along * dims.palm_length, 0.0, -palm_surface);
                 (r, local, v3(center) + rest - n * (radius + GAP))
@@ -255,10 +248,8 @@ pub fn compute(
             let precision = g.class == synergrasp_synergies::taxonomy::GraspClass::Precision;
             let clearance = if precision { 0.45 * 0.27 * dims.hand_length } else { GAP };
             // a power disk: the knuckles 2.5 cm past the far rim, so that the hooked fingers
-            // reach down past the rim and close under its edge, not on the face (measured on the
-            // jar lid with the hold trial's `trial_pattern`: with the knuckles 1.5 to 4 cm past
-            // the rim the lid holds, 1 cm and less it does not); a sphere: under the middle of
-            // the palm
+            // reach down past the rim and close under its edge, not on the face; a sphere: under
+            // the middle of the palm
             let x = if g.family == Family::Disk && !precision {
                 dims.palm_length - radius - 0.025
             } else {
@@ -276,7 +267,7 @@ pub fn compute(
                 let b = model.name_to_id(MjtObj::mjOBJ_BODY, name).unwrap_or_else(|| panic!("body {name}"));
                 (Vector3::from(data.xpos()[b]), data.xmat()[b])
             };
-            let ((pip, m), (dip, _), (mcp, _)) = (body("rh_index_mp"), body("rh_index_dp"), body("rh_index_pp"));
+            let ((pip, m), (dip, _), (mcp, _)) = (body(&names::part("index_mp")), body(&names::part("index_dp")), body(&names::part("index_pp")));
             let along = (dip - pip).normalize();
             // the middle phalanx's y (its radial side) and the direction away from the curl
             let radial = Vector3::new(m[1], m[4], m[7]);
@@ -287,31 +278,26 @@ pub fn compute(
             let t = LATERAL_TILT_DEG.to_radians();
             let side = radial * t.cos() + outward * t.sin();
             let r = frame(side, Vector3::x(), up, v3(approach));
-            let index_mp = site(&data, "rh_index_mp_site");
+            let index_mp = site(&data, &names::touch_site("index_mp"));
             let radius = 0.95 * 0.047 * dims.hand_length;
             (r, index_mp + side * radius, v3(center) + rest - up * (width / 2.0 + GAP))
         }
         GraspTarget::Pinch { center, opposition, width: _, approach } => {
-            let thumb = site(&data, "rh_thumb_dp_site");
+            let thumb = site(&data, &names::touch_site("thumb_dp"));
             let fingers: Vec<Vector3<f64>> = (1..5)
                 .filter(|&d| digit_loaded(g, d))
                 .map(|d| {
                     let part = if g.family == Family::Lateral { "mp" } else { "dp" };
-                    site(&data, &format!("rh_{}_{part}_site", DIGITS[d]))
+                    site(&data, &names::touch_site(&format!("{}_{part}", DIGITS[d])))
                 })
                 .collect();
             let fmean = fingers.iter().sum::<Vector3<f64>>() / fingers.len() as f64;
             // the palm faces along the approach; the thumb-to-fingers direction turns onto the
             // opposition axis as far as that allows. With the thumb abducted against a row of
-            // three or four fingertips (the prismatic 3 and 4 finger), the palm's long axis does
-            // instead, so that the row of knuckles lies across the opposition, along the face the
-            // pads go onto: turned by the thumb-to-fingers direction, the box's row lay 38 degrees
-            // off its face, the ring and little pads in the air, and its prismatic 4 finger held
-            // on the middle finger's proximal phalanx (the recording's static k = 8 error 1.558 %
-            // of F_max, 11 components for 95 %; with this, the parallel extension turned too,
-            // 1.332 % and 10). The parallel extension (thumb adducted) keeps the old frame:
-            // turned so, its four pads reached the box but the thumb carried 20 % of its target,
-            // and its grasps' error rose from 0.70 to 1.15 %
+            // three or four fingertips (the prismatic 3 and 4 finger) the palm's long axis does
+            // instead, so that the row of knuckles lies along the face the pads go onto; the
+            // parallel extension (thumb adducted) keeps the thumb-to-fingers frame, in which its
+            // thumb carries its target
             let along = if fingers.len() >= 3 && g.thumb_abducted { Vector3::x() } else { fmean - thumb };
             let r = frame(-Vector3::z(), along, v3(approach), v3(opposition));
             (r, (thumb + fmean) / 2.0, v3(center) + rest)
@@ -353,26 +339,19 @@ pub fn compute(
     //    target by inverse kinematics; 5. every digit then closes from open towards closed
     //    until just before contact
     let mut p = p;
-    // an inverse-kinematics posture is kept unless it penetrates more than 3 mm: closing it
-    // from open by bisection would move the pad off its target. So (measured before the
-    // thumb's CMC axes changed) 15 of the 42 pre-shapes start with a digit 3 mm inside the
-    // object, reading up to 5.7 N (`start_clearance`, an example of the policies crate), and 123
-    // of the 466 recorded grasps read over 0.5 N at their first step (up to 7 N). Closing those
-    // digits too until GAP short of the object (every start clear, 15 grasps over 0.5 N, none
-    // over 1.7 N), recalibrated: 31 pairs still hold, but 22 instead of 25 track, 208 instead of
-    // 150 attempts drop the object (8 of them unstable), and the static error stays (0.597 N
-    // instead of 0.590 N). Not taken.
+    // an inverse-kinematics posture is kept unless it penetrates more than IK_PENETRATION_M:
+    // closing it from open by bisection would move the pad off its target
     let mut need = [GAP; 5];
     // puts digit d's pad onto a goal (its surface point and the normal the pad is to face) by
     // inverse kinematics: the result is the digit's closed posture, which may then start up to
-    // 3 mm inside the object (see above); `keep_clear`: what the digit's other geoms must not touch
+    // IK_PENETRATION_M inside the object; `keep_clear`: what the digit's other geoms must not touch
     let mut place_pad = |data: &mut MjData<&MjModel>, p: &mut Posture, d: usize, goal: Vector3<f64>, normal: Vector3<f64>, keep_clear: &[usize]| {
         let (x, cost) = pad_ik(model, data, &p.digits[d], d, goal, normal, &qadr, (&ids.digit_geoms[d], keep_clear));
         ik_cost += cost;
         for (joint, v) in p.digits[d].iter_mut().zip(x) {
             joint.2 = v.to_degrees();
         }
-        need[d] = -0.003;
+        need[d] = -IK_PENETRATION_M;
     };
     if let GraspTarget::Pinch { center, opposition, width, .. } = *target {
         let c = v3(center) + rest;
@@ -399,8 +378,8 @@ pub fn compute(
         }
         for (d, goal, normal) in goals {
             // In a two-digit pinch nothing but the pads may touch, or the object ends up
-            // between the wrong phalanges; with more digits the IK keeps to the pads alone
-            // (measured: the clearance term loses the 3- and 4-finger holds).
+            // between the wrong phalanges; with more digits the IK keeps to the pads alone (a
+            // clearance term loses the 3- and 4-finger holds)
             let keep_clear: &[usize] = if fingers.len() <= 2 { &obstacles } else { &[] };
             place_pad(&mut data, &mut p, d, goal, normal, keep_clear);
         }
@@ -414,22 +393,15 @@ pub fn compute(
             }
         }
         data.forward_kinematics();
-        let pads = (1..5).filter(|&d| p.digits[d] != tucked()).map(|d| (d, site(data, &format!("rh_{}_dp_site", DIGITS[d])))).collect();
+        let pads = (1..5).filter(|&d| p.digits[d] != tucked()).map(|d| (d, site(data, &names::touch_site(&format!("{}_dp", DIGITS[d]))))).collect();
         data.qpos_mut().copy_from_slice(&saved);
         data.forward_kinematics();
         pads
     };
     // 4b. a precision disk: each loaded finger's pad onto the rim, level with the disk's
     //     middle, facing its axis, by inverse kinematics; the thumb then opposes them (4c).
-    //     Closing the fixed posture, the fingertips reached down past the jar lid's 2.5 cm rim
-    //     onto the jar and the can's precision disk held from none of the calibration's offsets;
-    //     with this the can's and the jar lid's hold (`synergrasp check`: 29 of 41 held instead
-    //     of 28; the bowl's, which held with one phalanx off its pattern, no longer does).
-    //     The rest of each finger keeps clear of the object and its support: reaching a pad
-    //     onto the rim, the ring finger's proximal phalanx pressed the jar lid's rim with 8 to
-    //     13 N that no target asked for (precision disk grasps' static error 2.07 % of F_max,
-    //     1.30 % with this; both recordings with the parallel extension turned as the prismatic
-    //     grasps, see the pinch frame)
+    //     Closing a fixed posture the fingertips reach past a low rim onto what the disk lies
+    //     on; the rest of each finger keeps clear of the object and its support
     let precision_disk = g.family == Family::Disk && g.class == synergrasp_synergies::taxonomy::GraspClass::Precision;
     if let GraspTarget::Around { center, radius, approach, .. } = *target
         && precision_disk
@@ -446,10 +418,7 @@ pub fn compute(
     }
     // 4c. a sphere grasp: the thumb opposes the fingers, its pad onto the object's surface on
     //     the far side from the fingers' pads, level with the centre, by inverse kinematics
-    //     (closing the fixed "around" posture it missed the ball, and the fingers alone pushed
-    //     it out of the hand: the tennis ball's precision sphere held from none of the
-    //     calibration's offsets, with this from 6 of 75; its power sphere then holds on its
-    //     own pattern)
+    //     (closing a fixed posture it misses the ball, and the fingers push it away)
     if let GraspTarget::Around { center, radius, approach, .. } = *target
         && (g.family == Family::Sphere || precision_disk)
         && p.digits[0].iter().any(|(_, o, c)| o != c)
@@ -465,13 +434,9 @@ pub fn compute(
         let goal = v3(q) + rest + n * GAP;
         place_pad(&mut data, &mut p, 0, goal, -n, &obstacles);
     }
-    // 4d. a large diameter: the thumb pad onto the cylinder's wrist side, turned 20 degrees
-    //     from it away from the palm, level with the fingers' closed pads, by inverse
-    //     kinematics. On the can (`synergrasp check`, the thumb then opening 45 degrees out
-    //     of the palm), every goal from 0 to 45 degrees away held with the knuckles at 0.9 to
-    //     1.1 palm lengths; 20 degrees at 1.0 had the smallest inverse-kinematics miss among
-    //     the holds (0.35) in a first trial of the thumb's present axes (the abduction then
-    //     after the flexion).
+    // 4d. a large diameter: the thumb pad onto the cylinder's wrist side, turned
+    //     THUMB_WRAP_TURN_DEG from it away from the palm, level with the fingers' closed pads,
+    //     by inverse kinematics
     if let GraspTarget::Wrap { center, axis, radius, .. } = *target
         && g.name == "large_diameter"
     {
@@ -480,7 +445,7 @@ pub fn compute(
         let fmean = fingers.iter().sum::<Vector3<f64>>() / fingers.len().max(1) as f64;
         let on_axis = v3(center) + rest;
         let c = on_axis + ax * ax.dot(&(fmean - on_axis));
-        let turn = (-20f64).to_radians();
+        let turn = (-THUMB_WRAP_TURN_DEG).to_radians();
         let u = (r * -Vector3::x() * turn.cos() + r * Vector3::z() * turn.sin()).normalize();
         let (q, n) = object.nearest_surface_point((c + u * 1.5 * radius - rest).into());
         let n = v3(n);
@@ -509,8 +474,8 @@ pub fn compute(
     let ctrl: Vec<f64> = {
         let mut c = vec![0.0; model.ffi().nu as usize];
         debug_assert_eq!(POSTURE_SERVOS.len(), ids.posture.len());
-        for (a, qa) in &ids.posture {
-            c[*a] = data.qpos()[*qa];
+        for servo in &ids.posture {
+            c[servo.actuator] = data.qpos()[servo.qpos];
         }
         c
     };
@@ -569,15 +534,15 @@ fn pad_ik(
     let joints: Vec<(usize, f64, f64)> = posture
         .iter()
         .map(|(j, _, _)| {
-            let name = format!("rh_{}_{j}", DIGITS[d]);
+            let name = names::part(&format!("{}_{j}", DIGITS[d]));
             let id = model.name_to_id(MjtObj::mjOBJ_JOINT, &name).unwrap_or_else(|| panic!("joint {name}"));
             let (lo, hi) = unsafe { (*f.jnt_range.add(2 * id), *f.jnt_range.add(2 * id + 1)) };
             (qadr(&format!("{}_{j}", DIGITS[d])), lo, hi)
         })
         .collect();
-    let site = model.name_to_id(MjtObj::mjOBJ_SITE, &format!("rh_{}_dp_site", DIGITS[d])).expect("distal site");
+    let site = model.name_to_id(MjtObj::mjOBJ_SITE, &names::touch_site(&format!("{}_dp", DIGITS[d]))).expect("distal site");
     let body = unsafe { *f.site_bodyid.add(site) } as usize;
-    let geom = model.name_to_id(MjtObj::mjOBJ_GEOM, &format!("rh_{}_dp", DIGITS[d])).expect("distal geom");
+    let geom = model.name_to_id(MjtObj::mjOBJ_GEOM, &names::part(&format!("{}_dp", DIGITS[d]))).expect("distal geom");
     let radius = unsafe { *f.geom_size.add(3 * geom) };
     let cost = |data: &mut MjData<&MjModel>, x: &[f64]| -> f64 {
         for (k, &(a, lo, hi)) in joints.iter().enumerate() {
@@ -611,122 +576,3 @@ fn pad_ik(
     (best.1.iter().zip(&joints).map(|(v, &(_, lo, hi))| v.clamp(lo, hi)).collect(), best.0)
 }
 
-/// Minimises `f` from `x0` by the Nelder-Mead simplex method (initial step `step`, at most
-/// `iters` iterations). Small and deterministic: pre-shapes need a few joints at a time.
-fn nelder_mead(mut f: impl FnMut(&[f64]) -> f64, x0: Vec<f64>, step: f64, iters: usize) -> (f64, Vec<f64>) {
-    let n = x0.len();
-    let mut simplex: Vec<(f64, Vec<f64>)> = (0..=n)
-        .map(|i| {
-            let mut x = x0.clone();
-            if i > 0 {
-                x[i - 1] += step;
-            }
-            (f(&x), x)
-        })
-        .collect();
-    for _ in 0..iters {
-        simplex.sort_by(|a, b| a.0.total_cmp(&b.0));
-        if simplex[n].0 - simplex[0].0 < 1e-10 {
-            break;
-        }
-        let centroid: Vec<f64> = (0..n).map(|k| simplex[..n].iter().map(|s| s.1[k]).sum::<f64>() / n as f64).collect();
-        let along = |t: f64, worst: &[f64]| -> Vec<f64> { (0..n).map(|k| centroid[k] + t * (worst[k] - centroid[k])).collect() };
-        let worst = simplex[n].1.clone();
-        let xr = along(-1.0, &worst);
-        let fr = f(&xr);
-        if fr < simplex[0].0 {
-            let xe = along(-2.0, &worst);
-            let fe = f(&xe);
-            simplex[n] = if fe < fr { (fe, xe) } else { (fr, xr) };
-        } else if fr < simplex[n - 1].0 {
-            simplex[n] = (fr, xr);
-        } else {
-            let xc = along(0.5, &worst);
-            let fc = f(&xc);
-            if fc < simplex[n].0 {
-                simplex[n] = (fc, xc);
-            } else {
-                let best = simplex[0].1.clone();
-                for s in simplex.iter_mut().skip(1) {
-                    s.1 = (0..n).map(|k| best[k] + 0.5 * (s.1[k] - best[k])).collect();
-                    s.0 = f(&s.1);
-                }
-            }
-        }
-    }
-    simplex.sort_by(|a, b| a.0.total_cmp(&b.0));
-    simplex.swap_remove(0)
-}
-
-/// The calibrated palm offsets, embedded from `env/assets/preshapes.json`: a JSON object
-/// `{"<object>/<grasp>": [x, y, z], ...}` in the hand frame (m). Pairs not in it use no offset.
-pub fn calibrated_offset(object: &str, grasp: &str) -> [f64; 3] {
-    static TABLE: std::sync::OnceLock<std::collections::HashMap<String, [f64; 3]>> = std::sync::OnceLock::new();
-    let table = TABLE.get_or_init(|| {
-        serde_json::from_str(include_str!("../assets/preshapes.json")).expect("env/assets/preshapes.json is valid JSON")
-    });
-    table.get(&format!("{object}/{grasp}")).copied().unwrap_or([0.0; 3])
-}
-
-/// The candidate palm offsets of the calibration (hand frame, m): a lattice of the palm up to
-/// 3 cm further along or back along the fingers (x), up to 2 cm towards either side (y), and
-/// from 5 mm closer to 1 cm further from the object (z). (It was 3 x 3 x 2 points up to 1.5 /
-/// 1 / 1 cm; a scan of this wider lattice over all 41 pairs found holds that the narrow one
-/// missed: apple tripod, marker tripod, screwdriver prismatic 2 finger.)
-pub const CALIBRATION_AXES: [&[f64]; 3] = [&[-0.03, -0.015, 0.0, 0.015, 0.03], &[-0.02, -0.01, 0.0, 0.01, 0.02], &[-0.005, 0.0, 0.01]];
-
-/// The lattice of [`CALIBRATION_AXES`], x slowest and z fastest.
-pub fn calibration_grid() -> Vec<[f64; 3]> {
-    let [xs, ys, zs] = CALIBRATION_AXES;
-    xs.iter().flat_map(|&x| ys.iter().flat_map(move |&y| zs.iter().map(move |&z| [x, y, z]))).collect()
-}
-
-/// The indices (into [`calibration_grid`]) of the lattice neighbours of point `i`: one step
-/// along one axis, either way (up to 6).
-pub fn calibration_neighbours(i: usize) -> Vec<usize> {
-    let n = CALIBRATION_AXES.map(|a| a.len());
-    let idx = [i / (n[1] * n[2]), i / n[2] % n[1], i % n[2]];
-    let mut out = Vec::new();
-    for axis in 0..3 {
-        for step in [-1i64, 1] {
-            let mut k = idx.map(|v| v as i64);
-            k[axis] += step;
-            if (0..3).all(|a| k[a] >= 0 && k[a] < n[a] as i64) {
-                out.push(((k[0] as usize) * n[1] + k[1] as usize) * n[2] + k[2] as usize);
-            }
-        }
-    }
-    out
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn calibration_neighbours_are_one_lattice_step_apart_and_symmetric() {
-        let grid = calibration_grid();
-        let n = CALIBRATION_AXES.map(|a| a.len());
-        assert_eq!(grid.len(), n[0] * n[1] * n[2]);
-        for i in 0..grid.len() {
-            let nb = calibration_neighbours(i);
-            for &j in &nb {
-                // exactly one coordinate differs, by one step of its axis
-                let differ: Vec<usize> = (0..3).filter(|&a| grid[i][a] != grid[j][a]).collect();
-                assert_eq!(differ.len(), 1, "{:?} {:?}", grid[i], grid[j]);
-                let a = differ[0];
-                let pos = |v: f64| CALIBRATION_AXES[a].iter().position(|&x| x == v).unwrap();
-                assert_eq!(pos(grid[i][a]).abs_diff(pos(grid[j][a])), 1);
-                assert!(calibration_neighbours(j).contains(&i));
-            }
-            // 2 per axis inside, fewer on the lattice's boundary
-            let expected: usize = (0..3).map(|a| {
-                let p = CALIBRATION_AXES[a].iter().position(|&x| x == grid[i][a]).unwrap();
-                (p > 0) as usize + (p + 1 < n[a]) as usize
-            }).sum();
-            assert_eq!(nb.len(), expected);
-        }
-        // the rule-based place is on the lattice
-        assert!(grid.contains(&[0.0; 3]));
-    }
-}

@@ -116,16 +116,3 @@ fn scene_sections(object: &ObjectSpec, parts: &str, keyframes: &[Keyframe]) -> S
     x
 }
 
-/// The asset files of every object's scene, as (path relative to the assets folder, content):
-/// `hand/rh_hand.xml`, `objects/<name>.xml` and `scenes/scene_<name>.xml` (menagerie's layout:
-/// a scene file includes the hand). `synergrasp assets --out env/assets` writes them; a test
-/// checks that the committed ones are current.
-pub fn asset_files(hand: &HandSpec) -> crate::Result<Vec<(String, String)>> {
-    let mut files = vec![("hand/rh_hand.xml".to_string(), hand_file(hand))];
-    for o in crate::objects::objects() {
-        let world = crate::World::new(hand, o.name)?;
-        files.push((format!("objects/{}.xml", o.name), object_file(&o)));
-        files.push((format!("scenes/scene_{}.xml", o.name), scene_file(&o, &world.keyframes)));
-    }
-    Ok(files)
-}

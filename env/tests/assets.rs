@@ -3,7 +3,7 @@ use std::path::Path;
 
 use mujoco_rs::prelude::*;
 use synergrasp_env::World;
-use synergrasp_env::scene::asset_files;
+use synergrasp_env::assets::asset_files;
 
 #[test]
 fn committed_asset_files_are_current_and_scene_files_load_with_their_includes() {

@@ -3,9 +3,9 @@
 
 use synergrasp_env::{ActionType, EnvConfig, GraspEnv, VecEnv};
 
-#[path = "../../synergies/tests/support/counting_alloc.rs"]
-mod counting_alloc;
-use counting_alloc::{assert_counting, counted};
+use synergrasp_test_support::counting::{assert_counting, counted, run_tests};
+
+synergrasp_test_support::counting_allocator!();
 
 fn steps_allocate_nothing() {
     assert_counting();
@@ -68,5 +68,5 @@ fn steps_allocate_nothing() {
 
 // without libtest (harness = false): see counting_alloc.rs
 fn main() {
-    counting_alloc::run_tests(&[("steps_allocate_nothing", steps_allocate_nothing)]);
+    run_tests(&[("steps_allocate_nothing", steps_allocate_nothing)]);
 }

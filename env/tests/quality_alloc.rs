@@ -3,9 +3,9 @@ mod quality_common;
 use quality_common::*;
 use synergrasp_env::quality::{QualityParams, QualitySolver};
 
-#[path = "../../synergies/tests/support/counting_alloc.rs"]
-mod counting_alloc;
-use counting_alloc::{assert_counting, counted};
+use synergrasp_test_support::counting::{assert_counting, counted, run_tests};
+
+synergrasp_test_support::counting_allocator!();
 
 fn epsilon_allocates_nothing_after_warm_up() {
     let mut rng = rng(11);
@@ -33,5 +33,5 @@ fn epsilon_allocates_nothing_after_warm_up() {
 
 // without libtest (harness = false): see counting_alloc.rs
 fn main() {
-    counting_alloc::run_tests(&[("epsilon_allocates_nothing_after_warm_up", epsilon_allocates_nothing_after_warm_up)]);
+    run_tests(&[("epsilon_allocates_nothing_after_warm_up", epsilon_allocates_nothing_after_warm_up)]);
 }

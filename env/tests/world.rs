@@ -75,7 +75,7 @@ fn analysed_grasps_hold_the_object_through_the_lift() {
         assert!(pairs.iter().any(|p| p.1 == g.name), "no held pair for the analysed type {}", g.name);
     }
     for (object, grasp) in pairs {
-        let t = world(object).hold_trial(grasp, synergrasp_env::world::TRIAL_FORCE_N).unwrap();
+        let t = world(object).hold_trial(grasp, synergrasp_env::trials::TRIAL_FORCE_N).unwrap();
         assert!(t.held, "{object} {grasp}: displacement {:.4} m, lift {:.4} m", t.displacement, t.lift);
         assert_eq!(t.warnings, 0);
     }
@@ -100,7 +100,7 @@ fn analysed_grasps_track_their_targets_while_holding() {
         ("jar_lid", "power_disk"),
     ];
     for (object, grasp) in pairs {
-        let t = world(object).hold_trial(grasp, synergrasp_env::world::TRIAL_FORCE_N).unwrap();
+        let t = world(object).hold_trial(grasp, synergrasp_env::trials::TRIAL_FORCE_N).unwrap();
         assert!(t.held, "{object} {grasp}: displacement {:.4} m", t.displacement);
         let errors = t.tracking_errors();
         // a pinch loads two pads: both must be in contact
@@ -139,7 +139,7 @@ fn calibrated_pre_shapes_hold_on_their_own_pattern_where_one_does() {
         ("wood_block", "tip_pinch"),
     ];
     for (object, grasp) in pairs {
-        let t = world(object).hold_trial(grasp, synergrasp_env::world::TRIAL_FORCE_N).unwrap();
+        let t = world(object).hold_trial(grasp, synergrasp_env::trials::TRIAL_FORCE_N).unwrap();
         assert!(t.held, "{object} {grasp}: displacement {:.4} m", t.displacement);
         assert!(t.on_pattern(), "{object} {grasp}: {:.0} % of the force off the pattern, errors {:?}", 100.0 * t.off_target_share(), t.tracking_errors());
     }
@@ -155,7 +155,7 @@ fn calibrated_pre_shapes_hold_on_their_own_pattern_where_one_does() {
 /// on its whole pattern before.)
 #[test]
 fn a_hook_carries_the_pitcher_by_its_handle() {
-    let t = world("pitcher").hold_trial("fixed_hook", synergrasp_env::world::TRIAL_FORCE_N).unwrap();
+    let t = world("pitcher").hold_trial("fixed_hook", synergrasp_env::trials::TRIAL_FORCE_N).unwrap();
     assert!(t.held, "displacement {:.4} m, lift {:.4} m", t.displacement, t.lift);
     assert!(t.off_target_share() < 0.1, "{:.0} % of the force off the pattern", 100.0 * t.off_target_share());
     let errors = t.tracking_errors();
@@ -237,7 +237,7 @@ fn off_target_share_counts_the_force_on_channels_without_a_target() {
     measured[0] = 5.2; // +4 %
     measured[2] = 4.7; // -6 %
     measured[1] = 1.1; // thumb_pp, no target: 1.1 of 11 N
-    let mut t = synergrasp_env::world::HoldTrial {
+    let mut t = synergrasp_env::trials::HoldTrial {
         object: "box".into(),
         grasp: "palmar_pinch".into(),
         held: true,
@@ -261,12 +261,12 @@ fn off_target_share_counts_the_force_on_channels_without_a_target() {
 }
 
 /// The power disk's hold trial presses the jar lid's face with half the force on the palm pads
-/// ([`trial_pattern`](synergrasp_env::world::trial_pattern), which says why), the other types
+/// ([`trial_pattern`](synergrasp_env::trials::trial_pattern), which says why), the other types
 /// the uniform pattern; the lid stays in the hand, and every channel in steady contact at the
 /// end tracks its target within 10 %.
 #[test]
 fn the_power_disk_holds_the_jar_lid_with_the_palm_at_half_force() {
-    use synergrasp_env::world::{TRIAL_FORCE_N, trial_pattern, trial_pattern_uniform};
+    use synergrasp_env::trials::{TRIAL_FORCE_N, trial_pattern, trial_pattern_uniform};
     let p = trial_pattern("power_disk", TRIAL_FORCE_N);
     for (i, c) in CHANNELS.iter().enumerate() {
         let want = if c.name.starts_with("palm_") { 0.5 * TRIAL_FORCE_N } else { trial_pattern_uniform("power_disk", TRIAL_FORCE_N)[i] };
@@ -325,7 +325,7 @@ fn every_grasp_type_has_an_object_and_exported_scenes_load_with_the_preshape_fir
 fn episode_protocol_lifts_in_the_last_third_and_reports_the_hold() {
     use synergrasp_env::episode::{GraspRun, Protocol};
     let mut w = world("wood_block");
-    let target = synergrasp_env::world::trial_pattern_uniform("palmar_pinch", synergrasp_env::world::TRIAL_FORCE_N);
+    let target = synergrasp_env::trials::trial_pattern_uniform("palmar_pinch", synergrasp_env::trials::TRIAL_FORCE_N);
     let mut run = GraspRun::start(&mut w, "palmar_pinch", Protocol::default()).unwrap();
     let z0 = w.data.mocap_pos()[0][2];
     let mut steps = 0;
@@ -347,7 +347,7 @@ fn episode_protocol_lifts_in_the_last_third_and_reports_the_hold() {
 #[test]
 fn the_world_scores_its_grasps_with_the_quality_metric() {
     let mut w = world("tennis_ball");
-    let t = w.hold_trial("power_sphere", synergrasp_env::world::TRIAL_FORCE_N).unwrap();
+    let t = w.hold_trial("power_sphere", synergrasp_env::trials::TRIAL_FORCE_N).unwrap();
     assert!(t.held);
     let q = t.quality.expect("contacts scored");
     assert!(q.force_closure && q.epsilon > 0.0, "{q:?}");
@@ -401,7 +401,7 @@ fn coactivation_pulls_every_tendon_of_a_loaded_digit_and_tracks_the_can() {
         let mut w = world("box");
         w.control.coactivation = if coactivation { Coactivation::Always } else { Coactivation::Never };
         w.reset_to("prismatic_4_finger").unwrap();
-        let mut ctl = ForceController::new(w.data.model(), w.control.clone(), grasp);
+        let mut ctl = ForceController::new(w.data.model(), &w.ids, w.control.clone(), grasp);
         ctl.apply(&mut w.data, &target);
         let t = ctl.tendon_force;
         assert!(t.iter().all(|&f| f >= 0.0), "a pull-only mode pushes: {t:?}");
@@ -553,7 +553,7 @@ fn an_object_carried_on_parts_without_a_sensor_is_not_held() {
 /// at most a tenth of it per axis.
 #[test]
 fn object_scaling_keeps_it_on_its_support_and_pose_noise_stays_in_bounds() {
-    use synergrasp_env::world::ObjectNominal;
+    use synergrasp_env::randomise::ObjectNominal;
     let mut w = world("mug");
     w.reset_to("medium_wrap").unwrap();
     w.data.forward();
@@ -583,7 +583,7 @@ fn object_scaling_keeps_it_on_its_support_and_pose_noise_stays_in_bounds() {
     w.jitter_hand_pose(&joints, 0.01, &mut rng);
     let q = w.data.qpos().to_vec();
     let mut moved = 0;
-    for &(a, _, slide, _) in &joints {
+    for &synergrasp_env::randomise::HandJoint { qpos: a, slide, .. } in &joints {
         let bound = if slide { 0.001 } else { 0.01 };
         assert!((q[a] - q0[a]).abs() <= bound + 1e-12, "joint at qpos {a} moved {}", q[a] - q0[a]);
         moved += usize::from(q[a] != q0[a]);

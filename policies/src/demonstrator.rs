@@ -19,12 +19,8 @@
 //!   middle 0.5..1.75, ring 1..2.5, little 1.25..3, palm 1..3 ([`DIGIT_ONSET`]: the little
 //!   finger up to 120 ms after the thumb); within a digit the middle phalanx starts 0..1.5
 //!   steps and the proximal one 0.5..2.5 steps after the distal one. All onsets and rise times
-//!   are divided by a speed factor. With twice these windows (up to 240 ms), the first digits
-//!   pushed a light ball or disk out of the hand before the last ones arrived: measured with the
-//!   `onset_sweep` example (8 seeds per pair), the 41 pairs held in 142 of 328 grasps instead
-//!   of 169, the tennis ball's precision sphere in 3 of 8 instead of 8, the jar lid's precision
-//!   disk in 1 instead of 4 and the can's prismatic 4 finger in none instead of 6; only the
-//!   box's prismatic 4 finger held more often with them (5 instead of 4).
+//!   are divided by a speed factor. Wider windows let the first digits push a light ball or disk
+//!   out of the hand before the last ones arrive (`docs/decisions/demonstrator.md`).
 //! * **Plateau** P_c = min(L * w_c, `max_target_n`) with per-channel weights w_c = digit factor x
 //!   channel factor (each drawn around 1) and the level
 //!   `L = max(floor, margin * F_gfo / n)`: F_gfo is the smallest sum of normal
@@ -35,9 +31,7 @@
 //!   feasible with `margin * F_gfo / n <= gfo_cap_n` (a larger optimum means nearly degenerate
 //!   contacts, not yet a grasp), up to step `plan_step_max` (then L is the floor); the plateau then moves from the floor
 //!   level to L over `replan_steps` (smoothstep). The floor (drawn per demonstration, 4..8 N)
-//!   keeps a light object squeezed: measured with this demonstrator (the `demo_sweep` example),
-//!   floors of 3 to 8 N hold the same pairs, 8 N starts to lose some precision grasps, and the
-//!   weight alone (F_gfo is 0.3-7 N for these objects) would under-grip most of the set.
+//!   keeps a light object squeezed (the choice's figures: `docs/decisions/demonstrator.md`).
 //! * **Timing**: rise times are drawn per digit (the phalanges of a digit move together) with
 //!   a small per-channel factor.
 //! * **Object and pose variation**: the object's mass (with its inertia), its size (about its
@@ -47,10 +41,7 @@
 //!   world's data for the demonstration and swapped back afterwards. The hand starts from its
 //!   calibrated pre-shape with the environment's reset noise ([`World::jitter_hand_pose`]:
 //!   joints +-0.01 rad, the hand +-1 mm). The size varies by 2 % at most: the pre-shapes are
-//!   placed 2 mm from the nominal object. Measured on the default recording (`synergrasp demos`,
-//!   and with `--config` setting `size_scale` to [1, 1] and `pose_noise` to 0; `synergrasp
-//!   evaluate` on each): with these, 281 attempts are dropped instead of 259 and the static k = 8
-//!   error is 0.717 N instead of 0.698 N (2.23 % and 2.12 % of F_max, 32.1 and 32.9 N).
+//!   placed 2 mm from the nominal object (`docs/decisions/demonstrator.md`).
 //!
 //! Everything is drawn from a ChaCha8 generator seeded with the demonstration's seed: the same
 //! (world, grasp, seed, config) gives the same demonstration, bit for bit.
@@ -62,7 +53,7 @@ use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 use synergrasp_env::World;
-use synergrasp_env::world::ObjectNominal;
+use synergrasp_env::randomise::ObjectNominal;
 use synergrasp_env::episode::{GraspRun, Protocol};
 use synergrasp_env::quality::gfo::{optimal_forces, weight_wrench};
 use synergrasp_env::quality::mujoco::{HandContact, object_contacts};
@@ -568,12 +559,8 @@ pub fn force_spread(patterns: &[Vec<[f64; NUM_CHANNELS]>]) -> f64 {
 /// object (the table).
 pub fn touch_channels(world: &World, contacts: &[HandContact]) -> Vec<Option<u8>> {
     use mujoco_rs::wrappers::fun::mju_ray_geom;
-    use mujoco_rs::wrappers::mj_model::MjtObjBase as MjtObj;
     let (m, d) = (world.data.model(), &world.data);
-    let sites: Vec<usize> = synergrasp_synergies::CHANNELS
-        .iter()
-        .map(|c| m.name_to_id(MjtObj::mjOBJ_SITE, &format!("rh_{}_site", c.name)).expect("the hand has a site per channel"))
-        .collect();
+    let sites = &world.ids.touch_site;
     let (site_body, site_type, site_size) = (m.site_bodyid(), m.site_type(), m.site_size());
     let (site_xpos, site_xmat) = (d.site_xpos(), d.site_xmat());
     let geom_body = m.geom_bodyid();

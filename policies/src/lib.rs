@@ -6,9 +6,11 @@
 //! - [`mlp`]: [`Mlp`], a stable-baselines3 actor exported to safetensors;
 //! - [`demonstrator`]: the scripted, human-like demonstrator that records the data set;
 //! - [`rollout`]: episodes of a policy and their figures;
+//! - [`calibrate`]: the palm-offset calibration's ranking (`synergrasp calibrate`);
 //! - [`ablation`]: action spaces x modes x policies x grasp types, with confidence intervals.
 
 pub mod ablation;
+pub mod calibrate;
 pub mod demonstrator;
 pub mod error;
 pub mod mlp;

@@ -8,9 +8,7 @@ use std::hint::black_box;
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use synergrasp_synergies::dynamic::{DynamicConfig, DynamicModel, Trainer};
-#[path = "support/synthetic.rs"]
-mod synthetic;
-use synthetic::synthetic;
+use synergrasp_test_support::synthetic::synthetic;
 use synergrasp_synergies::NUM_STEPS;
 
 

@@ -13,9 +13,7 @@
 use std::time::Instant;
 
 use synergrasp_synergies::dynamic::{DynamicConfig, Trainer};
-#[path = "../benches/support/synthetic.rs"]
-mod synthetic;
-use synthetic::synthetic;
+use synergrasp_test_support::synthetic::synthetic;
 use synergrasp_synergies::Dataset;
 
 

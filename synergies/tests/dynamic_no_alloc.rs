@@ -2,9 +2,9 @@
 
 use synergrasp_synergies::dynamic::{DynamicConfig, DynamicModel};
 
-#[path = "support/counting_alloc.rs"]
-mod counting_alloc;
-use counting_alloc::{assert_counting, counted};
+use synergrasp_test_support::counting::{assert_counting, counted, run_tests};
+
+synergrasp_test_support::counting_allocator!();
 
 fn decoder_step_does_not_allocate() {
     let m = DynamicModel::init(&DynamicConfig::default(), 32.4);
@@ -30,5 +30,5 @@ fn decoder_step_does_not_allocate() {
 
 // without libtest (harness = false): see counting_alloc.rs
 fn main() {
-    counting_alloc::run_tests(&[("decoder_step_does_not_allocate", decoder_step_does_not_allocate)]);
+    run_tests(&[("decoder_step_does_not_allocate", decoder_step_does_not_allocate)]);
 }

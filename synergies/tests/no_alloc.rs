@@ -6,9 +6,9 @@ mod common;
 
 use synergrasp_synergies::static_model::{StaticConfig, StaticModel};
 
-#[path = "support/counting_alloc.rs"]
-mod counting_alloc;
-use counting_alloc::{assert_counting, counted};
+use synergrasp_test_support::counting::{assert_counting, counted, run_tests};
+
+synergrasp_test_support::counting_allocator!();
 
 fn decoder_and_gmr_do_not_allocate() {
     let ds = common::synthetic_dataset(&["tripod", "lateral"], 10, 2);
@@ -35,5 +35,5 @@ fn decoder_and_gmr_do_not_allocate() {
 
 // without libtest (harness = false): see counting_alloc.rs
 fn main() {
-    counting_alloc::run_tests(&[("decoder_and_gmr_do_not_allocate", decoder_and_gmr_do_not_allocate)]);
+    run_tests(&[("decoder_and_gmr_do_not_allocate", decoder_and_gmr_do_not_allocate)]);
 }

@@ -1,6 +1,6 @@
 //! Hold rate of the demonstrator per (object, grasp type) pair under three onset tables: the
 //! default ([`DIGIT_ONSET`]), twice its windows (the table before) and all digits together (a
-//! measurement tool: `cargo run --release -p synergrasp-policies --example onset_sweep -- [seeds]`,
+//! measurement tool: `cargo run --release -p synergrasp-tools --example onset_sweep -- [seeds]`,
 //! default 8 seeds per pair, 1000 onwards, on 2 threads).
 use synergrasp_env::World;
 use synergrasp_env::hand::HandSpec;

@@ -23,7 +23,7 @@ The randomisation of mass and friction is off (scales 1), so that the scene of `
 the model the environment steps; the policy is the zero action (the centre of the human-like
 region of the space), the same in every measurement.
 
-    .venv/bin/python bindings/bench/speed.py [--action-type static] [--episodes 20] [--num-envs 8] [--ppo] [--rust] [--json]
+    .venv/bin/python bench/speed.py [--action-type static] [--episodes 20] [--num-envs 8] [--ppo] [--rust] [--json]
 """
 
 from __future__ import annotations
@@ -150,7 +150,7 @@ def measure_rust(action_type: str) -> dict:
     import pathlib
     import subprocess
 
-    root = pathlib.Path(__file__).resolve().parents[2]
+    root = pathlib.Path(__file__).resolve().parents[1]
     out = subprocess.run([root / "target" / "release" / "synergrasp", "bench", "--json", "--action-type", action_type], check=True, capture_output=True, text=True).stdout
     r = json.loads(out)
     return {"rust_env_steps_per_s": r["env_steps_per_s"], "rust_physics_steps_per_s": r["physics_steps_per_s"], "rust_efficiency": r["efficiency"], "rust_vec_env_steps_per_s": r["vec_env_steps_per_s"]}

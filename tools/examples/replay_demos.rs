@@ -5,7 +5,7 @@
 //! the recording is deterministic and the example checks that every held demonstration's forces
 //! come out bitwise the same as in DEMOS.npz.
 //!
-//! `cargo run --release -p synergrasp-policies --example replay_demos -- DEMOS.npz OUT.npz [--coactivation always|never | --extensors]`
+//! `cargo run --release -p synergrasp-tools --example replay_demos -- DEMOS.npz OUT.npz [--coactivation always|never | --extensors]`
 use rayon::prelude::*;
 use synergrasp_env::World;
 use synergrasp_env::control::Coactivation;

@@ -1,5 +1,5 @@
 //! Hold rate of the demonstrator per (object, grasp) pair over force floors (a measurement
-//! tool: `cargo run --release -p synergrasp-policies --example demo_sweep -- [seeds] [floors..]`).
+//! tool: `cargo run --release -p synergrasp-tools --example demo_sweep -- [seeds] [floors..]`).
 use synergrasp_env::World;
 use synergrasp_env::hand::HandSpec;
 use synergrasp_env::objects::objects;

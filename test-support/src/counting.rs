@@ -1,8 +1,7 @@
-//! A global allocator that counts allocations (`alloc` and `realloc`) while [`counted`] runs,
-//! for the no-allocation tests of both crates (the env crate's include this file by path). It
-//! counts every thread, so these binaries run without libtest (`harness = false` in their
-//! Cargo.toml): libtest's main thread allocates while it waits for a test (the likely source of
-//! the 4 allocations that failed a CI run of the dynamic decoder's test).
+//! An allocator that counts allocations (`alloc` and `realloc`) while [`counted`] runs, for the
+//! no-allocation tests. A test binary installs it with [`counting_allocator!`]. It counts every
+//! thread, so these binaries run without libtest (`harness = false` in their Cargo.toml) and
+//! with [`run_tests`]: libtest's main thread allocates while it waits for a test.
 
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
@@ -35,8 +34,14 @@ unsafe impl GlobalAlloc for Counting {
     }
 }
 
-#[global_allocator]
-static A: Counting = Counting;
+/// Installs [`Counting`] as the binary's global allocator (once, in the test binary's root).
+#[macro_export]
+macro_rules! counting_allocator {
+    () => {
+        #[global_allocator]
+        static COUNTING_ALLOCATOR: $crate::counting::Counting = $crate::counting::Counting;
+    };
+}
 
 /// Runs `f` and returns its result with the allocations made meanwhile, on any thread.
 pub fn counted<T>(f: impl FnOnce() -> T) -> (T, usize) {

@@ -1,5 +1,5 @@
-//! A synthetic data set of the paper's size for timing the dynamic model, shared by
-//! `benches/dynamic.rs` and `examples/dynamic_epoch.rs` (included with `#[path]`).
+//! A synthetic data set of the paper's size for timing the dynamic model (the synergies crate's
+//! `benches/dynamic.rs` and `examples/dynamic_epoch.rs`).
 
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;

@@ -1,6 +1,6 @@
 """How well the thumb pad can oppose the index pad in a human-like pinch, per index pad twist.
 
-Usage: .venv/bin/python scripts/pinch_opposition.py [TWIST_DEG ...]   (default: 0 20 35 50)
+Usage: .venv/bin/python tools/pinch_opposition.py [TWIST_DEG ...]   (default: 0 20 35 50)
 Needs target/release/synergrasp (cargo build --release -p synergrasp-cli).
 
 The figures behind `INDEX_PAD_TWIST` in env/src/hand.rs. It does this:

@@ -6,7 +6,7 @@
 //! runs the whole hold trial instead (close, lift 10 cm, hold 2 s; printed every 0.5 s after
 //! the first 1.2 s).
 //!
-//! `cargo run --release -p synergrasp-env --example trace -- OBJECT GRASP [--coactivation always|never |
+//! `cargo run --release -p synergrasp-tools --example trace -- OBJECT GRASP [--coactivation always|never |
 //! --extensors] [--lift] [--offset X,Y,Z] [--qpos FILE]`: `--offset` starts from the pre-shape
 //! with that palm offset (hand frame, m; a calibration candidate) instead of the calibrated one;
 //! `--qpos` writes the qpos at every printed time, one space-separated line each, the last the
@@ -16,7 +16,8 @@ use mujoco_rs::wrappers::mj_model::MjtObjBase as MjtObj;
 use synergrasp_env::World;
 use synergrasp_env::control::Coactivation;
 use synergrasp_env::hand::HandSpec;
-use synergrasp_env::world::{TRIAL_CLOSE_S, TRIAL_HOLD_S, TRIAL_LIFT_M, TRIAL_LIFT_S, TRIAL_RAMP_S, mount_lift};
+use synergrasp_env::trials::{TRIAL_CLOSE_S, TRIAL_HOLD_S, TRIAL_LIFT_M, TRIAL_LIFT_S, TRIAL_RAMP_S};
+use synergrasp_env::episode::mount_lift;
 use synergrasp_synergies::CHANNELS;
 
 fn main() {
@@ -34,8 +35,8 @@ fn main() {
         None => w.reset_to(&a[2]).unwrap(),
     }
     let g = synergrasp_env::world::find_grasp(&a[2]).unwrap();
-    let target = synergrasp_env::world::trial_pattern(g.name, 5.0);
-    let mut ctl = synergrasp_env::control::ForceController::new(w.data.model(), w.control.clone(), g);
+    let target = synergrasp_env::trials::trial_pattern(g.name, 5.0);
+    let mut ctl = synergrasp_env::control::ForceController::new(w.data.model(), &w.ids, w.control.clone(), g);
     let m = w.model();
     let joints = ["rh_thumb_cmc_abd", "rh_thumb_cmc_flex", "rh_thumb_cmc_rot", "rh_thumb_mcp", "rh_thumb_ip", "rh_index_mcp", "rh_index_pip", "rh_index_dip"];
     let qa: Vec<usize> = joints.iter().map(|j| unsafe { *m.ffi().jnt_qposadr.add(m.name_to_id(MjtObj::mjOBJ_JOINT, j).unwrap()) as usize }).collect();
@@ -98,7 +99,7 @@ fn main() {
             let nv = m.ffi().nv as usize;
             let mut jac = vec![0.0; 3 * nv];
             for i in (0..18).filter(|&i| now[i] > 0.0) {
-                let body = unsafe { *m.ffi().site_bodyid.add(m.name_to_id(MjtObj::mjOBJ_SITE, &format!("rh_{}_site", CHANNELS[i].name)).unwrap()) };
+                let body = unsafe { *m.ffi().site_bodyid.add(w.ids.touch_site[i]) };
                 unsafe { mujoco_rs::mujoco_c::mj_jac(m.ffi(), w.data.ffi(), jac.as_mut_ptr(), std::ptr::null_mut(), &pts[i], body) };
                 let digit = CHANNELS[i].name.split('_').next().unwrap();
                 let levers: Vec<String> = (0..m.ffi().njnt as usize)

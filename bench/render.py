@@ -8,7 +8,7 @@ that process directly (no renderer process, no frame sent through a pipe). ``fps
 their ratio what the renderer's own process costs. The start (the renderer process and its
 OpenGL context) is timed apart.
 
-    .venv/bin/python bindings/bench/render.py [--frames 100] [--sizes 480x480,128x128] [--json]
+    .venv/bin/python bench/render.py [--frames 100] [--sizes 480x480,128x128] [--json]
 """
 
 from __future__ import annotations

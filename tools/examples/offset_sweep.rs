@@ -6,7 +6,7 @@
 use rayon::prelude::*;
 use synergrasp_env::World;
 use synergrasp_env::hand::HandSpec;
-use synergrasp_env::preshape::{calibrated_offset, calibration_grid};
+use synergrasp_env::calibration::{calibrated_offset, calibration_grid};
 use synergrasp_policies::demonstrator::force_spread;
 use synergrasp_policies::{DemoConfig, demonstrate};
 
@@ -28,7 +28,7 @@ fn main() {
             |w, &off| {
                 let key = w.preshape_with_offset(grasp, off).unwrap();
                 w.set_state(&key);
-                let t = w.hold_trial_from_here(grasp, synergrasp_env::world::TRIAL_FORCE_N).unwrap();
+                let t = w.hold_trial_from_here(grasp, synergrasp_env::trials::TRIAL_FORCE_N).unwrap();
                 if !t.held {
                     return None;
                 }

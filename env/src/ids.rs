@@ -1,0 +1,185 @@
+//! The hand model's naming scheme and the ids the crate looks up once per compiled model.
+//!
+//! The hand builder ([`crate::hand`]) writes these names and everything else finds elements by
+//! them, so the scheme is stated once, here: every element of the hand starts with `rh_`; a force
+//! channel `<c>` (a [`CHANNELS`] name) has the pad geom `rh_<c>` (a phalanx's capsule, or a palm
+//! pad with its `rh_<c>_pad` box), the touch site `rh_<c>_site` with the sensor `rh_<c>_touch`,
+//! the fixed tendon `rh_T_<c>` and its motor `rh_A_<c>`; a hand joint `<j>` is `rh_<j>` and its
+//! posture servo, where it has one, `rh_P_<j>`.
+
+use mujoco_rs::prelude::*;
+use mujoco_rs::wrappers::mj_model::MjtObjBase as MjtObj;
+use synergrasp_synergies::{CHANNELS, NUM_CHANNELS};
+
+use crate::error::{EnvError, Result};
+use crate::hand::POSTURE_SERVOS;
+
+/// Digits of the hand, for grouping geoms and joints.
+pub const DIGITS: [&str; 5] = ["thumb", "index", "middle", "ring", "little"];
+
+/// Names of the hand model's elements (see the module documentation).
+pub mod names {
+    /// The prefix of every element of the hand.
+    pub const PREFIX: &str = "rh_";
+    /// The mocap body that carries the hand (not part of the hand).
+    pub const MOUNT: &str = "rh_mount";
+    /// The hand's base body (the wrist centre).
+    pub const PALM: &str = "rh_palm";
+    /// The site at the centre of the palmar surface.
+    pub const PALM_CENTER: &str = "rh_palm_center";
+    /// The hand's free joint.
+    pub const ROOT: &str = "rh_root";
+
+    /// A hand part (body or geom) or joint: `rh_<part>`.
+    pub fn part(part: &str) -> String {
+        format!("{PREFIX}{part}")
+    }
+    /// The touch site of channel `c`.
+    pub fn touch_site(c: &str) -> String {
+        format!("{PREFIX}{c}_site")
+    }
+    /// The touch sensor of channel `c`.
+    pub fn touch_sensor(c: &str) -> String {
+        format!("{PREFIX}{c}_touch")
+    }
+    /// The fixed tendon of channel `c`.
+    pub fn tendon(c: &str) -> String {
+        format!("{PREFIX}T_{c}")
+    }
+    /// The motor on channel `c`'s tendon.
+    pub fn tendon_motor(c: &str) -> String {
+        format!("{PREFIX}A_{c}")
+    }
+    /// The posture servo of joint `j`.
+    pub fn posture_servo(j: &str) -> String {
+        format!("{PREFIX}P_{j}")
+    }
+    /// The force channel that a hand geom's contacts press (its name `rh_<c>` or
+    /// `rh_<c>_pad`), if any: the one geom -> channel rule.
+    pub fn channel_of_geom(geom: &str) -> Option<usize> {
+        let base = geom.strip_prefix(PREFIX)?.trim_end_matches("_pad");
+        synergrasp_synergies::CHANNELS.iter().position(|c| c.name == base)
+    }
+}
+
+/// A posture servo: its actuator and its joint's qpos address.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct PostureServo {
+    /// Actuator id.
+    pub actuator: usize,
+    /// qpos address of the joint it holds.
+    pub qpos: usize,
+}
+
+/// Ids in the compiled model.
+#[derive(Clone, Debug)]
+pub struct Ids {
+    /// sensordata address of each channel's touch sensor.
+    pub touch_adr: [usize; NUM_CHANNELS],
+    /// Site id of each channel's touch sensor.
+    pub touch_site: [usize; NUM_CHANNELS],
+    /// Actuator id of each channel's tendon motor.
+    pub tendon_actuator: [usize; NUM_CHANNELS],
+    /// Tendon id of each channel.
+    pub tendon: [usize; NUM_CHANNELS],
+    /// The channel of each geom of the model ([`names::channel_of_geom`]), `None` for the rest.
+    pub geom_channel: Vec<Option<u8>>,
+    /// Posture servos, in [`POSTURE_SERVOS`] order.
+    pub posture: Vec<PostureServo>,
+    /// Hand base body.
+    pub palm_body: usize,
+    /// Palm centre site (palmar surface).
+    pub palm_site: usize,
+    /// Object body.
+    pub object_body: usize,
+    /// Object geoms.
+    pub object_geoms: Vec<usize>,
+    /// Support geoms: the table, and the object's stand if it has one.
+    pub support_geoms: Vec<usize>,
+    /// qpos address of the hand's free joint.
+    pub hand_root_qpos: usize,
+    /// qpos address of the object's free joint.
+    pub object_root_qpos: usize,
+    /// Hand geoms per digit (thumb..little).
+    pub digit_geoms: [Vec<usize>; 5],
+    /// Palm geoms (palm, pads, ulnar palm).
+    pub palm_geoms: Vec<usize>,
+    /// Every body of the hand (`rh_*` but the mount).
+    pub hand_bodies: Vec<usize>,
+}
+
+impl Ids {
+    /// Looks the ids up in a model made by the scene builder, with an error naming the first
+    /// element that is missing.
+    pub fn lookup(m: &MjModel) -> Result<Ids> {
+        let id = |t: MjtObj, n: &str| {
+            m.name_to_id(t, n).ok_or_else(|| EnvError::InvalidValue {
+                field: "model".into(),
+                message: format!("the scene has no {t:?} named '{n}'"),
+            })
+        };
+        let mut touch_adr = [0; NUM_CHANNELS];
+        let mut touch_site = [0; NUM_CHANNELS];
+        let mut tendon_actuator = [0; NUM_CHANNELS];
+        let mut tendon = [0; NUM_CHANNELS];
+        let f = m.ffi();
+        for (i, c) in CHANNELS.iter().enumerate() {
+            let s = id(MjtObj::mjOBJ_SENSOR, &names::touch_sensor(c.name))?;
+            touch_adr[i] = unsafe { *f.sensor_adr.add(s) } as usize;
+            touch_site[i] = id(MjtObj::mjOBJ_SITE, &names::touch_site(c.name))?;
+            tendon_actuator[i] = id(MjtObj::mjOBJ_ACTUATOR, &names::tendon_motor(c.name))?;
+            tendon[i] = id(MjtObj::mjOBJ_TENDON, &names::tendon(c.name))?;
+        }
+        let jnt_qposadr = |j: usize| unsafe { *f.jnt_qposadr.add(j) } as usize;
+        let mut posture = Vec::new();
+        for (joint, _) in POSTURE_SERVOS {
+            let actuator = id(MjtObj::mjOBJ_ACTUATOR, &names::posture_servo(joint))?;
+            let j = id(MjtObj::mjOBJ_JOINT, &names::part(joint))?;
+            posture.push(PostureServo { actuator, qpos: jnt_qposadr(j) });
+        }
+        let geom_channel = (0..f.ngeom as usize)
+            .map(|g| m.id_to_name(MjtObj::mjOBJ_GEOM, g).and_then(names::channel_of_geom).map(|c| c as u8))
+            .collect();
+        let object_body = id(MjtObj::mjOBJ_BODY, "object")?;
+        let mut object_geoms = Vec::new();
+        let mut digit_geoms: [Vec<usize>; 5] = Default::default();
+        let mut palm_geoms = Vec::new();
+        for g in 0..f.ngeom as usize {
+            let b = unsafe { *f.geom_bodyid.add(g) } as usize;
+            if b == object_body {
+                object_geoms.push(g);
+                continue;
+            }
+            let Some(body) = m.id_to_name(MjtObj::mjOBJ_BODY, b) else { continue };
+            if let Some(rest) = body.strip_prefix(names::PREFIX) {
+                match DIGITS.iter().position(|d| rest.starts_with(d)) {
+                    Some(d) => digit_geoms[d].push(g),
+                    None => palm_geoms.push(g),
+                }
+            }
+        }
+        let hand_bodies = (0..f.nbody as usize)
+            .filter(|&b| {
+                m.id_to_name(MjtObj::mjOBJ_BODY, b).is_some_and(|n| n.starts_with(names::PREFIX) && n != names::MOUNT)
+            })
+            .collect();
+        Ok(Ids {
+            hand_bodies,
+            touch_adr,
+            touch_site,
+            tendon_actuator,
+            tendon,
+            geom_channel,
+            posture,
+            palm_body: id(MjtObj::mjOBJ_BODY, names::PALM)?,
+            palm_site: id(MjtObj::mjOBJ_SITE, names::PALM_CENTER)?,
+            object_body,
+            object_geoms,
+            support_geoms: ["table", "stand"].iter().filter_map(|n| m.name_to_id(MjtObj::mjOBJ_GEOM, n)).collect(),
+            hand_root_qpos: jnt_qposadr(id(MjtObj::mjOBJ_JOINT, names::ROOT)?),
+            object_root_qpos: jnt_qposadr(id(MjtObj::mjOBJ_JOINT, "object_root")?),
+            digit_geoms,
+            palm_geoms,
+        })
+    }
+}
