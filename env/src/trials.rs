@@ -11,7 +11,7 @@ use crate::quality::{GraspQuality, QualitySolver};
 use crate::world::{World, find_grasp};
 
 /// The outcome of a closing-and-lifting trial.
-#[derive(Clone, Debug, serde::Serialize)]
+#[derive(Clone, Debug, serde::Serialize, serde::Deserialize)]
 pub struct HoldTrial {
     /// Object name.
     pub object: String,

@@ -4,6 +4,7 @@ use mujoco_rs::wrappers::mj_model::MjtObjBase as MjtObj;
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use synergrasp_env::objects::objects;
+use synergrasp_env::trials::{HoldTrial, TRIAL_FORCE_N};
 use synergrasp_env::{EnvError, World};
 use synergrasp_synergies::{CHANNELS, GRASP_TYPES};
 
@@ -57,91 +58,43 @@ fn every_scene_compiles_and_steps_2s_under_actuator_noise_without_warnings() {
     }
 }
 
-/// Each of the 7 analysed grasp types holds on at least one object with the default trial (see
-/// the success table of `synergrasp check`): closing with a constant pattern, lifting 10 cm and
-/// holding 2 s keeps the object within 1 cm of its place in the palm.
+/// The committed world check: what `synergrasp check --save-json env/tests/data/check.json
+/// --force` wrote with the shipped pre-shapes (run it again after a recalibration or a change of
+/// the world, and review the difference). The hold trial of every (object, grasp type) pair gives
+/// the same outcome as recorded: held, tracking its targets (`HoldTrial::tracks`), on its own
+/// pattern (`HoldTrial::on_pattern`), no MuJoCo warning. The outcomes are exact on one CPU
+/// feature set; contact physics may round differently on another.
 #[test]
-fn analysed_grasps_hold_the_object_through_the_lift() {
-    let pairs = [
-        ("marker", "small_diameter"),
-        ("tennis_ball", "tripod"),
-        ("box", "parallel_extension"),
-        ("wood_block", "palmar_pinch"),
-        ("wood_block", "prismatic_3_finger"),
-        ("jar_lid", "power_disk"),
-        ("card", "lateral"),
-    ];
+fn hold_trials_give_the_committed_check() {
+    use rayon::prelude::*;
+    let committed: Vec<HoldTrial> = serde_json::from_str(include_str!("data/check.json")).expect("env/tests/data/check.json");
+    assert_eq!(committed.len(), objects().iter().map(|o| o.affordances.len()).sum::<usize>(), "every afforded pair is in the check");
+    let now: Vec<HoldTrial> = objects()
+        .par_iter()
+        .flat_map_iter(|o| {
+            let mut w = world(o.name);
+            o.affordances.iter().map(move |(g, _)| w.hold_trial(g, TRIAL_FORCE_N).unwrap()).collect::<Vec<_>>()
+        })
+        .collect();
+    let outcome = |t: &HoldTrial| (t.object.clone(), t.grasp.clone(), t.held, t.held && t.tracks(), t.held && t.on_pattern(), t.warnings);
+    let differ: Vec<_> = committed.iter().zip(&now).filter(|(a, b)| outcome(a) != outcome(b)).map(|(a, b)| (outcome(a), outcome(b))).collect();
+    assert!(differ.is_empty(), "(object, grasp, held, tracks, on pattern, warnings), committed vs now: {differ:#?}");
+}
+
+/// What the committed check must show, whatever a recalibration changes: each of the 7 analysed
+/// grasp types holds on some object, and tracks its targets on some object with at least two
+/// loaded channels in steady contact (a pinch loads two pads: both must touch).
+#[test]
+fn the_committed_check_holds_and_tracks_every_analysed_type() {
+    let committed: Vec<HoldTrial> = serde_json::from_str(include_str!("data/check.json")).expect("env/tests/data/check.json");
     for g in GRASP_TYPES.iter().filter(|g| g.analysed) {
-        assert!(pairs.iter().any(|p| p.1 == g.name), "no held pair for the analysed type {}", g.name);
-    }
-    for (object, grasp) in pairs {
-        let t = world(object).hold_trial(grasp, synergrasp_env::trials::TRIAL_FORCE_N).unwrap();
-        assert!(t.held, "{object} {grasp}: displacement {:.4} m, lift {:.4} m", t.displacement, t.lift);
-        assert_eq!(t.warnings, 0);
-    }
-}
-
-/// Force tracking in the hold trial (issue #2): on every channel that the pattern loads and
-/// that is in contact through the last second, the mean reading is within 10 % of its target.
-/// Each of the 7 analysed types meets it on the object named; see `synergrasp check` for the
-/// others. (The lateral grasp met it only once the hand was turned about the index's middle
-/// phalanx, [`LATERAL_TILT_DEG`](synergrasp_env::preshape::LATERAL_TILT_DEG): level, the middle
-/// phalanx carried 28 % of its target.)
-#[test]
-fn analysed_grasps_track_their_targets_while_holding() {
-    let pairs = [
-        ("screwdriver", "small_diameter"),
-        ("card", "lateral"),
-        ("wood_block", "tripod"),
-        ("box", "parallel_extension"),
-        ("box", "palmar_pinch"),
-        ("wood_block", "palmar_pinch"),
-        ("box", "prismatic_3_finger"),
-        ("jar_lid", "power_disk"),
-    ];
-    for (object, grasp) in pairs {
-        let t = world(object).hold_trial(grasp, synergrasp_env::trials::TRIAL_FORCE_N).unwrap();
-        assert!(t.held, "{object} {grasp}: displacement {:.4} m", t.displacement);
-        let errors = t.tracking_errors();
-        // a pinch loads two pads: both must be in contact
-        assert!(errors.len() >= 2, "{object} {grasp}: only {} loaded channels in steady contact", errors.len());
-        for (c, e) in errors {
-            assert!(e.abs() < 0.10, "{object} {grasp}: {} tracks with error {:+.1} %", CHANNELS[c].name, 100.0 * e);
-        }
-    }
-}
-
-/// Where an offset among those whose demonstrations hold most often holds on the grasp's own
-/// pattern, the calibration chose one (`synergrasp calibrate`): the loaded channels in contact
-/// track within 10 % and less than 10 % of the force lands on channels without a target. These
-/// are the pairs with such an offset, with the default control (co-activation in the pad
-/// grasps): 18 of the 35 that hold, the can's large diameter among them.
-#[test]
-fn calibrated_pre_shapes_hold_on_their_own_pattern_where_one_does() {
-    let pairs = [
-        ("marker", "palmar_pinch"),
-        ("marker", "tip_pinch"),
-        ("tennis_ball", "power_sphere"),
-        ("tennis_ball", "tripod"),
-        ("tennis_ball", "prismatic_3_finger"),
-        ("can", "large_diameter"),
-        ("screwdriver", "small_diameter"),
-        ("screwdriver", "prismatic_2_finger"),
-        ("hammer", "small_diameter"),
-        ("hammer", "medium_wrap"),
-        ("box", "parallel_extension"),
-        ("box", "prismatic_3_finger"),
-        ("box", "palmar_pinch"),
-        ("jar_lid", "power_disk"),
-        ("wood_block", "tripod"),
-        ("wood_block", "prismatic_2_finger"),
-        ("wood_block", "palmar_pinch"),
-        ("wood_block", "tip_pinch"),
-    ];
-    for (object, grasp) in pairs {
-        let t = world(object).hold_trial(grasp, synergrasp_env::trials::TRIAL_FORCE_N).unwrap();
-        assert!(t.held, "{object} {grasp}: displacement {:.4} m", t.displacement);
-        assert!(t.on_pattern(), "{object} {grasp}: {:.0} % of the force off the pattern, errors {:?}", 100.0 * t.off_target_share(), t.tracking_errors());
+        let of_type: Vec<&HoldTrial> = committed.iter().filter(|t| t.grasp == g.name).collect();
+        assert!(of_type.iter().any(|t| t.held), "no object holds the analysed type {}", g.name);
+        assert!(
+            of_type.iter().any(|t| t.held && t.tracks() && t.tracking_errors().len() >= 2),
+            "no object tracks the analysed type {} on two channels",
+            g.name
+        );
     }
 }
 
@@ -155,7 +108,7 @@ fn calibrated_pre_shapes_hold_on_their_own_pattern_where_one_does() {
 /// on its whole pattern before.)
 #[test]
 fn a_hook_carries_the_pitcher_by_its_handle() {
-    let t = world("pitcher").hold_trial("fixed_hook", synergrasp_env::trials::TRIAL_FORCE_N).unwrap();
+    let t = world("pitcher").hold_trial("fixed_hook", TRIAL_FORCE_N).unwrap();
     assert!(t.held, "displacement {:.4} m, lift {:.4} m", t.displacement, t.lift);
     assert!(t.off_target_share() < 0.1, "{:.0} % of the force off the pattern", 100.0 * t.off_target_share());
     let errors = t.tracking_errors();
@@ -325,7 +278,7 @@ fn every_grasp_type_has_an_object_and_exported_scenes_load_with_the_preshape_fir
 fn episode_protocol_lifts_in_the_last_third_and_reports_the_hold() {
     use synergrasp_env::episode::{GraspRun, Protocol};
     let mut w = world("wood_block");
-    let target = synergrasp_env::trials::trial_pattern_uniform("palmar_pinch", synergrasp_env::trials::TRIAL_FORCE_N);
+    let target = synergrasp_env::trials::trial_pattern_uniform("palmar_pinch", TRIAL_FORCE_N);
     let mut run = GraspRun::start(&mut w, "palmar_pinch", Protocol::default()).unwrap();
     let z0 = w.data.mocap_pos()[0][2];
     let mut steps = 0;
@@ -347,7 +300,7 @@ fn episode_protocol_lifts_in_the_last_third_and_reports_the_hold() {
 #[test]
 fn the_world_scores_its_grasps_with_the_quality_metric() {
     let mut w = world("tennis_ball");
-    let t = w.hold_trial("power_sphere", synergrasp_env::trials::TRIAL_FORCE_N).unwrap();
+    let t = w.hold_trial("power_sphere", TRIAL_FORCE_N).unwrap();
     assert!(t.held);
     let q = t.quality.expect("contacts scored");
     assert!(q.force_closure && q.epsilon > 0.0, "{q:?}");
