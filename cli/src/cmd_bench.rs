@@ -9,10 +9,10 @@ use std::process::ExitCode;
 use std::time::Instant;
 
 use serde::Serialize;
-use synergrasp_env::quality::QualitySolver;
-use synergrasp_env::quality::mujoco::contacts;
+use synergrasp_env::contacts::contacts;
 use synergrasp_env::{ActionMode, ActionType, EnvConfig, GraspEnv, VecEnv};
 use synergrasp_policies::{HumanPrior, Policy};
+use synergrasp_quality::QualitySolver;
 
 /// Arguments of `synergrasp bench`.
 #[derive(clap::Args, Debug)]

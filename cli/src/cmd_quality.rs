@@ -1,14 +1,14 @@
 //! `synergrasp quality --input FILE.json|-`: grasp quality of contact sets.
 //!
 //! The input is one problem or a JSON array of problems (see
-//! `synergrasp_env::quality::problem`); the output on stdout is one JSON object
+//! `synergrasp_quality::problem`); the output on stdout is one JSON object
 //! `{"epsilon", "epsilon_unit", "epsilon_cone", "force_closure"}` per problem, an array for an
 //! array. Bad input is reported on stderr, naming the problem and the field, with exit status 2.
 use std::io::Read;
 use std::process::ExitCode;
 
-use synergrasp_env::quality::QualitySolver;
-use synergrasp_env::quality::problem::parse_problems;
+use synergrasp_quality::QualitySolver;
+use synergrasp_quality::problem::parse_problems;
 
 /// Arguments of `synergrasp quality`.
 #[derive(clap::Args, Debug)]

@@ -27,7 +27,7 @@
 //!   torques about the object's centre of mass scaled by 1 / its characteristic radius, the
 //!   contacts' friction (the recorder writes the demonstration's one friction on every row; a
 //!   set whose rows differ uses their mean), 8 cone edges. Force closure: epsilon > 0.
-//! * `simox`: Simox's epsilon (`quality::simox`, the paper's simulator; 45 degree cones, unit
+//! * `simox`: Simox's epsilon (`synergrasp_quality::simox`, the paper's simulator; 45 degree cones, unit
 //!   forces, normalised by the object wrench space built from [`SIMOX_SAMPLES_PER_PART`]
 //!   surface samples per part). It sees only which contacts carry force. Force closure: the
 //!   origin strictly inside the grasp wrench space.
@@ -41,9 +41,9 @@ use std::collections::BTreeMap;
 use rayon::prelude::*;
 use serde::Serialize;
 use synergrasp_env::objects::{ObjectSpec, objects};
-use synergrasp_env::quality::simox::{SimoxObject, SimoxParams};
-use synergrasp_env::quality::{Contact, QualityParams, QualitySolver};
 use synergrasp_policies::ablation::Estimate;
+use synergrasp_quality::simox::{SimoxObject, SimoxParams};
+use synergrasp_quality::{Contact, QualityParams, QualitySolver};
 use synergrasp_synergies::dataset::Contact as DsContact;
 use synergrasp_synergies::taxonomy::grasp_by_feix_id;
 use synergrasp_synergies::{Dataset, NUM_CHANNELS, NUM_STEPS, Pattern};

@@ -13,8 +13,8 @@ use crate::episode::{GraspRun, Protocol};
 use crate::error::{EnvError, Result};
 use crate::hand::HandSpec;
 use crate::models::SynergyModels;
-use crate::quality::mujoco::{HandContact, object_contacts};
-use crate::quality::{Contact, QualitySolver};
+use crate::contacts::{HandContact, object_contacts};
+use synergrasp_quality::{Contact, QualitySolver};
 use crate::world::{HandJoint, ObjectNominal, World};
 
 /// One named slice of the observation vector.

@@ -1,6 +1,7 @@
 //! synergrasp-env: the synergrasp world in MuJoCo.
 pub mod actions;
 pub mod config;
+pub mod contacts;
 pub mod control;
 pub mod episode;
 pub mod error;
@@ -10,7 +11,6 @@ pub mod models;
 pub mod mujoco_warnings;
 pub mod objects;
 pub mod preshape;
-pub mod quality;
 pub mod scene;
 pub mod vec_env;
 pub mod world;

@@ -339,18 +339,18 @@ impl ObjectSpec {
     /// Building the object wrench space costs one small LP per sample point: cache the result.
     pub fn simox_object(
         &self,
-        solver: &mut crate::quality::QualitySolver,
+        solver: &mut synergrasp_quality::QualitySolver,
         per_part: usize,
-        params: crate::quality::simox::SimoxParams,
-    ) -> crate::quality::Result<crate::quality::simox::SimoxObject> {
-        let samples: Vec<crate::quality::simox::SurfaceSample> = self
+        params: synergrasp_quality::simox::SimoxParams,
+    ) -> synergrasp_quality::Result<synergrasp_quality::simox::SimoxObject> {
+        let samples: Vec<synergrasp_quality::simox::SurfaceSample> = self
             .surface_samples(per_part)
             .into_iter()
-            .map(|(point, normal)| crate::quality::simox::SurfaceSample { point, normal })
+            .map(|(point, normal)| synergrasp_quality::simox::SurfaceSample { point, normal })
             .collect();
         // centre and bounding box from a dense sampling (a sparse one misses the extremes)
         let vertices: Vec<[f64; 3]> = self.surface_samples(2000).into_iter().map(|(p, _)| p).collect();
-        crate::quality::simox::SimoxObject::new(solver, &vertices, &samples, params)
+        synergrasp_quality::simox::SimoxObject::new(solver, &vertices, &samples, params)
     }
 
     /// The target of a grasp type on this object, if it affords it.

@@ -249,8 +249,8 @@ impl World {
 
     /// The grasp-quality parameters of the object as it lies now: centre = its centre of mass
     /// (world frame), torque scale = 1 / its characteristic radius, its friction, 8 cone edges.
-    pub fn quality_params(&self) -> crate::quality::QualityParams {
-        crate::quality::QualityParams {
+    pub fn quality_params(&self) -> synergrasp_quality::QualityParams {
+        synergrasp_quality::QualityParams {
             friction: self.object.friction,
             cone_edges: 8,
             center: self.data.xipos()[self.ids.object_body],
@@ -260,8 +260,8 @@ impl World {
 
     /// Epsilon, epsilon_unit, epsilon_cone and force closure of the hand's current contacts on
     /// the object (measured normal forces from `mj_contactForce`).
-    pub fn grasp_quality(&self, solver: &mut crate::quality::QualitySolver) -> crate::quality::Result<crate::quality::GraspQuality> {
-        let contacts = crate::quality::mujoco::contacts(&self.data, self.ids.object_body, &self.ids.hand_bodies);
+    pub fn grasp_quality(&self, solver: &mut synergrasp_quality::QualitySolver) -> synergrasp_quality::Result<synergrasp_quality::GraspQuality> {
+        let contacts = crate::contacts::contacts(&self.data, self.ids.object_body, &self.ids.hand_bodies);
         solver.evaluate(&contacts, &self.quality_params())
     }
 
@@ -331,7 +331,7 @@ pub struct HoldTrial {
     /// Any MuJoCo warning raised.
     pub warnings: u32,
     /// Grasp quality of the contacts at the end of the hold (None if it could not be scored).
-    pub quality: Option<crate::quality::GraspQuality>,
+    pub quality: Option<synergrasp_quality::GraspQuality>,
 }
 
 /// The uniform force pattern: `force` on every channel the grasp type loads (the hold trial's
@@ -666,7 +666,7 @@ impl World {
             }
         }
         let warnings = self.data.ffi().warning.iter().map(|w| w.number as u32).sum();
-        let quality = self.grasp_quality(&mut crate::quality::QualitySolver::new()).ok();
+        let quality = self.grasp_quality(&mut synergrasp_quality::QualitySolver::new()).ok();
         let lift = self.data.xipos()[self.ids.object_body][2] - obj_z0;
         Ok(HoldTrial {
             object: self.object.name.into(),

@@ -15,8 +15,8 @@ use std::sync::Arc;
 use proptest::prelude::*;
 use proptest::test_runner::{Config, TestCaseError, TestRunner};
 use synergrasp_env::actions::ActionMap;
-use synergrasp_env::quality::{Contact, QualityParams, QualitySolver};
 use synergrasp_env::{ActionMode, ActionType, EnvConfig, GraspEnv, SynergyModels, VecEnv};
+use synergrasp_quality::{Contact, QualityParams, QualitySolver};
 use synergrasp_synergies::dynamic::LATENT;
 use synergrasp_synergies::{GRASP_TYPES, NUM_CHANNELS, NUM_STEPS};
 

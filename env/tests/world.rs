@@ -354,7 +354,7 @@ fn the_world_scores_its_grasps_with_the_quality_metric() {
     assert!(q.epsilon <= q.epsilon_cone * (1.0 + 1e-8), "{q:?}");
     // torque scale: 1 / the ball's radius
     assert!((w.quality_params().torque_scale - 1.0 / 0.033).abs() < 0.05 / 0.033);
-    let mut solver = synergrasp_env::quality::QualitySolver::new();
+    let mut solver = synergrasp_quality::QualitySolver::new();
     let simox = w.object.simox_object(&mut solver, 16, Default::default()).unwrap();
     assert!(simox.ows > 0.0 && (simox.torque_factor - 2.0 / 0.066).abs() < 0.05 * 2.0 / 0.066, "{simox:?}");
 }

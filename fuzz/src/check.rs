@@ -11,10 +11,10 @@ use std::path::PathBuf;
 use std::sync::{Arc, Mutex, OnceLock};
 
 use synergrasp_env::actions::ActionMap;
-use synergrasp_env::quality::problem::parse_problems;
-use synergrasp_env::quality::{Contact, QualityError, QualityParams, QualitySolver};
 use synergrasp_env::{ActionMode, ActionType, EnvConfig, EnvError, GraspEnv, SynergyModels};
 use synergrasp_policies::mlp::Mlp;
+use synergrasp_quality::problem::parse_problems;
+use synergrasp_quality::{Contact, QualityError, QualityParams, QualitySolver};
 use synergrasp_synergies::dataset::step_time;
 use synergrasp_synergies::dynamic::temporal::DynamicTemporal;
 use synergrasp_synergies::dynamic::{DynamicModel, LATENT};
@@ -131,7 +131,7 @@ fn check_quality(solver: &mut QualitySolver, contacts: &[Contact], p: &QualityPa
     } else {
         solver.epsilon(contacts, p).and_then(|epsilon| {
             let epsilon_unit = solver.epsilon_unit(contacts, p)?;
-            Ok(synergrasp_env::quality::GraspQuality { epsilon, epsilon_unit, epsilon_cone: epsilon, force_closure: epsilon_unit > 0.0 })
+            Ok(synergrasp_quality::GraspQuality { epsilon, epsilon_unit, epsilon_cone: epsilon, force_closure: epsilon_unit > 0.0 })
         })
     };
     if print_inputs() {

@@ -64,10 +64,10 @@ use serde::{Deserialize, Serialize};
 use synergrasp_env::World;
 use synergrasp_env::world::ObjectNominal;
 use synergrasp_env::episode::{GraspRun, Protocol};
-use synergrasp_env::quality::gfo::{optimal_forces, weight_wrench};
-use synergrasp_env::quality::mujoco::{HandContact, object_contacts};
-use synergrasp_env::quality::Contact;
+use synergrasp_env::contacts::{HandContact, object_contacts};
 use synergrasp_env::world::find_grasp;
+use synergrasp_quality::Contact;
+use synergrasp_quality::gfo::{optimal_forces, weight_wrench};
 use synergrasp_synergies::{CHANNELS, NUM_CHANNELS};
 
 use crate::error::{PolicyError, Result};

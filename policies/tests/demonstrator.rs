@@ -175,7 +175,7 @@ fn object_size_and_hand_pose_vary_between_demonstrations() {
 #[test]
 fn final_contact_channels_sum_to_the_touch_readings() {
     use mujoco_rs::wrappers::mj_model::MjtObjBase as MjtObj;
-    use synergrasp_env::quality::mujoco::object_contacts;
+    use synergrasp_env::contacts::object_contacts;
     use synergrasp_policies::demonstrator::touch_channels;
     use synergrasp_synergies::CHANNELS;
     let cfg = DemoConfig::default();

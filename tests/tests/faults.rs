@@ -442,7 +442,7 @@ fn a_tiny_light_object_under_full_force_never_leaks_nan() {
 /// finding 5).
 #[test]
 fn a_long_normal_means_the_same_direction() {
-    use synergrasp_env::quality::{Contact, QualityParams, QualitySolver};
+    use synergrasp_quality::{Contact, QualityParams, QualitySolver};
     let faces: Vec<Contact> = (0..6)
         .map(|i| {
             let mut p = [0.0; 3];

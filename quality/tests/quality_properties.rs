@@ -2,7 +2,7 @@
 mod quality_common;
 use proptest::prelude::*;
 use quality_common::*;
-use synergrasp_env::quality::{Contact, QualityError, QualityParams, QualitySolver, tangent_basis};
+use synergrasp_quality::{Contact, QualityError, QualityParams, QualitySolver, tangent_basis};
 
 fn rel(a: f64, b: f64) -> f64 {
     (a - b).abs() / a.abs().max(b.abs()).max(1e-300)

@@ -98,10 +98,16 @@ pub struct SimoxObject {
     pub params: SimoxParams,
 }
 
+/// A normal whose z is within this of -1 is taken as antiparallel to +z, where the shortest-arc
+/// rotation's formula divides by 1 + z, about 0.
+const ANTIPARALLEL_TOL: f64 = 1e-12;
+/// A vector shorter than this carries no direction.
+const MIN_LENGTH: f64 = 1e-12;
+
 /// Rotation matrix taking +z to the unit vector `n` along the shortest arc.
 fn rotation_z_to(n: &[f64; 3]) -> [[f64; 3]; 3] {
     let (x, y, z) = (n[0], n[1], n[2]);
-    if z < -1.0 + 1e-12 {
+    if z < -1.0 + ANTIPARALLEL_TOL {
         // Antiparallel: a half turn about x.
         return [[1.0, 0.0, 0.0], [0.0, -1.0, 0.0], [0.0, 0.0, -1.0]];
     }
@@ -134,18 +140,19 @@ const EXTREME_MARGIN: f64 = 1e-7;
 /// Whether `points[k]` is an extreme point of the hull of `points`: the LP
 /// max t s.t. u . (w_j - w_k) / scale + t <= 0 for all j != k, -1 <= u <= 1 has t > [`EXTREME_MARGIN`].
 ///
-/// Solved by constraint generation, because the bowl's object wrench space (6,336 points from
-/// the surface samples of its 33 parts) took 316 s with all n - 1 rows in each of its n LPs and
-/// takes 18.5 s so (`synergrasp evaluate` on the shipped recording: 5 min 16 s before, 22 s
-/// now, its JSON the same bit for bit).
-/// The LP over a working set of the other points (first those furthest along the direction from
+/// Solved by constraint generation, because large wrench spaces (the bowl's object wrench
+/// space has 6,336 points) took minutes with all n - 1 rows in each of their n LPs (the figures
+/// are in `docs/decisions/epsilon-search.md`). The LP over a working set of the other points (first those furthest along the direction from
 /// `mean` to `points[k]`) is a relaxation, so its t bounds the full LP's from above: at or below
 /// the margin, the point is not extreme. Otherwise the points whose separation its solution
 /// violates most join the set; when it violates none by more than `VIOLATION`, its u is feasible
 /// for the full LP with t - `VIOLATION`, and the point is extreme if that clears the margin (a
 /// closer call is decided on all rows, as before).
 fn is_extreme(points: &[W6], k: usize, scale: f64, mean: &W6) -> Result<bool> {
+    // A separation row counts as violated beyond this: small against EXTREME_MARGIN, so that
+    // the working set's answer (t - VIOLATION against the margin) nearly always decides.
     const VIOLATION: f64 = 1e-9;
+    // Rows added per round: the first working set and the most violated rows of each round.
     const BATCH: usize = 24;
     let n = points.len();
     let d: W6 = std::array::from_fn(|i| points[k][i] - mean[i]);
@@ -261,7 +268,7 @@ pub fn centroid_offset(solver: &mut QualitySolver, points: &[[f64; 6]]) -> Resul
 
 fn unit(v: &[f64; 3], field: &str) -> Result<[f64; 3]> {
     let l = norm3(v);
-    if !v.iter().all(|x| x.is_finite()) || !(l > 1e-12) {
+    if !v.iter().all(|x| x.is_finite()) || !(l > MIN_LENGTH) {
         return Err(QualityError::invalid(field, "must be a finite non-zero vector"));
     }
     Ok([v[0] / l, v[1] / l, v[2] / l])

@@ -1,7 +1,7 @@
 //! Epsilon of 18 contacts x 8 cone edges on grasp-like contact sets: the expanding-polytope
 //! search against qhull's full hull, in the same run.
 //!
-//! `cargo bench -p synergrasp-env --bench quality -- --warm-up-time 1 --measurement-time 3`
+//! `cargo bench -p synergrasp-quality --bench quality -- --warm-up-time 1 --measurement-time 3`
 //!
 //! Besides criterion's wall-clock figures it prints the ratio of the two in thread CPU time,
 //! from interleaved blocks (the best block of each): on this shared machine the wall-clock
@@ -11,7 +11,7 @@ use std::hint::black_box;
 use std::time::Duration;
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use synergrasp_env::quality::{Contact, QualityParams, QualitySolver};
+use synergrasp_quality::{Contact, QualityParams, QualitySolver};
 
 #[path = "../tests/quality_common/mod.rs"]
 mod quality_common;

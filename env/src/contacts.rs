@@ -14,13 +14,14 @@
 //!   geoms (the maximum by default).
 //!
 //! The world frame is kept: pass the object's centre (e.g. its `xipos`) as
-//! `QualityParams::center`.
+//! `QualityParams::center`. The grasp-quality figures themselves are the `synergrasp-quality`
+//! crate's, which knows nothing of MuJoCo.
 
 use mujoco_rs::prelude::*;
 use mujoco_rs::wrappers::mj_model::traits::ModelType;
 use serde::{Deserialize, Serialize};
 
-use super::Contact;
+use synergrasp_quality::Contact;
 
 /// One contact of the hand on the object, with what MuJoCo knows about it.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]

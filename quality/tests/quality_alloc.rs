@@ -1,7 +1,7 @@
 //! The hot path allocates nothing after warm-up (a counting global allocator).
 mod quality_common;
 use quality_common::*;
-use synergrasp_env::quality::{QualityParams, QualitySolver};
+use synergrasp_quality::{QualityParams, QualitySolver};
 
 #[path = "../../synergies/tests/support/counting_alloc.rs"]
 mod counting_alloc;

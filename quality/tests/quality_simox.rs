@@ -3,8 +3,8 @@
 use rand::seq::SliceRandom;
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
-use synergrasp_env::quality::simox::{SimoxObject, SimoxParams, SurfaceSample, centroid_offset};
-use synergrasp_env::quality::{Contact, QualitySolver};
+use synergrasp_quality::simox::{SimoxObject, SimoxParams, SurfaceSample, centroid_offset};
+use synergrasp_quality::{Contact, QualitySolver};
 
 const R: f64 = 0.03;
 const H: f64 = 0.12;

@@ -1,4 +1,4 @@
-//! Contact frames, linearised friction cones and wrench points (the contract of the module docs).
+//! Contact frames, linearised friction cones and wrench points (the contract of the crate docs).
 
 use super::{Contact, QualityError, QualityParams};
 
@@ -65,6 +65,10 @@ pub(crate) const MAX_FRICTION: f64 = 100.0;
 /// any force whose own wrench is finite.
 pub(crate) const MAX_ARM: f64 = 1e150;
 
+/// A contact normal shorter than this carries no direction; it is also what a zeroed MuJoCo
+/// contact frame gives.
+const MIN_NORMAL_LENGTH: f64 = 1e-12;
+
 /// Checks the parameters; the error names the field.
 pub(crate) fn validate_params(params: &QualityParams) -> Result<(), QualityError> {
     // Above 100 (no material pair comes near: rubber on rubber is about 1-2) the cones are
@@ -122,9 +126,8 @@ pub(crate) fn prepare(
         let s = c.normal.iter().fold(0.0f64, |m, x| m.max(x.abs()));
         let u = if s > 0.0 { c.normal.map(|x| x / s) } else { c.normal };
         let lu = norm3(&u);
-        // A normal this short carries no direction (it is also what a zeroed MuJoCo frame gives).
         // (s lu is its length, to rounding; inf for a huge one, which passes.)
-        if !(s * lu > 1e-12) {
+        if !(s * lu > MIN_NORMAL_LENGTH) {
             return Err(QualityError::invalid(format!("contacts[{i}].normal"), "must not be the zero vector"));
         }
         if !c.force.is_finite() || c.force < 0.0 {

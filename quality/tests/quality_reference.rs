@@ -1,7 +1,7 @@
 //! Epsilon against an independent reference: qhull's full 6-D hull.
 mod quality_common;
 use quality_common::*;
-use synergrasp_env::quality::QualitySolver;
+use synergrasp_quality::QualitySolver;
 
 #[test]
 fn epsilon_matches_qhull_full_hull_on_random_problems() {

@@ -1,5 +1,24 @@
-//! Grasp quality: the Ferrari-Canny epsilon metric, exactly and fast, its exact-cone variant, a
-//! Simox-compatible mode, force closure and a grasp-force optimisation.
+//! synergrasp-quality: grasp quality without a simulator. The Ferrari-Canny epsilon metric,
+//! exactly and fast, its exact-cone variant, a Simox-compatible mode, force closure and a
+//! grasp-force optimisation, over contacts given as positions, inward normals and normal forces.
+//!
+//! ```
+//! use synergrasp_quality::{Contact, QualityParams, QualitySolver};
+//! // Four fingertips on a sphere of radius 4 cm, pushing 2 N each towards its centre.
+//! let contacts: Vec<Contact> = [[1.0, 0.0, 0.0], [-1.0, 0.0, 0.0], [0.0, 1.0, 0.2], [0.0, -1.0, -0.2]]
+//!     .iter()
+//!     .map(|d: &[f64; 3]| Contact { position: d.map(|x| 0.04 * x), normal: d.map(|x| -x), force: 2.0 })
+//!     .collect();
+//! let params = QualityParams { friction: 0.5, cone_edges: 8, center: [0.0; 3], torque_scale: 1.0 / 0.04 };
+//! let mut solver = QualitySolver::new(); // reuse it: after warm-up a call allocates nothing
+//! let q = solver.evaluate(&contacts, &params)?;
+//! assert!(q.force_closure && q.epsilon > 0.0 && q.epsilon_cone >= q.epsilon);
+//! # Ok::<(), synergrasp_quality::QualityError>(())
+//! ```
+//!
+//! The environment (`synergrasp-env`) reads the contacts of a MuJoCo state into [`Contact`]s;
+//! nothing here depends on MuJoCo. `synergrasp quality --input FILE.json` evaluates the JSON
+//! problems of [`problem`], and Python has the same functions as `synergrasp.quality`.
 //!
 //! # The contract
 //!
@@ -36,7 +55,7 @@
 //!
 //! since u . (F, lambda r x F) = F . (u_f + lambda u_t x r).
 //!
-//! # The algorithm: an exact expanding-polytope search ([`epa`](self) in the sources)
+//! # The algorithm: an exact expanding-polytope search (`src/epa/`)
 //!
 //! Instead of the full hull (qhull builds ~17,000 facets for 144 points in 6-D), grow an inner
 //! polytope P inside W only where W is nearest to the origin:
@@ -74,15 +93,10 @@
 //! that rescans every facet and cones every ridge of exactly one removed facet (ridges matched
 //! by sorted, packed vertex keys); it is slower but cannot go wrong topologically.
 //!
-//! Cost, 18 contacts x 8 edges on grasp-like sets (`cargo bench -p synergrasp-env --bench
-//! quality`): about 0.083-0.12 ms per call against about 18.5-30 ms for qhull's full hull in the
-//! same run, 182-320 times faster (eight runs on a loaded 2-core machine, load average 1.7-2.5,
-//! median ~220; 163-236, median ~185, before the tournament tree, the face table's select and
-//! the skipped visibility checks); in CPU time, the best of several blocks with qhull's in the
-//! same process, 80-83 us against 18.1-19.5 ms, 226-235 times (five runs; 93-96 us and 192-204
-//! times before).
-//! Some 20.5 insertions, 1,549 facets created, 1.134M instructions and ~650 mispredicted
-//! branches per call. The exact cones about 0.55-0.65 ms.
+//! Cost, 18 contacts x 8 edges on grasp-like sets: about 0.1 ms per call, some 200 times less
+//! than qhull's full hull of the same points, and about 0.6 ms for the exact cones
+//! (`cargo bench -p synergrasp-quality --bench quality`; the figures and what was tried are in
+//! `docs/decisions/epsilon-search.md`).
 //!
 //! `epsilon_cone` runs the same search with the closed-form support of the exact cones. W is then
 //! smooth, the search cannot end on a true facet, and it keeps two bounds instead: the smallest
@@ -102,7 +116,6 @@
 //!
 //! * [`gfo`]: the smallest normal forces in exact friction cones that balance an external wrench
 //!   (an SOCP solved with clarabel), and force closure.
-//! * [`mujoco`]: the contacts of the hand with the object in a MuJoCo state, as [`Contact`]s.
 //! * [`problem`]: the JSON problem of `synergrasp quality`, with validation naming the field.
 
 // `!(x > tol)` is meant: it is also true for NaN, which must take the safe branch; and the
@@ -112,7 +125,6 @@
 mod cone;
 mod epa;
 pub mod gfo;
-pub mod mujoco;
 pub mod problem;
 pub mod simox;
 mod wrench;
@@ -171,7 +183,7 @@ pub struct GraspQuality {
     pub force_closure: bool,
 }
 
-/// Errors of the grasp-quality module.
+/// Errors of the grasp-quality functions.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum QualityError {
     /// A field of the input is out of range; `field` names it (`contacts[3].normal`, `friction`).
@@ -196,10 +208,10 @@ impl QualityError {
     }
 }
 
-/// Result alias of the module.
+/// Result alias of the crate.
 pub type Result<T> = std::result::Result<T, QualityError>;
 
-/// Relative stop of the exact search (see the module docs).
+/// Relative stop of the exact search (see the crate docs).
 const EXACT_REL: f64 = 1e-11;
 /// Certified relative gap of `epsilon_cone`.
 pub const CONE_GAP: f64 = 1e-8;

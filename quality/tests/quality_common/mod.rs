@@ -4,7 +4,7 @@
 
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
-use synergrasp_env::quality::{Contact, QualityParams};
+use synergrasp_quality::{Contact, QualityParams};
 
 /// Seeded generator, so that every run tests the same problems.
 pub fn rng(seed: u64) -> ChaCha8Rng {
