@@ -8,6 +8,8 @@
 - :class:`GraspVectorEnv`: the same batch as a Gymnasium ``VectorEnv`` (SAME_STEP autoreset);
   ``gymnasium.make_vec("synergrasp/Grasp-v0", n)`` builds it.
 - The exceptions of :mod:`synergrasp.errors`, all subclasses of :class:`SynergraspError`.
+- :mod:`synergrasp.quality`: grasp quality of contact sets given as arrays (Ferrari-Canny
+  epsilon, exact cones, force closure, Simox's epsilon), the Rust library the environment uses.
 - :func:`mujoco_warnings`: MuJoCo's warnings, which importing synergrasp collects instead of
   letting MuJoCo print each one and append it to ``MUJOCO_LOG.TXT`` in the working directory.
 
@@ -33,6 +35,7 @@ except ImportError as e:
         "scripts/setup, or `pip install mujoco==3.17.0` into this Python environment. The loader "
         f"said: {e}"
     ) from e
+from . import quality
 from ._config import CONFIG_KEYWORDS, DEFAULTS
 from .env import GraspEnv
 from .errors import (
@@ -91,6 +94,7 @@ __all__ = [
     "NeedsResetError",
     "PanicException",
     "mujoco_warnings",
+    "quality",
 ]
 
 

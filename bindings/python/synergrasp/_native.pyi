@@ -1,7 +1,8 @@
 """Type stubs of the native module ``synergrasp._native`` (bindings/src/lib.rs).
 
 The Python classes of the package (``synergrasp.GraspEnv``, ``SynergraspVecEnv``,
-``GraspVectorEnv``) are the public interface; these two are their engines.
+``GraspVectorEnv``) are the public interface; these two are their engines. Likewise
+``synergrasp.quality`` over the ``quality_*`` functions and ``SimoxObject``.
 """
 
 from typing import Any
@@ -23,6 +24,44 @@ def validate_config(config_json: str) -> None:
 
 def mujoco_warnings() -> list[tuple[str, int]]:
     """MuJoCo's warnings since import, (kind, count), most frequent first."""
+
+# The grasp-quality functions (bindings/src/quality.rs); the public interface, with the
+# defaults and the specification, is synergrasp.quality. Arrays are float64.
+_F64 = npt.NDArray[np.float64]
+
+def quality_epsilon(
+    positions: _F64, normals: _F64, forces: _F64, center: _F64, friction: float, cone_edges: int, torque_scale: float
+) -> float: ...
+def quality_epsilon_unit(
+    positions: _F64, normals: _F64, forces: _F64, center: _F64, friction: float, cone_edges: int, torque_scale: float
+) -> float: ...
+def quality_epsilon_cone(
+    positions: _F64, normals: _F64, forces: _F64, center: _F64, friction: float, cone_edges: int, torque_scale: float
+) -> float: ...
+def quality_force_closure(
+    positions: _F64, normals: _F64, forces: _F64, center: _F64, friction: float, cone_edges: int, torque_scale: float
+) -> bool: ...
+def quality_evaluate(
+    positions: _F64, normals: _F64, forces: _F64, center: _F64, friction: float, cone_edges: int, torque_scale: float
+) -> tuple[float, float, float, bool]:
+    """(epsilon, epsilon_unit, epsilon_cone, force_closure)."""
+def quality_defaults() -> dict[str, Any]:
+    """The Rust defaults: friction, cone_edges, torque_scale, simox_friction, simox_cone_edges, simox_quirk."""
+
+class SimoxObject:
+    """A Rust ``simox::SimoxObject``."""
+
+    def __init__(
+        self, vertices: _F64, sample_points: _F64, sample_normals: _F64, friction: float, cone_edges: int, quirk: bool
+    ) -> None: ...
+    def quality(self, positions: _F64, normals: _F64, forces: _F64) -> tuple[float, float, float, bool]:
+        """(epsilon, gws, classic, force_closure)."""
+    @property
+    def center(self) -> tuple[float, float, float]: ...
+    @property
+    def torque_factor(self) -> float: ...
+    @property
+    def ows(self) -> float: ...
 
 class Env:
     """One Rust ``GraspEnv``."""

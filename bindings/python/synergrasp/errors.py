@@ -13,7 +13,9 @@ exception                       also a                       raised for
 :class:`UnknownGraspError`      ValueError                   a grasp type not in the taxonomy
 :class:`NotAffordedError`       ValueError                   a grasp type the object does not afford
 :class:`InvalidValueError`      ValueError                   a configuration value out of range, of the
-                                                             wrong type, or a bad seed list
+                                                             wrong type, or a bad seed list; an input
+                                                             of :mod:`synergrasp.quality` of the wrong
+                                                             shape or out of range
 :class:`InvalidActionError`     ValueError                   an action of the wrong shape, or with NaN
                                                              or infinity
 :class:`NeedsResetError`        gymnasium.error.ResetNeeded  ``step`` before the first ``reset``, or
@@ -77,8 +79,8 @@ class CompileError(SynergraspError, RuntimeError):
 
 
 class InvalidValueError(SynergraspError, ValueError):
-    """A configuration value out of its valid range or of the wrong type; the message names the
-    field and what is valid."""
+    """A configuration value out of its valid range or of the wrong type, or a bad input of
+    :mod:`synergrasp.quality`; the message names the field (or array and index) and what is valid."""
 
 
 class ModelError(SynergraspError, RuntimeError):
