@@ -152,11 +152,10 @@ def test_wrong_shapes_are_value_errors_naming_the_array(index, value, message):
 
 
 def _with(index: int, row: int, value) -> list:
+    """The valid arguments with entry `row` of argument `index` (a whole row for the arrays of
+    contacts, a coordinate for the center) set to `value`."""
     args = [np.array(a, dtype=float) for a in _ok()]
-    if index == 3:
-        args[3][row] = value
-    else:
-        args[index][row] = value
+    args[index][row] = value
     return args
 
 
