@@ -47,7 +47,7 @@ fn bench(cr: &mut Criterion) {
         closure += (ours > 0.0) as usize;
     }
     eprintln!("{closure} of {} problems in force closure", probs.len());
-    // The work per call, for the cost model in the module docs.
+    // The work per call, for the cost model of docs/decisions/epsilon-search.md.
     let (mut ins, mut fac) = (0, 0);
     for (c, p) in &probs {
         solver.epsilon(c, p).unwrap();
