@@ -13,10 +13,10 @@ use crate::episode::{GraspRun, Protocol};
 use crate::error::{EnvError, Result};
 use crate::hand::HandSpec;
 use crate::models::SynergyModels;
-use crate::quality::mujoco::{HandContact, object_contacts};
-use crate::quality::{Contact, QualitySolver};
+use crate::contacts::{HandContact, object_contacts};
 use crate::randomise::{HandJoint, ObjectNominal};
 use crate::world::World;
+use synergrasp_quality::{Contact, QualitySolver};
 
 /// One named slice of the observation vector.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]

@@ -16,8 +16,8 @@
 //!    ([`control::ForceController::apply`], `control.rs`).
 //! 4. **Catch** unstable physics: MuJoCo's warnings are collected, not printed, and end the
 //!    episode (`mujoco_warnings.rs`).
-//! 5. **Measure**: the hand's contacts on the object ([`quality::mujoco`]), their Ferrari-Canny
-//!    epsilon ([`quality`]), whether the object is held or dropped ([`episode::HoldEvidence`]),
+//! 5. **Measure**: the hand's contacts on the object ([`contacts`]), their Ferrari-Canny
+//!    epsilon ([`synergrasp_quality`]), whether the object is held or dropped ([`episode::HoldEvidence`]),
 //!    and the reward's terms (`grasp_env.rs`).
 //! 6. **Observe**: joint positions and velocities, touch readings, targets, the object's pose and
 //!    the last action, written into a buffer allocated at construction (`grasp_env.rs`).
@@ -33,6 +33,7 @@ pub mod actions;
 pub mod assets;
 pub mod calibration;
 pub mod config;
+pub mod contacts;
 pub mod control;
 pub mod episode;
 pub mod error;
@@ -44,7 +45,6 @@ pub mod mujoco_warnings;
 pub mod objects;
 mod optimise;
 pub mod preshape;
-pub mod quality;
 pub mod randomise;
 pub mod scene;
 pub mod trials;

@@ -7,7 +7,7 @@ use synergrasp_synergies::{CHANNELS, NUM_CHANNELS, taxonomy};
 use crate::control::ForceController;
 use crate::episode::{HOLD_TOLERANCE_M, HoldEvidence, mount_lift};
 use crate::error::Result;
-use crate::quality::{GraspQuality, QualitySolver};
+use synergrasp_quality::{GraspQuality, QualitySolver};
 use crate::world::{World, find_grasp};
 
 /// The outcome of a closing-and-lifting trial.

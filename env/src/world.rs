@@ -149,8 +149,8 @@ impl World {
 
     /// The grasp-quality parameters of the object as it lies now: centre = its centre of mass
     /// (world frame), torque scale = 1 / its characteristic radius, its friction, 8 cone edges.
-    pub fn quality_params(&self) -> crate::quality::QualityParams {
-        crate::quality::QualityParams {
+    pub fn quality_params(&self) -> synergrasp_quality::QualityParams {
+        synergrasp_quality::QualityParams {
             friction: self.object.friction,
             cone_edges: 8,
             center: self.data.xipos()[self.ids.object_body],
@@ -160,8 +160,8 @@ impl World {
 
     /// Epsilon, epsilon_unit, epsilon_cone and force closure of the hand's current contacts on
     /// the object (measured normal forces from `mj_contactForce`).
-    pub fn grasp_quality(&self, solver: &mut crate::quality::QualitySolver) -> crate::quality::Result<crate::quality::GraspQuality> {
-        let contacts = crate::quality::mujoco::contacts(&self.data, self.ids.object_body, &self.ids.hand_bodies);
+    pub fn grasp_quality(&self, solver: &mut synergrasp_quality::QualitySolver) -> synergrasp_quality::Result<synergrasp_quality::GraspQuality> {
+        let contacts = crate::contacts::contacts(&self.data, self.ids.object_body, &self.ids.hand_bodies);
         solver.evaluate(&contacts, &self.quality_params())
     }
 

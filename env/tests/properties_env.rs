@@ -1,5 +1,5 @@
 //! Property tests (proptest) of the invariants the hardening issue names that
-//! `quality_properties.rs` does not already cover (it has translation invariance of epsilon and
+//! `quality/tests/quality_properties.rs` does not already cover (it has translation invariance of epsilon and
 //! rotation invariance of epsilon_cone):
 //! - epsilon, epsilon_unit and epsilon_cone are 0 without force closure;
 //! - the decoders give finite frames for any finite input of the action box, and the action map
@@ -15,8 +15,8 @@ use std::sync::Arc;
 use proptest::prelude::*;
 use proptest::test_runner::{Config, TestCaseError, TestRunner};
 use synergrasp_env::actions::ActionMap;
-use synergrasp_env::quality::{Contact, QualityParams, QualitySolver};
 use synergrasp_env::{ActionMode, ActionType, EnvConfig, GraspEnv, SynergyModels, VecEnv};
+use synergrasp_quality::{Contact, QualityParams, QualitySolver};
 use synergrasp_synergies::dynamic::LATENT;
 use synergrasp_synergies::{GRASP_TYPES, NUM_CHANNELS, NUM_STEPS};
 

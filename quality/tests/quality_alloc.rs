@@ -1,7 +1,7 @@
 //! The hot path allocates nothing after warm-up (a counting global allocator).
 mod quality_common;
 use quality_common::*;
-use synergrasp_env::quality::{QualityParams, QualitySolver};
+use synergrasp_quality::{QualityParams, QualitySolver};
 
 use synergrasp_test_support::counting::{assert_counting, counted, run_tests};
 
@@ -31,7 +31,7 @@ fn epsilon_allocates_nothing_after_warm_up() {
     assert_eq!(n, 0, "allocations in {} warm calls", probs.len());
 }
 
-// without libtest (harness = false): see counting_alloc.rs
+// without libtest (harness = false): see synergrasp_test_support::counting
 fn main() {
     run_tests(&[("epsilon_allocates_nothing_after_warm_up", epsilon_allocates_nothing_after_warm_up)]);
 }
