@@ -55,7 +55,7 @@ use serde::{Deserialize, Serialize};
 use synergrasp_env::World;
 use synergrasp_env::randomise::ObjectNominal;
 use synergrasp_env::episode::{GraspRun, Protocol};
-use synergrasp_env::contacts::{HandContact, object_contacts};
+use synergrasp_env::contacts::{HandContact, object_contacts, touch_channels};
 use synergrasp_env::world::find_grasp;
 use synergrasp_quality::Contact;
 use synergrasp_quality::gfo::{optimal_forces, weight_wrench};
@@ -252,7 +252,7 @@ pub struct Demonstration {
     /// The final contacts of the hand on the object, in the object frame (position m, inward
     /// unit normal, normal force N).
     pub final_contacts: Vec<Contact>,
-    /// Per final contact, the force channel whose touch sensor counts it ([`touch_channels`]),
+    /// Per final contact, the force channel whose touch sensor counts it ([`touch_channels`](synergrasp_env::contacts::touch_channels)),
     /// `None` outside every sensor zone.
     pub final_contact_channels: Vec<Option<u8>>,
     /// Wall time of the physics, seconds of simulation (46 x frame_skip x timestep).
@@ -492,7 +492,7 @@ fn run_episode(
     let o = world.data.xpos()[world.ids.object_body];
     let r = world.data.xmat()[world.ids.object_body];
     let to_obj = |v: [f64; 3]| [r[0] * v[0] + r[3] * v[1] + r[6] * v[2], r[1] * v[0] + r[4] * v[1] + r[7] * v[2], r[2] * v[0] + r[5] * v[1] + r[8] * v[2]];
-    let final_contact_channels = touch_channels(world, &contacts);
+    let final_contact_channels = touch_channels(&world.data, &world.ids, &contacts);
     let final_contacts = contacts
         .iter()
         .map(|h| {
@@ -541,55 +541,6 @@ pub fn force_spread(patterns: &[Vec<[f64; NUM_CHANNELS]>]) -> f64 {
     }
     let ss: f64 = patterns.iter().flat_map(|p| p.iter().zip(&mean).flat_map(|(row, m)| row.iter().zip(m).map(|(v, mc)| (v - mc).powi(2)))).sum();
     (ss / (n * steps * NUM_CHANNELS) as f64).sqrt()
-}
-
-/// The force channel whose touch sensor counts each of `contacts` (of `world`'s current state,
-/// as [`object_contacts`] lists them), `None` for a contact that no touch sensor counts.
-///
-/// This is MuJoCo's own touch-sensor rule (`mj_sensorAcc`, `mjSENS_TOUCH`), applied per contact:
-/// a contact counts for channel c's sensor when it is active (`efc_address >= 0`), one of its
-/// geoms belongs to the body of c's site (`rh_<channel>_site`), its normal force from
-/// `mj_contactForce` is positive, and the ray from the contact point along the contact normal
-/// (flipped when the site's body is the contact's second body) meets the site's volume
-/// (`mju_rayGeom`; always true when the point lies inside it: MuJoCo's re-projection of soft
-/// contacts that sank through the zone). Each hand body carries at most one touch site, so a
-/// contact has at most one channel; contacts on the palm base or the thumb metacarpal (no site)
-/// and contacts outside a site's zone have none. The sum of the normal forces of a channel's
-/// contacts is then its touch reading, less the contacts of that body with other things than the
-/// object (the table).
-pub fn touch_channels(world: &World, contacts: &[HandContact]) -> Vec<Option<u8>> {
-    use mujoco_rs::wrappers::fun::mju_ray_geom;
-    let (m, d) = (world.data.model(), &world.data);
-    let sites = &world.ids.touch_site;
-    let (site_body, site_type, site_size) = (m.site_bodyid(), m.site_type(), m.site_size());
-    let (site_xpos, site_xmat) = (d.site_xpos(), d.site_xmat());
-    let geom_body = m.geom_bodyid();
-    let all = d.contact();
-    contacts
-        .iter()
-        .map(|h| {
-            let con = all.get(h.index)?;
-            if con.efc_address < 0 || con.geom1 < 0 || con.geom2 < 0 {
-                return None;
-            }
-            let f = d.try_contact_force(h.index).ok()?;
-            if f[0] <= 0.0 {
-                return None;
-            }
-            let (b1, b2) = (geom_body[con.geom1 as usize], geom_body[con.geom2 as usize]);
-            let len = (con.frame[0] * con.frame[0] + con.frame[1] * con.frame[1] + con.frame[2] * con.frame[2]).sqrt();
-            (0..NUM_CHANNELS).find_map(|c| {
-                let s = sites[c];
-                let b = site_body[s];
-                if b != b1 && b != b2 {
-                    return None;
-                }
-                let sign = if b == b2 { -1.0 } else { 1.0 };
-                let ray = [sign * con.frame[0] / len, sign * con.frame[1] / len, sign * con.frame[2] / len];
-                (mju_ray_geom(&site_xpos[s], &site_xmat[s], &site_size[s], &con.pos, &ray, site_type[s], None) >= 0.0).then_some(c as u8)
-            })
-        })
-        .collect()
 }
 
 fn check_config(cfg: &DemoConfig) -> Result<()> {

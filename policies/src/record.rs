@@ -34,7 +34,7 @@
 //! friction factors of each demonstration, the mass's including the size's cube), the final
 //! contact set in the object frame (`final_contacts`, with the demonstration's friction) and the
 //! channel of each final contact (`final_contact_channel`: the channel whose touch sensor counts
-//! it, by MuJoCo's rule, [`crate::demonstrator::touch_channels`]; -1 for none).
+//! it, by MuJoCo's rule, [`synergrasp_env::contacts::touch_channels`]; -1 for none).
 
 use std::collections::HashMap;
 use std::sync::atomic::{AtomicUsize, Ordering};

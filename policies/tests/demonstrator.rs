@@ -176,7 +176,7 @@ fn object_size_and_hand_pose_vary_between_demonstrations() {
 fn final_contact_channels_sum_to_the_touch_readings() {
     use mujoco_rs::wrappers::mj_model::MjtObjBase as MjtObj;
     use synergrasp_env::contacts::object_contacts;
-    use synergrasp_policies::demonstrator::touch_channels;
+    use synergrasp_env::contacts::touch_channels;
     use synergrasp_synergies::CHANNELS;
     let cfg = DemoConfig::default();
     let mut checked = 0;
@@ -201,7 +201,7 @@ fn final_contact_channels_sum_to_the_touch_readings() {
         checked += 1;
         let mut contacts = Vec::new();
         object_contacts(&w.data, w.ids.object_body, &w.ids.hand_bodies, &mut contacts);
-        let channels = touch_channels(&w, &contacts);
+        let channels = touch_channels(&w.data, &w.ids, &contacts);
         assert_eq!(channels, d.final_contact_channels, "{object}/{grasp}: recorded channels are those of the final state");
         assert_eq!(channels.len(), d.final_contacts.len());
         let mut sum = [0.0f64; NUM_CHANNELS];
