@@ -1,6 +1,6 @@
 //! synergrasp-fuzz: the checks of the fuzz targets ([`check`]) and the structure-aware inputs of the
 //! model loaders ([`mutate`]). See `scripts/fuzz` and `docs/robustness.md`.
-pub mod check;
+pub use synergrasp_tests::fault_checks as check;
 pub mod mutate;
 
 /// The shipped static model: the reference the `static_model` target edits.

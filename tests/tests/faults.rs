@@ -10,8 +10,7 @@ use synergrasp_env::{ActionType, EnvConfig, EnvError, GraspEnv, VecEnv};
 use synergrasp_synergies::dynamic::{DynamicConfig, DynamicModel};
 use synergrasp_synergies::{Dataset, NUM_CHANNELS, NUM_STEPS, StaticModel};
 
-#[path = "../../fuzz/src/check.rs"]
-mod check;
+use synergrasp_tests::fault_checks as check;
 
 fn models_dir() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../env/assets/models")

@@ -2,9 +2,8 @@
 //! synergrasp and panics only when an invariant breaks. An `Err` is a fine answer to bad input;
 //! a panic, an abort, a hang, a NaN that comes out, or a bad file that loads silently is a finding.
 //!
-//! Shared by `fuzz/fuzz_targets/*` (libFuzzer) and by the regression test `tests/tests/faults.rs`
-//! (which includes this file with `#[path]` and replays `fuzz/regressions/<target>/*`), so it uses
-//! only the synergrasp crates and serde_json.
+//! Shared by `fuzz/fuzz_targets/*` (libFuzzer, through `synergrasp_fuzz::check`) and by the
+//! regression test `tests/tests/faults.rs` (which replays `fuzz/regressions/<target>/*`).
 #![allow(dead_code, missing_docs, clippy::all)]
 
 use std::path::PathBuf;
