@@ -1,4 +1,5 @@
 //! `synergrasp check`: the world check (every scene, every pre-shape, closing and lifting).
+use std::io::Write;
 use std::process::ExitCode;
 
 use synergrasp_env::World;
@@ -49,15 +50,21 @@ pub fn run(args: &CheckArgs) -> ExitCode {
         eprintln!("synergrasp check: {e}");
         return ExitCode::from(2);
     }
+    match execute(args, &mut std::io::stdout()) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("synergrasp check: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+/// Runs the trials of `args` (the table goes to `w`) and writes `--save-json`.
+pub fn execute(args: &CheckArgs, w: &mut dyn Write) -> Result<(), String> {
+    let io = |e: std::io::Error| format!("cannot print: {e}");
     let mut trials = Vec::new();
     for o in objects().iter().filter(|o| args.object.as_deref().is_none_or(|n| n == o.name)) {
-        let mut world = match World::new(&HandSpec::default(), o.name) {
-            Ok(w) => w,
-            Err(e) => {
-                eprintln!("synergrasp check: {e}");
-                return ExitCode::FAILURE;
-            }
-        };
+        let mut world = World::new(&HandSpec::default(), o.name).map_err(|e| e.to_string())?;
         world.control.extensors = args.extensors;
         world.control.coactivation = args.coactivation.into();
         if args.tracking {
@@ -68,9 +75,9 @@ pub fn run(args: &CheckArgs) -> ExitCode {
                 n += errs.len();
                 within += errs.iter().filter(|(_, e)| e.abs() < 0.10).count();
                 let row: Vec<String> = errs.iter().map(|(c, e)| format!("{} {:+.0}%", CHANNELS[*c].name, 100.0 * e)).collect();
-                println!("{:<12} {:<20} {}", o.name, g, row.join(", "));
+                writeln!(w, "{:<12} {:<20} {}", o.name, g, row.join(", ")).map_err(io)?;
             }
-            println!("{:<12} {within} of {n} channels in contact track within 10 %", o.name);
+            writeln!(w, "{:<12} {within} of {n} channels in contact track within 10 %", o.name).map_err(io)?;
             continue;
         }
         for (g, _) in &o.affordances {
@@ -80,23 +87,22 @@ pub fn run(args: &CheckArgs) -> ExitCode {
                 .map(|(c, e)| format!("{} {:+.0}%", CHANNELS[c].name, 100.0 * e))
                 .unwrap_or_else(|| "-".into());
             let eps = t.quality.map_or("-".into(), |q| format!("{:.4}", q.epsilon));
-            println!(
+            writeln!(
+                w,
                 "{:<12} {:<20} {:<5} displacement {:>6.1} mm  lift {:>6.1} mm  epsilon {:<7} worst tracking {}",
                 t.object, t.grasp, if t.held { "held" } else { "FAIL" }, 1e3 * t.displacement, 1e3 * t.lift, eps, worst
-            );
+            )
+            .map_err(io)?;
             trials.push(t);
         }
     }
     if args.tracking {
-        return ExitCode::SUCCESS;
+        return Ok(());
     }
     let held = trials.iter().filter(|t| t.held).count();
-    println!("{held} of {} grasps held the object for 2 s after a 10 cm lift", trials.len());
-    if let Some(path) = &args.save_json
-        && let Err(e) = std::fs::write(path, serde_json::to_string_pretty(&trials).expect("plain values"))
-    {
-        eprintln!("synergrasp check: cannot write {}: {e}", path.display());
-        return ExitCode::FAILURE;
+    writeln!(w, "{held} of {} grasps held the object for 2 s after a 10 cm lift", trials.len()).map_err(io)?;
+    if let Some(path) = &args.save_json {
+        std::fs::write(path, serde_json::to_string_pretty(&trials).expect("plain values")).map_err(|e| format!("cannot write {}: {e}", path.display()))?;
     }
-    ExitCode::SUCCESS
+    Ok(())
 }

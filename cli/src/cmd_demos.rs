@@ -4,6 +4,7 @@
 //! normalisation) is [`synergrasp_policies::record::record_dataset`]; its module docs describe
 //! it. This command reads the options, shows the progress bars, writes the data set (.npz) and
 //! the summary, and prints the per-type table.
+use std::io::Write;
 use std::path::PathBuf;
 use std::process::ExitCode;
 use std::sync::Mutex;
@@ -19,16 +20,16 @@ pub struct DemosArgs {
     #[arg(long)]
     pub out: PathBuf,
     /// Seed of the whole data set.
-    #[arg(long, default_value_t = 0)]
+    #[arg(long, default_value_t = RecordConfig::default().seed)]
     pub seed: u64,
     /// Total number of grasps (default 466, the study's); the per-type quotas are scaled.
-    #[arg(long, default_value_t = 466)]
+    #[arg(long, default_value_t = RecordConfig::default().grasps)]
     pub grasps: usize,
     /// Pilot grasps per (object, grasp type) pair: a pair whose pilot grasps never hold is not recorded.
-    #[arg(long, default_value_t = 8)]
+    #[arg(long, default_value_t = RecordConfig::default().pilot)]
     pub pilot: usize,
     /// Attempts per type at most this times its quota (plus 8).
-    #[arg(long, default_value_t = 4)]
+    #[arg(long, default_value_t = RecordConfig::default().max_attempts_factor)]
     pub max_attempts_factor: usize,
     /// Fix max_force_n (N) instead of the largest measured force.
     #[arg(long)]
@@ -81,7 +82,7 @@ impl RecordProgress for Bars {
 
 /// Runs the subcommand.
 pub fn run(args: &DemosArgs) -> ExitCode {
-    match record(args) {
+    match execute(args, &mut std::io::stdout()) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
             eprintln!("synergrasp demos: {e}");
@@ -90,7 +91,9 @@ pub fn run(args: &DemosArgs) -> ExitCode {
     }
 }
 
-fn record(args: &DemosArgs) -> Result<(), String> {
+/// Records the data set of `args` and writes it; the table goes to `w`.
+pub fn execute(args: &DemosArgs, w: &mut dyn Write) -> Result<(), String> {
+    let io = |e: std::io::Error| format!("cannot print: {e}");
     if args.grasps == 0 {
         return Err("--grasps must be at least 1".into());
     }
@@ -118,12 +121,13 @@ fn record(args: &DemosArgs) -> Result<(), String> {
     let ds = &rec.dataset;
     ds.save(&args.out).map_err(|e| e.to_string())?;
     let s = &rec.summary;
-    println!("{:<20} {:>5} {:>8} {:>8} {:>7} {:>8}  objects", "grasp type", "quota", "recorded", "attempts", "dropped", "unstable");
+    writeln!(w, "{:<20} {:>5} {:>8} {:>8} {:>7} {:>8}  objects", "grasp type", "quota", "recorded", "attempts", "dropped", "unstable").map_err(io)?;
     for t in &s.types {
         let nh = if t.not_holding.is_empty() { String::new() } else { format!("  (not holding: {})", t.not_holding.join(", ")) };
-        println!("{:<20} {:>5} {:>8} {:>8} {:>7} {:>8}  {}{nh}", t.grasp, t.quota, t.recorded, t.attempts, t.dropped, t.unstable, t.objects.join(", "));
+        writeln!(w, "{:<20} {:>5} {:>8} {:>8} {:>7} {:>8}  {}{nh}", t.grasp, t.quota, t.recorded, t.attempts, t.dropped, t.unstable, t.objects.join(", ")).map_err(io)?;
     }
-    println!(
+    writeln!(
+        w,
         "{} grasps recorded, {} dropped (object not held; in {} of them the physics went unstable too); max_force_n {:.3} N; {} in {:.1} s",
         ds.len(),
         s.dropped,
@@ -131,9 +135,10 @@ fn record(args: &DemosArgs) -> Result<(), String> {
         s.max_force_n,
         args.out.display(),
         s.wall_s
-    );
+    )
+    .map_err(io)?;
     if !rec.not_recordable.is_empty() {
-        println!("not recordable (no afforded object holds in the pilot): {}", rec.not_recordable.join(", "));
+        writeln!(w, "not recordable (no afforded object holds in the pilot): {}", rec.not_recordable.join(", ")).map_err(io)?;
     }
     if let Some(p) = &args.save_summary {
         std::fs::write(p, serde_json::to_string_pretty(s).expect("plain values")).map_err(|e| format!("cannot write {}: {e}", p.display()))?;

@@ -3,15 +3,22 @@
 //! synergies, their evaluation (the paper's figures), the ablation over the action spaces, the
 //! speed figures, and `REPORT.md`.
 //!
-//! Each stage runs this same binary's subcommand; a stage whose command line and input files
-//! have not changed since its last run (`DIR/stages.json` keeps a sha256 of both per stage) and
-//! whose outputs exist is skipped.
-use std::collections::BTreeMap;
+//! Each stage calls its subcommand's function, as `synergrasp <command line> --force` would (the
+//! outputs are this folder's), its printout on stderr (stdout stays the report's path); a stage
+//! whose command line and input files have not changed since its last run and whose outputs
+//! exist is skipped ([`synergrasp_evaluation::stages`]).
 use std::path::{Path, PathBuf};
-use std::process::{Command, ExitCode};
+use std::process::ExitCode;
 use std::time::Instant;
 
-use sha2::{Digest, Sha256};
+use synergrasp_env::world::TRIAL_FORCE_N;
+use synergrasp_evaluation::bench::{BenchConfig, measure};
+use synergrasp_evaluation::report;
+use synergrasp_evaluation::stages::{Stage, run_stages};
+use synergrasp_synergies::DEFAULT_K;
+use synergrasp_synergies::dynamic::DynamicConfig;
+
+use crate::{cmd_ablate, cmd_check, cmd_demos, cmd_evaluate, cmd_train_dynamic};
 
 /// Arguments of `synergrasp reproduce`.
 #[derive(clap::Args, Debug)]
@@ -34,37 +41,6 @@ pub struct ReproduceArgs {
     pub update_readme: Option<PathBuf>,
 }
 
-struct Stage {
-    name: &'static str,
-    args: Vec<String>,
-    inputs: Vec<PathBuf>,
-    outputs: Vec<PathBuf>,
-    /// Where the stage's stdout goes, when it is the stage's result (JSON).
-    stdout: Option<PathBuf>,
-}
-
-fn file_sha(p: &Path) -> Result<String, String> {
-    let b = std::fs::read(p).map_err(|e| format!("cannot read {}: {e}", p.display()))?;
-    Ok(format!("{:x}", Sha256::digest(&b)))
-}
-
-fn stage_key(s: &Stage) -> Result<String, String> {
-    let mut h = Sha256::new();
-    h.update(env!("CARGO_PKG_VERSION"));
-    for a in &s.args {
-        h.update(a.as_bytes());
-        h.update([0]);
-    }
-    for i in &s.inputs {
-        h.update(file_sha(i)?.as_bytes());
-    }
-    // the binary itself: a rebuilt synergrasp may compute other results
-    if let Ok(exe) = std::env::current_exe() {
-        h.update(file_sha(&exe)?.as_bytes());
-    }
-    Ok(format!("{:x}", h.finalize()))
-}
-
 /// Runs the subcommand.
 pub fn run(args: &ReproduceArgs) -> ExitCode {
     match reproduce(args) {
@@ -76,6 +52,11 @@ pub fn run(args: &ReproduceArgs) -> ExitCode {
     }
 }
 
+fn stage<'a>(name: &'static str, command: &[&dyn AsRef<std::ffi::OsStr>], inputs: Vec<PathBuf>, outputs: Vec<PathBuf>, run: impl FnMut() -> Result<(), String> + 'a) -> Stage<'a> {
+    let command = command.iter().map(|a| a.as_ref().to_string_lossy().into_owned()).collect();
+    Stage { name, command, inputs, outputs, run: Box::new(run) }
+}
+
 fn reproduce(args: &ReproduceArgs) -> Result<(), String> {
     let out = &args.out;
     // the folder is reproduce's own (its stages.json says so): it replaces its stages' outputs
@@ -85,76 +66,9 @@ fn reproduce(args: &ReproduceArgs) -> Result<(), String> {
     })?;
     std::fs::create_dir_all(out).map_err(|e| format!("cannot create {}: {e}", out.display()))?;
     let p = |name: &str| out.join(name);
-    let s = |p: PathBuf| p.display().to_string();
     let (epochs, episodes, bench_episodes) = if args.quick { (100, 5, 5) } else { (1500, 20, 30) };
-    let stages = vec![
-        Stage { name: "world check", args: vec!["check".into(), "--save-json".into(), s(p("world_check.json"))], inputs: vec![], outputs: vec![p("world_check.json")], stdout: None },
-        Stage {
-            name: "demonstrations",
-            args: vec!["demos".into(), "--out".into(), s(p("demos.npz")), "--save-summary".into(), s(p("demos_summary.json"))],
-            inputs: vec![],
-            outputs: vec![p("demos.npz"), p("demos_summary.json")],
-            stdout: None,
-        },
-        Stage {
-            name: "dynamic synergies",
-            args: vec![
-                "train-dynamic".into(),
-                "--data".into(),
-                s(p("demos.npz")),
-                "--out".into(),
-                s(p("dynamic.safetensors")),
-                "--save-temporal".into(),
-                s(p("dynamic_temporal.safetensors")),
-                "--epochs-pretrain".into(),
-                epochs.to_string(),
-                "--epochs-full".into(),
-                epochs.to_string(),
-                "--save-json".into(),
-                s(p("dynamic.json")),
-            ],
-            inputs: vec![p("demos.npz")],
-            outputs: vec![p("dynamic.safetensors"), p("dynamic_temporal.safetensors"), p("dynamic.json")],
-            stdout: None,
-        },
-        Stage {
-            name: "evaluation",
-            args: vec![
-                "evaluate".into(),
-                "--data".into(),
-                s(p("demos.npz")),
-                "--out".into(),
-                s(p("evaluate.json")),
-                "--save-plots".into(),
-                s(p("plots")),
-                "--save-static-model".into(),
-                s(p("static.safetensors")),
-                "--dynamic".into(),
-                s(p("dynamic.safetensors")),
-                "--dynamic-temporal".into(),
-                s(p("dynamic_temporal.safetensors")),
-            ],
-            inputs: vec![p("demos.npz"), p("dynamic.safetensors"), p("dynamic_temporal.safetensors")],
-            outputs: vec![p("evaluate.json"), p("static.safetensors")],
-            stdout: None,
-        },
-        Stage {
-            name: "ablation",
-            args: vec!["ablate".into(), "--config".into(), s(p("ablation.toml")), "--out".into(), s(p("ablation"))],
-            inputs: vec![p("ablation.toml"), p("demos.npz"), p("static.safetensors"), p("dynamic.safetensors"), p("dynamic_temporal.safetensors")],
-            outputs: vec![p("ablation/ablation.json")],
-            stdout: None,
-        },
-        Stage {
-            name: "speed",
-            args: vec!["bench".into(), "--json".into(), "--episodes".into(), bench_episodes.to_string()],
-            inputs: vec![],
-            outputs: vec![p("bench.json")],
-            stdout: Some(p("bench.json")),
-        },
-    ];
     // the ablation runs on the models just made
-    let mut abl = crate::cmd_ablate::load_config(None)?;
+    let mut abl = cmd_ablate::load_config(None)?;
     abl.episodes = episodes;
     abl.data = p("demos.npz");
     abl.env.static_model = Some(p("static.safetensors"));
@@ -164,49 +78,67 @@ fn reproduce(args: &ReproduceArgs) -> Result<(), String> {
     if std::fs::read_to_string(p("ablation.toml")).ok().as_deref() != Some(text.as_str()) {
         std::fs::write(p("ablation.toml"), &text).map_err(|e| format!("cannot write ablation.toml: {e}"))?;
     }
-    let manifest_path = p("stages.json");
-    let mut manifest: BTreeMap<String, String> = std::fs::read_to_string(&manifest_path).ok().and_then(|t| serde_json::from_str(&t).ok()).unwrap_or_default();
-    let exe = std::env::current_exe().map_err(|e| format!("cannot find this program: {e}"))?;
-    let mut timings: Vec<(String, f64, bool)> = Vec::new();
+    let (demos, dynamic, temporal, stat) = (p("demos.npz"), p("dynamic.safetensors"), p("dynamic_temporal.safetensors"), p("static.safetensors"));
+    let err = &mut std::io::stderr();
+    let check = cmd_check::CheckArgs { target_force: TRIAL_FORCE_N, extensors: false, coactivation: Default::default(), object: None, save_json: Some(p("world_check.json")), force: true, tracking: false };
+    let d = synergrasp_policies::record::RecordConfig::default();
+    let demos_args = cmd_demos::DemosArgs { out: demos.clone(), seed: d.seed, grasps: d.grasps, pilot: d.pilot, max_attempts_factor: d.max_attempts_factor, max_force_n: None, config: None, save_summary: Some(p("demos_summary.json")), force: true, threads: None };
+    let c = DynamicConfig::default();
+    let train = cmd_train_dynamic::TrainDynamicArgs { data: demos.clone(), out: dynamic.clone(), epochs_pretrain: epochs, epochs_full: epochs, seed: c.seed, split_seed: c.split_seed, batch_size: c.batch_size, learning_rate: c.learning_rate, early_stopping: None, save_temporal: Some(temporal.clone()), save_json: Some(p("dynamic.json")), force: true };
+    let evaluate = cmd_evaluate::EvaluateArgs { data: demos.clone(), out: p("evaluate.json"), save_plots: Some(p("plots")), save_static_model: Some(stat.clone()), force: true, k: DEFAULT_K, seed: 0, dynamic: Some(dynamic.clone()), dynamic_temporal: Some(temporal.clone()) };
+    let ablate = cmd_ablate::AblateArgs { config: Some(p("ablation.toml")), out: p("ablation"), episodes: None, data: None, force: true };
+    let bench = BenchConfig { episodes: bench_episodes, ..BenchConfig::default() };
+    let e = epochs.to_string();
+    let mut stages = vec![
+        stage("world check", &[&"check", &"--save-json", &p("world_check.json")], vec![], vec![p("world_check.json")], || cmd_check::execute(&check, &mut std::io::stderr())),
+        stage("demonstrations", &[&"demos", &"--out", &demos, &"--save-summary", &p("demos_summary.json")], vec![], vec![demos.clone(), p("demos_summary.json")], || {
+            cmd_demos::execute(&demos_args, &mut std::io::stderr())
+        }),
+        stage(
+            "dynamic synergies",
+            &[&"train-dynamic", &"--data", &demos, &"--out", &dynamic, &"--save-temporal", &temporal, &"--epochs-pretrain", &e, &"--epochs-full", &e, &"--save-json", &p("dynamic.json")],
+            vec![demos.clone()],
+            vec![dynamic.clone(), temporal.clone(), p("dynamic.json")],
+            || cmd_train_dynamic::execute(&train, &mut std::io::stderr()),
+        ),
+        stage(
+            "evaluation",
+            &[&"evaluate", &"--data", &demos, &"--out", &p("evaluate.json"), &"--save-plots", &p("plots"), &"--save-static-model", &stat, &"--dynamic", &dynamic, &"--dynamic-temporal", &temporal],
+            vec![demos.clone(), dynamic.clone(), temporal.clone()],
+            vec![p("evaluate.json"), stat.clone()],
+            || cmd_evaluate::execute(&evaluate, &mut std::io::stderr()),
+        ),
+        stage(
+            "ablation",
+            &[&"ablate", &"--config", &p("ablation.toml"), &"--out", &p("ablation")],
+            vec![p("ablation.toml"), demos.clone(), stat.clone(), dynamic.clone(), temporal.clone()],
+            vec![p("ablation/ablation.json")],
+            || cmd_ablate::execute(&ablate, &mut std::io::stderr()),
+        ),
+        stage("speed", &[&"bench", &"--json", &"--episodes", &bench_episodes.to_string()], vec![], vec![p("bench.json")], || {
+            let r = measure(&bench).map_err(|e| e.to_string())?;
+            let path = p("bench.json");
+            std::fs::write(&path, serde_json::to_string_pretty(&r).expect("plain values") + "\n").map_err(|e| format!("cannot write {}: {e}", path.display()))
+        }),
+    ];
     let total = Instant::now();
-    for (i, st) in stages.iter().enumerate() {
-        let key = stage_key(st)?;
-        let fresh = st.outputs.iter().all(|o| o.exists()) && manifest.get(st.name) == Some(&key);
-        if fresh && !args.force {
-            eprintln!("[{}/{}] {}: up to date", i + 1, stages.len(), st.name);
-            timings.push((st.name.into(), 0.0, true));
-            continue;
-        }
-        eprintln!("[{}/{}] {}: synergrasp {}", i + 1, stages.len(), st.name, st.args.join(" "));
-        let t = Instant::now();
-        let mut cmd = Command::new(&exe);
-        cmd.args(&st.args);
-        if st.stdout.is_none() {
-            cmd.arg("--force"); // its outputs are this folder's, made by the last run of the stage
-        }
-        let status = if let Some(path) = &st.stdout {
-            let o = cmd.stderr(std::process::Stdio::inherit()).output().map_err(|e| format!("{}: {e}", st.name))?;
-            std::fs::write(path, &o.stdout).map_err(|e| format!("cannot write {}: {e}", path.display()))?;
-            o.status
-        } else {
-            // the stage's table goes to stderr too: stdout stays the report's
-            cmd.stdout(std::process::Stdio::from(std::io::stderr())).status().map_err(|e| format!("{}: {e}", st.name))?
-        };
-        if !status.success() {
-            return Err(format!("stage '{}' failed ({status}); its output is above", st.name));
-        }
-        manifest.insert(st.name.into(), stage_key(st)?);
-        std::fs::write(&manifest_path, serde_json::to_string_pretty(&manifest).expect("strings")).map_err(|e| format!("cannot write {}: {e}", manifest_path.display()))?;
-        timings.push((st.name.into(), t.elapsed().as_secs_f64(), false));
-    }
-    let report = crate::report::write(out, args.quick, &timings, total.elapsed().as_secs_f64())?;
+    let exe = std::env::current_exe().ok();
+    let timings = run_stages(out, &mut stages, args.force, env!("CARGO_PKG_VERSION"), exe.as_deref(), err)?;
+    drop(stages);
+    let report = report::write(out, args.quick, &timings, total.elapsed().as_secs_f64())?;
     if let Some(readme) = &args.update_readme {
-        let text = std::fs::read_to_string(readme).map_err(|e| format!("cannot read {}: {e}", readme.display()))?;
-        let section = crate::report::readme_section(&std::fs::read_to_string(&report).map_err(|e| format!("cannot read {}: {e}", report.display()))?);
-        let spliced = crate::report::splice_readme(&text, &section).map_err(|e| format!("{}: {e}", readme.display()))?;
-        std::fs::write(readme, spliced).map_err(|e| format!("cannot write {}: {e}", readme.display()))?;
-        eprintln!("results written into {}", readme.display());
+        update_readme(readme, &report)?;
     }
     println!("{}", report.display());
+    Ok(())
+}
+
+/// Replaces the results section of `readme` with the report's tables.
+fn update_readme(readme: &Path, report: &Path) -> Result<(), String> {
+    let text = std::fs::read_to_string(readme).map_err(|e| format!("cannot read {}: {e}", readme.display()))?;
+    let section = report::readme_section(&std::fs::read_to_string(report).map_err(|e| format!("cannot read {}: {e}", report.display()))?);
+    let spliced = report::splice_readme(&text, &section).map_err(|e| format!("{}: {e}", readme.display()))?;
+    std::fs::write(readme, spliced).map_err(|e| format!("cannot write {}: {e}", readme.display()))?;
+    eprintln!("results written into {}", readme.display());
     Ok(())
 }

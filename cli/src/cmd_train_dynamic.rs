@@ -1,6 +1,7 @@
 //! `synergrasp train-dynamic --data FILE.npz --out MODEL.safetensors [--save-temporal FILE]`: the
 //! dynamic synergies, and with `--save-temporal` their per-type GMR and pooled statistics in the latent
 //! space ([`DynamicTemporal`], default GMM and sampling settings) as a second file.
+use std::io::Write;
 use std::process::ExitCode;
 
 use indicatif::{ProgressBar, ProgressStyle};
@@ -57,22 +58,23 @@ pub struct TrainDynamicArgs {
 
 /// Runs the subcommand.
 pub fn run(args: &TrainDynamicArgs) -> ExitCode {
-    let fail = |e: &dyn std::fmt::Display| {
-        eprintln!("synergrasp train-dynamic: {e}");
-        ExitCode::from(2)
-    };
-    let ds = match Dataset::load(&args.data) {
-        Ok(d) => d,
-        Err(e) => return fail(&e),
-    };
-    let outputs = crate::output::Policy::new(args.force);
-    if let Err(e) = outputs
-        .file("--out", &args.out)
-        .and_then(|()| outputs.maybe_file("--save-temporal", args.save_temporal.as_ref()))
-        .and_then(|()| outputs.maybe_file("--save-json", args.save_json.as_ref()))
-    {
-        return fail(&e);
+    match execute(args, &mut std::io::stdout()) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("synergrasp train-dynamic: {e}");
+            ExitCode::from(2)
+        }
     }
+}
+
+/// Trains the model of `args` and writes it (and `--save-temporal`, `--save-json`); the summary
+/// goes to `w`.
+pub fn execute(args: &TrainDynamicArgs, w: &mut dyn Write) -> Result<(), String> {
+    let ds = Dataset::load(&args.data).map_err(|e| e.to_string())?;
+    let outputs = crate::output::Policy::new(args.force);
+    outputs.file("--out", &args.out)?;
+    outputs.maybe_file("--save-temporal", args.save_temporal.as_ref())?;
+    outputs.maybe_file("--save-json", args.save_json.as_ref())?;
     let cfg = DynamicConfig {
         epochs_pretrain: args.epochs_pretrain,
         epochs_full: args.epochs_full,
@@ -101,13 +103,8 @@ pub fn run(args: &TrainDynamicArgs) -> ExitCode {
         ));
     });
     bar.finish();
-    let model = match trained {
-        Ok(m) => m,
-        Err(e) => return fail(&e),
-    };
-    if let Err(e) = model.save(&args.out) {
-        return fail(&e);
-    }
+    let model = trained.map_err(|e| e.to_string())?;
+    model.save(&args.out).map_err(|e| e.to_string())?;
     let pick = |idx: &[usize]| idx.iter().map(|&i| ds.forces[i]).collect::<Vec<_>>();
     let mut report = serde_json::json!({
         "epochs": model.epochs_trained,
@@ -117,13 +114,8 @@ pub fn run(args: &TrainDynamicArgs) -> ExitCode {
         "tensors_sha256": model.tensors_sha256(),
     });
     if let Some(path) = &args.save_temporal {
-        let temporal = match DynamicTemporal::fit(&model, &ds, &GmmConfig::default(), &SampleConfig::default()) {
-            Ok(t) => t,
-            Err(e) => return fail(&e),
-        };
-        if let Err(e) = temporal.save(path) {
-            return fail(&e);
-        }
+        let temporal = DynamicTemporal::fit(&model, &ds, &GmmConfig::default(), &SampleConfig::default()).map_err(|e| e.to_string())?;
+        temporal.save(path).map_err(|e| e.to_string())?;
         report["temporal_grasp_types"] = temporal.types.len().into();
     }
     for (name, set) in [("train", pick(&model.split.train)), ("val", pick(&model.split.val)), ("test", pick(&model.split.test)), ("all", ds.forces.clone())] {
@@ -151,11 +143,9 @@ pub fn run(args: &TrainDynamicArgs) -> ExitCode {
         }
     }
     let text = serde_json::to_string_pretty(&report).expect("plain values");
-    println!("{text}");
-    if let Some(path) = &args.save_json
-        && let Err(e) = std::fs::write(path, text + "\n")
-    {
-        return fail(&format!("cannot write {}: {e}", path.display()));
+    writeln!(w, "{text}").map_err(|e| format!("cannot print: {e}"))?;
+    if let Some(path) = &args.save_json {
+        std::fs::write(path, text + "\n").map_err(|e| format!("cannot write {}: {e}", path.display()))?;
     }
-    ExitCode::SUCCESS
+    Ok(())
 }

@@ -16,13 +16,8 @@ mod cmd_reproduce;
 mod cmd_rollout;
 mod cmd_scene;
 mod cmd_train_dynamic;
-mod fonts;
-mod grasp_quality;
 mod mujoco_warnings;
 mod output;
-mod report;
-
-pub use fonts::plot_font;
 
 /// synergrasp: a grasping RL environment with a human-like hand acting in force synergy spaces.
 #[derive(Parser, Debug)]

@@ -85,14 +85,24 @@ impl Default for AblationConfig {
     }
 }
 
-/// A mean with its 95 % interval.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
+/// Reads an `f64` that JSON may hold as `null`: serde_json writes NaN and the infinities as
+/// `null`, so a NaN written (e.g. an [`Estimate`] of no values) reads back as NaN. A missing
+/// field is still an error.
+pub fn nan_if_null<'de, D: serde::Deserializer<'de>>(d: D) -> std::result::Result<f64, D::Error> {
+    Ok(Option::<f64>::deserialize(d)?.unwrap_or(f64::NAN))
+}
+
+/// A mean with its 95 % interval (NaN for no values; see [`nan_if_null`]).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct Estimate {
     /// The mean (or rate).
+    #[serde(deserialize_with = "nan_if_null")]
     pub mean: f64,
     /// Lower end of the 95 % interval.
+    #[serde(deserialize_with = "nan_if_null")]
     pub lo: f64,
     /// Upper end.
+    #[serde(deserialize_with = "nan_if_null")]
     pub hi: f64,
 }
 
@@ -124,7 +134,7 @@ impl Estimate {
 }
 
 /// One cell's results.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Cell {
     /// Space label.
     pub space: String,

@@ -40,7 +40,7 @@ use std::collections::HashMap;
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::Instant;
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 use synergrasp_env::World;
 use synergrasp_env::hand::HandSpec;
 use synergrasp_env::objects::objects;
@@ -115,7 +115,7 @@ pub fn mix(words: &[u64]) -> u64 {
 }
 
 /// Per-type counts of the recording.
-#[derive(Clone, Debug, Default, Serialize)]
+#[derive(Clone, Debug, Default, Serialize, Deserialize)]
 pub struct TypeSummary {
     /// Grasp type name.
     pub grasp: String,
@@ -138,7 +138,7 @@ pub struct TypeSummary {
 }
 
 /// What a recording did (`synergrasp demos --save-summary` writes it as JSON).
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct Summary {
     /// The seed.
     pub seed: u64,

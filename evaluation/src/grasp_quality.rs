@@ -1,4 +1,4 @@
-//! The paper's Fig. 11 for `synergrasp evaluate`: grasp quality (epsilon) of the demonstrated
+//! The paper's Fig. 11 of the evaluation: grasp quality (epsilon) of the demonstrated
 //! forces against the synergy-decoded ones, on the same final contacts of every grasp.
 //!
 //! # The forces on the contacts
@@ -39,11 +39,11 @@
 use std::collections::BTreeMap;
 
 use rayon::prelude::*;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 use synergrasp_env::objects::{ObjectSpec, objects};
 use synergrasp_env::quality::simox::{SimoxObject, SimoxParams};
 use synergrasp_env::quality::{Contact, QualityParams, QualitySolver};
-use synergrasp_policies::ablation::Estimate;
+use synergrasp_policies::ablation::{Estimate, nan_if_null};
 use synergrasp_synergies::dataset::Contact as DsContact;
 use synergrasp_synergies::taxonomy::grasp_by_feix_id;
 use synergrasp_synergies::{Dataset, NUM_CHANNELS, NUM_STEPS, Pattern};
@@ -57,15 +57,20 @@ pub const PAPER_DEMONSTRATED: f64 = 0.338;
 pub const PAPER_SYNERGY: f64 = 0.337;
 
 /// A mean with its 95 % interval and the fraction in force closure.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+/// (NaN for no grasps: written as `null` in JSON, read back as NaN.)
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Summary {
     /// Mean epsilon.
+    #[serde(deserialize_with = "nan_if_null")]
     pub mean: f64,
     /// Lower end of the 95 % interval of the mean.
+    #[serde(deserialize_with = "nan_if_null")]
     pub lo: f64,
     /// Upper end.
+    #[serde(deserialize_with = "nan_if_null")]
     pub hi: f64,
     /// Fraction of the grasps in force closure.
+    #[serde(deserialize_with = "nan_if_null")]
     pub force_closure: f64,
 }
 
@@ -78,7 +83,7 @@ impl Summary {
 }
 
 /// One grasp type's (or all grasps') figures: per variant, per mode.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Group {
     /// Grasps.
     pub n: usize,
@@ -89,7 +94,7 @@ pub struct Group {
 }
 
 /// The `grasp_quality` section of `synergrasp evaluate`'s JSON.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct GraspQualityReport {
     /// Grasps evaluated (with at least one final contact).
     pub num_grasps: usize,
@@ -281,34 +286,6 @@ pub fn evaluate(ds: &Dataset, decoded: &[(&str, &[Pattern])]) -> Result<Option<G
         overall,
         per_type,
     }))
-}
-
-/// Prints the table (simox and exact, per type and overall).
-pub fn print(r: &GraspQualityReport) {
-    for (mode, pick) in [("simox", true), ("exact", false)] {
-        println!("grasp quality (Fig. 11), epsilon in {mode} mode, mean [95 % interval] (force closure):");
-        print!("{:<20} {:>4}", "grasp type", "n");
-        for v in &r.variants {
-            print!(" {v:>30}");
-        }
-        println!();
-        let row = |name: &str, g: &Group| {
-            print!("{name:<20} {:>4}", g.n);
-            let m = if pick { &g.simox } else { &g.exact };
-            for v in &r.variants {
-                let s = &m[v];
-                print!(" {:>30}", format!("{:.4} [{:.4}, {:.4}] ({:.0} %)", s.mean, s.lo, s.hi, 100.0 * s.force_closure));
-            }
-            println!();
-        };
-        for (name, g) in &r.per_type {
-            row(name, g);
-        }
-        row("all", &r.overall);
-    }
-    for (v, k) in &r.contact_set_changed {
-        println!("{v}: changes which contacts carry force in {k} of {} grasps; mean |exact epsilon - demonstrated| {:.5}", r.num_grasps, r.exact_mean_abs_diff[v]);
-    }
 }
 
 #[cfg(test)]
