@@ -2,8 +2,8 @@
 use std::process::ExitCode;
 
 use indicatif::{ProgressBar, ProgressStyle};
-use serde::Serialize;
 use synergrasp_env::{ActionMode, ActionType, EnvConfig, GraspEnv};
+use synergrasp_policies::rollout::record_episodes;
 use synergrasp_policies::{Demonstrator, HumanPrior, Mlp, Policy, Random, Replay};
 use synergrasp_synergies::Dataset;
 
@@ -56,7 +56,6 @@ pub struct RolloutArgs {
     pub force: bool,
 }
 
-
 /// Builds a policy from its command-line name.
 pub fn make_policy(name: &str, seed: u64, data: &std::path::Path) -> Result<Box<dyn Policy>, String> {
     Ok(match name {
@@ -103,111 +102,36 @@ pub fn env_config(file: Option<&std::path::Path>, at: Option<ActionType>, mode: 
     Ok(cfg)
 }
 
-#[derive(Serialize)]
-struct StepRecord {
-    observation: Vec<f32>,
-    action: Vec<f32>,
-    reward: f64,
-    terminated: bool,
-    truncated: bool,
-    epsilon: f64,
-    is_success: bool,
-    /// The object's distance from its place in the palm at the lift's start (m; a hold stays
-    /// within the protocol's tolerance).
-    displacement_m: f64,
-}
-
-#[derive(Serialize)]
-struct EpisodeRecord {
-    seed: u64,
-    object: String,
-    grasp_type: String,
-    reset_observation: Vec<f32>,
-    steps: Vec<StepRecord>,
-}
-
 /// Runs the subcommand.
 pub fn run(args: &RolloutArgs) -> ExitCode {
-    let fail = |e: &dyn std::fmt::Display| {
-        eprintln!("synergrasp rollout: {e}");
-        ExitCode::from(2)
-    };
-    let cfg = match env_config(args.config.as_deref(), args.action_type, args.action_mode, args.synergies, &args.object, &args.grasp_type) {
-        Ok(c) => c,
-        Err(e) => return fail(&e),
-    };
-    let mut env = match GraspEnv::new(cfg) {
-        Ok(e) => e,
-        Err(e) => return fail(&e),
-    };
-    let mut policy = match make_policy(&args.policy, args.seed, &args.data) {
-        Ok(p) => p,
-        Err(e) => return fail(&e),
-    };
-    if let Err(e) = crate::output::Policy::new(args.force).maybe_file("--save-trajectory", args.save_trajectory.as_ref()) {
-        return fail(&e);
+    match execute(args) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("synergrasp rollout: {e}");
+            ExitCode::from(2)
+        }
     }
+}
+
+fn execute(args: &RolloutArgs) -> Result<(), String> {
+    let cfg = env_config(args.config.as_deref(), args.action_type, args.action_mode, args.synergies, &args.object, &args.grasp_type)?;
+    let mut env = GraspEnv::new(cfg).map_err(|e| e.to_string())?;
+    let mut policy = make_policy(&args.policy, args.seed, &args.data)?;
+    crate::output::Policy::new(args.force).maybe_file("--save-trajectory", args.save_trajectory.as_ref())?;
     let bar = ProgressBar::new(args.episodes as u64);
     bar.set_style(ProgressStyle::with_template("{bar:30} {pos}/{len} episodes {elapsed_precise} eta {eta}").expect("valid template"));
     let report = if let Some(path) = &args.save_trajectory {
         // the same episodes as `rollout`, recorded
-        let mut episodes = Vec::new();
-        let mut action = vec![0.0f32; env.action_dim()];
-        for e in 0..args.episodes {
-            let seed = args.seed.wrapping_add(e as u64);
-            let obs0 = match env.reset(Some(seed)) {
-                Ok(o) => o.to_vec(),
-                Err(e) => return fail(&e),
-            };
-            if let Err(e) = policy.reset(&env) {
-                return fail(&e);
-            }
-            let mut rec = EpisodeRecord { seed, object: env.info().object.into(), grasp_type: env.info().grasp_type.into(), reset_observation: obs0, steps: Vec::new() };
-            loop {
-                let obs = env.observation().to_vec();
-                if let Err(e) = policy.act(&env, &obs, &mut action) {
-                    return fail(&e);
-                }
-                let s = match env.step(&action) {
-                    Ok(s) => s,
-                    Err(e) => return fail(&e),
-                };
-                let i = env.info();
-                rec.steps.push(StepRecord {
-                    observation: env.observation().to_vec(),
-                    action: action.clone(),
-                    reward: s.reward,
-                    terminated: s.terminated,
-                    truncated: s.truncated,
-                    epsilon: i.epsilon,
-                    is_success: i.is_success,
-                    displacement_m: i.displacement_m,
-                });
-                if s.terminated || s.truncated {
-                    break;
-                }
-            }
-            episodes.push(rec);
-            bar.inc(1);
-        }
-        let text = serde_json::to_string(&episodes).expect("plain values");
-        if let Err(e) = std::fs::write(path, text) {
-            return fail(&format!("cannot write {}: {e}", path.display()));
-        }
+        let episodes = record_episodes(&mut env, policy.as_mut(), args.episodes, args.seed, |n| bar.set_position(n as u64)).map_err(|e| e.to_string())?;
+        std::fs::write(path, serde_json::to_string(&episodes).expect("plain values")).map_err(|e| format!("cannot write {}: {e}", path.display()))?;
         // the report from the same episodes: a fresh policy, as the recorded one started
-        let mut policy = match make_policy(&args.policy, args.seed, &args.data) {
-            Ok(p) => p,
-            Err(e) => return fail(&e),
-        };
+        let mut policy = make_policy(&args.policy, args.seed, &args.data)?;
         synergrasp_policies::rollout(&mut env, policy.as_mut(), args.episodes, args.seed, |_| {})
     } else {
         synergrasp_policies::rollout(&mut env, policy.as_mut(), args.episodes, args.seed, |n| bar.set_position(n as u64))
     };
     bar.finish_and_clear();
-    let report = match report {
-        Ok(r) => r,
-        Err(e) => return fail(&e),
-    };
+    let report = report.map_err(|e| e.to_string())?;
     if args.json {
         println!("{}", serde_json::to_string_pretty(&report).expect("plain values"));
     } else {
@@ -226,5 +150,5 @@ pub fn run(args: &RolloutArgs) -> ExitCode {
             report.steps_per_s
         );
     }
-    ExitCode::SUCCESS
+    Ok(())
 }

@@ -1,15 +1,14 @@
 //! `synergrasp train-dynamic --data FILE.npz --out MODEL.safetensors [--save-temporal FILE]`: the
 //! dynamic synergies, and with `--save-temporal` their per-type GMR and pooled statistics in the latent
-//! space ([`DynamicTemporal`], default GMM and sampling settings) as a second file.
+//! space ([`DynamicTemporal`], default GMM and sampling settings) as a second file; the summary
+//! is [`synergrasp_evaluation::training_summary`].
 use std::io::Write;
 use std::process::ExitCode;
 
 use indicatif::{ProgressBar, ProgressStyle};
-use synergrasp_synergies::dynamic::temporal::final_latents;
-use synergrasp_synergies::dynamic::{DynamicConfig, DynamicModel, DynamicTemporal, LATENT};
+use synergrasp_synergies::Dataset;
+use synergrasp_synergies::dynamic::{DynamicConfig, DynamicModel, DynamicTemporal};
 use synergrasp_synergies::gmm::{GmmConfig, SampleConfig};
-use synergrasp_synergies::metrics::separation_accuracy;
-use synergrasp_synergies::{DEFAULT_K, Dataset, NUM_STEPS, Pca};
 
 /// Arguments of `synergrasp train-dynamic`.
 #[derive(clap::Args, Debug)]
@@ -105,43 +104,13 @@ pub fn execute(args: &TrainDynamicArgs, w: &mut dyn Write) -> Result<(), String>
     bar.finish();
     let model = trained.map_err(|e| e.to_string())?;
     model.save(&args.out).map_err(|e| e.to_string())?;
-    let pick = |idx: &[usize]| idx.iter().map(|&i| ds.forces[i]).collect::<Vec<_>>();
-    let mut report = serde_json::json!({
-        "epochs": model.epochs_trained,
-        "grasps": ds.len(),
-        "max_force_n": ds.max_force_n,
-        "dataset_hash": model.dataset_hash,
-        "tensors_sha256": model.tensors_sha256(),
-    });
+    let mut temporal_types = None;
     if let Some(path) = &args.save_temporal {
         let temporal = DynamicTemporal::fit(&model, &ds, &GmmConfig::default(), &SampleConfig::default()).map_err(|e| e.to_string())?;
         temporal.save(path).map_err(|e| e.to_string())?;
-        report["temporal_grasp_types"] = temporal.types.len().into();
+        temporal_types = Some(temporal.types.len());
     }
-    for (name, set) in [("train", pick(&model.split.train)), ("val", pick(&model.split.val)), ("test", pick(&model.split.test)), ("all", ds.forces.clone())] {
-        let r = model.reconstruction_rmse(&set);
-        report[format!("rmse_pct_{name}")] = (100.0 * r).into();
-        report[format!("rmse_n_{name}")] = (r * ds.max_force_n).into();
-    }
-    // grasp-type separation (leave-one-out nearest centroid) of the final latent state, against
-    // that of the final frame's static synergies
-    let dynamic = separation_accuracy(&final_latents(&model, &ds.forces), LATENT, &ds.grasp_type);
-    let pca = Pca::fit_dataset(&ds, DEFAULT_K);
-    if let (Ok(dynamic), Ok(pca)) = (dynamic, pca) {
-        let mut s = vec![0.0f32; DEFAULT_K];
-        let feats: Vec<f64> = ds
-            .forces
-            .iter()
-            .flat_map(|p| {
-                pca.encode_into(&p[NUM_STEPS - 1], &mut s);
-                s.iter().map(|&v| v as f64).collect::<Vec<_>>()
-            })
-            .collect();
-        report["separation_accuracy_dynamic"] = dynamic.into();
-        if let Ok(st) = separation_accuracy(&feats, DEFAULT_K, &ds.grasp_type) {
-            report["separation_accuracy_static"] = st.into();
-        }
-    }
+    let report = synergrasp_evaluation::training_summary(&model, &ds, temporal_types);
     let text = serde_json::to_string_pretty(&report).expect("plain values");
     writeln!(w, "{text}").map_err(|e| format!("cannot print: {e}"))?;
     if let Some(path) = &args.save_json {

@@ -20,7 +20,7 @@
 //! 2. [`Evaluation::save_plots`] draws the paper's Figs. 2, 3, 6-9 and 11 as PNG files
 //!    ([`plots`]); [`evaluation_text`] is the summary `synergrasp evaluate` prints.
 //! 3. [`bench::measure`] measures the environment's speed against raw MuJoCo ([`BenchReport`]).
-//! 4. [`write_ablation`] writes the files of an ablation run (CSV, JSON, markdown, plots).
+//! 4. [`training_summary`] is the summary of a dynamic model's training; [`write_ablation`] writes the files of an ablation run (CSV, JSON, markdown, plots).
 //! 5. [`report::write`] reads the results of a `synergrasp reproduce` folder into their typed
 //!    structs ([`report::ReportInputs`]: a missing field is an error naming the file, a renamed
 //!    one a compile error here) and writes `REPORT.md`; [`stages::run_stages`] runs the
@@ -41,6 +41,7 @@ pub mod report;
 pub mod stages;
 mod static_figures;
 mod summary;
+mod training;
 
 pub use ablation::write_ablation;
 pub use bench::{BenchConfig, BenchReport};
@@ -48,3 +49,4 @@ pub use evaluate::{EvaluateConfig, Evaluation, evaluate};
 pub use figures::{DynamicReport, EvaluationReport, PairError, PairMeansReport, RecordingReport, RecordingType, StaticReport, TypeError};
 pub use grasp_quality::GraspQualityReport;
 pub use summary::{evaluation_text, grasp_quality_text};
+pub use training::{TrainingSummary, training_summary};

@@ -114,3 +114,75 @@ pub fn rollout(env: &mut GraspEnv, policy: &mut dyn Policy, episodes: usize, see
         per_scenario: per_scen,
     })
 }
+
+/// One step of a recorded episode ([`record_episodes`]).
+#[derive(Clone, Debug, Serialize)]
+pub struct StepRecord {
+    /// The observation after the step.
+    pub observation: Vec<f32>,
+    /// The action.
+    pub action: Vec<f32>,
+    /// The reward.
+    pub reward: f64,
+    /// Whether the episode ended (dropped).
+    pub terminated: bool,
+    /// Whether it reached its last step.
+    pub truncated: bool,
+    /// The info's epsilon.
+    pub epsilon: f64,
+    /// The info's is_success.
+    pub is_success: bool,
+    /// The object's distance from its place in the palm at the lift's start (m; a hold stays
+    /// within the protocol's tolerance).
+    pub displacement_m: f64,
+}
+
+/// A recorded episode: its seed, scenario, reset observation and every step.
+#[derive(Clone, Debug, Serialize)]
+pub struct EpisodeRecord {
+    /// The reset seed.
+    pub seed: u64,
+    /// Object name.
+    pub object: String,
+    /// Grasp type name.
+    pub grasp_type: String,
+    /// The observation after the reset.
+    pub reset_observation: Vec<f32>,
+    /// The steps.
+    pub steps: Vec<StepRecord>,
+}
+
+/// Runs `episodes` episodes of `policy` (episode e reset with `seed` + e, as [`rollout`] does)
+/// and records every step; `progress` is called with the episodes done.
+pub fn record_episodes(env: &mut GraspEnv, policy: &mut dyn Policy, episodes: usize, seed: u64, mut progress: impl FnMut(usize)) -> Result<Vec<EpisodeRecord>> {
+    let mut out = Vec::new();
+    let mut action = vec![0.0f32; env.action_dim()];
+    for e in 0..episodes {
+        let seed = seed.wrapping_add(e as u64);
+        let obs0 = env.reset(Some(seed))?.to_vec();
+        policy.reset(env)?;
+        let mut rec = EpisodeRecord { seed, object: env.info().object.into(), grasp_type: env.info().grasp_type.into(), reset_observation: obs0, steps: Vec::new() };
+        loop {
+            let obs = env.observation().to_vec();
+            policy.act(env, &obs, &mut action)?;
+            let s = env.step(&action)?;
+            let i = env.info();
+            rec.steps.push(StepRecord {
+                observation: env.observation().to_vec(),
+                action: action.clone(),
+                reward: s.reward,
+                terminated: s.terminated,
+                truncated: s.truncated,
+                epsilon: i.epsilon,
+                is_success: i.is_success,
+                displacement_m: i.displacement_m,
+            });
+            if s.terminated || s.truncated {
+                break;
+            }
+        }
+        out.push(rec);
+        progress(e + 1);
+    }
+    Ok(out)
+}
