@@ -24,6 +24,8 @@ use pyo3::types::{PyDict, PyList, PyString, PyType};
 use pyo3::intern;
 use synergrasp_env::{EnvConfig, EnvError, StepInfo};
 
+mod evaluation;
+
 /// The Python exception class of each `EnvError` variant (attribute names in `synergrasp.errors`).
 fn error_class_name(e: &EnvError) -> &'static str {
     match e {
@@ -588,6 +590,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<VecEnv>()?;
     m.add_function(wrap_pyfunction!(default_config_json, m)?)?;
     m.add_function(wrap_pyfunction!(validate_config, m)?)?;
+    m.add_function(wrap_pyfunction!(evaluation::evaluate_json, m)?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     // the shipped assets this module embeds, in the checkout it was built from: no command writes there
     m.add("SHIPPED_ASSETS_DIR", concat!(env!("CARGO_MANIFEST_DIR"), "/../env/assets"))?;

@@ -8,6 +8,8 @@
 - :class:`GraspVectorEnv`: the same batch as a Gymnasium ``VectorEnv`` (SAME_STEP autoreset);
   ``gymnasium.make_vec("synergrasp/Grasp-v0", n)`` builds it.
 - The exceptions of :mod:`synergrasp.errors`, all subclasses of :class:`SynergraspError`.
+- :mod:`synergrasp.evaluation`: the evaluation of a demonstration data set (the paper's figures),
+  as ``synergrasp evaluate`` computes it.
 - :func:`mujoco_warnings`: MuJoCo's warnings, which importing synergrasp collects instead of
   letting MuJoCo print each one and append it to ``MUJOCO_LOG.TXT`` in the working directory.
 
@@ -49,6 +51,7 @@ from .errors import (
     UnknownObjectError,
 )
 from .vector import GraspVectorEnv
+from . import evaluation
 
 if TYPE_CHECKING:
     from .sb3 import SynergraspVecEnv
@@ -91,6 +94,7 @@ __all__ = [
     "NeedsResetError",
     "PanicException",
     "mujoco_warnings",
+    "evaluation",
 ]
 
 

@@ -24,6 +24,12 @@ def validate_config(config_json: str) -> None:
 def mujoco_warnings() -> list[tuple[str, int]]:
     """MuJoCo's warnings since import, (kind, count), most frequent first."""
 
+def evaluate_json(
+    data_path: str, k: int, seed: int, dynamic: str | None = None, dynamic_temporal: str | None = None
+) -> str:
+    """``synergrasp evaluate --out`` JSON of a data set, GIL released; ValueError on bad inputs
+    (see ``synergrasp.evaluation.evaluate``)."""
+
 class Env:
     """One Rust ``GraspEnv``."""
 
