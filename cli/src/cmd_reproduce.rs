@@ -7,7 +7,7 @@
 //! outputs are this folder's), its printout on stderr (stdout stays the report's path); a stage
 //! whose command line and input files have not changed since its last run and whose outputs
 //! exist is skipped ([`synergrasp_evaluation::stages`]).
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::process::ExitCode;
 use std::time::Instant;
 
@@ -127,18 +127,9 @@ fn reproduce(args: &ReproduceArgs) -> Result<(), String> {
     drop(stages);
     let report = report::write(out, args.quick, &timings, total.elapsed().as_secs_f64())?;
     if let Some(readme) = &args.update_readme {
-        update_readme(readme, &report)?;
+        report::update_readme(readme, &report)?;
+        eprintln!("results written into {}", readme.display());
     }
     println!("{}", report.display());
-    Ok(())
-}
-
-/// Replaces the results section of `readme` with the report's tables.
-fn update_readme(readme: &Path, report: &Path) -> Result<(), String> {
-    let text = std::fs::read_to_string(readme).map_err(|e| format!("cannot read {}: {e}", readme.display()))?;
-    let section = report::readme_section(&std::fs::read_to_string(report).map_err(|e| format!("cannot read {}: {e}", report.display()))?);
-    let spliced = report::splice_readme(&text, &section).map_err(|e| format!("{}: {e}", readme.display()))?;
-    std::fs::write(readme, spliced).map_err(|e| format!("cannot write {}: {e}", readme.display()))?;
-    eprintln!("results written into {}", readme.display());
     Ok(())
 }

@@ -1,8 +1,8 @@
 //! The figures of the data-set evaluation, as typed results ([`EvaluationReport`] is the JSON
 //! that `synergrasp evaluate --out` writes and `REPORT.md` is made from): the static synergy
-//! model (PCA + per-type GMM/GMR) fitted to a data set, with PNG plots of the paper's Figs. 2, 3, 8 and 9a; given a
-//! dynamic model (`--dynamic`, and its per-type models `--dynamic-temporal`), also the dynamic
-//! model's figures and the plots of Figs. 6, 7, 8 (static vs dynamic) and 9b.
+//! model (PCA + per-type GMM/GMR) fitted to a data set, with PNG plots of the paper's Figs. 2, 3,
+//! 8 and 9a; given a dynamic model (`--dynamic`, and its per-type models `--dynamic-temporal`),
+//! also the dynamic model's figures and the plots of Figs. 6, 7, 8 (static vs dynamic) and 9b.
 //!
 //! JSON: `{"static": {"k", "rmse_n", "rmse_pct", "explained_variance": [18 ratios],
 //! "cumulative_explained_variance": [18], "components_95", "num_grasps", "max_force_n",
@@ -45,7 +45,8 @@
 //! Plots of Fig. 11: `fig11_grasp_quality_simox.png` and `fig11b_grasp_quality_exact.png`.
 //!
 //! `separation_accuracy`: leave-one-out nearest-centroid accuracy of the grasp type from the
-//! final state ([`synergrasp_synergies::metrics::separation_accuracy`]): static, the final frame's k synergies; dynamic, the
+//! final state ([`synergrasp_synergies::metrics::separation_accuracy`]): static, the final
+//! frame's k synergies; dynamic, the final latent mean.
 use std::collections::BTreeMap;
 
 use serde::{Deserialize, Serialize};

@@ -14,7 +14,7 @@ mod inputs;
 mod readme;
 
 pub use inputs::{ReportInputs, WorldCheckPair, load_json};
-pub use readme::{README_BEGIN, README_END, readme_section, splice_readme};
+pub use readme::{README_BEGIN, README_END, readme_section, splice_readme, update_readme};
 
 /// One stage's line of the report's timing table.
 #[derive(Clone, Debug, PartialEq)]

@@ -1,5 +1,6 @@
 //! The README's results section, made from `REPORT.md` and spliced between the README's markers
 //! (`synergrasp reproduce --update-readme`).
+use std::path::Path;
 
 /// First line of the README's generated results section.
 pub const README_BEGIN: &str = "<!-- results: written by `synergrasp reproduce --update-readme README.md` from results/REPORT.md; edits here are overwritten -->";
@@ -44,6 +45,15 @@ pub fn splice_readme(readme: &str, section: &str) -> Result<String, String> {
     let begin = readme.find(README_BEGIN).ok_or_else(|| missing(README_BEGIN))?;
     let end = readme[begin..].find(README_END).map(|i| begin + i).ok_or_else(|| missing(README_END))?;
     Ok(format!("{}{README_BEGIN}\n\n{section}\n\n{}", &readme[..begin], &readme[end..]))
+}
+
+/// Replaces the results section of the README `readme` with the tables of the report `report`
+/// ([`readme_section`], [`splice_readme`]); the rest of the file is kept.
+pub fn update_readme(readme: &Path, report: &Path) -> Result<(), String> {
+    let text = std::fs::read_to_string(readme).map_err(|e| format!("cannot read {}: {e}", readme.display()))?;
+    let section = readme_section(&std::fs::read_to_string(report).map_err(|e| format!("cannot read {}: {e}", report.display()))?);
+    let spliced = splice_readme(&text, &section).map_err(|e| format!("{}: {e}", readme.display()))?;
+    std::fs::write(readme, spliced).map_err(|e| format!("cannot write {}: {e}", readme.display()))
 }
 
 #[cfg(test)]
