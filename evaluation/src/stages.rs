@@ -72,3 +72,46 @@ pub fn run_stages(out: &Path, stages: &mut [Stage<'_>], force: bool, version: &s
     }
     Ok(timings)
 }
+
+#[cfg(test)]
+mod tests {
+    use std::cell::Cell;
+
+    use super::*;
+
+    #[test]
+    fn a_stage_runs_again_only_when_its_inputs_change_or_its_outputs_are_missing_or_forced() {
+        let dir = std::env::temp_dir().join(format!("synergrasp-stages-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let (input, output) = (dir.join("in.txt"), dir.join("out.txt"));
+        std::fs::write(&input, "a").unwrap();
+        let runs = Cell::new(0);
+        let go = |force: bool| {
+            let mut stages = vec![Stage {
+                name: "copy",
+                command: vec!["copy".into()],
+                inputs: vec![input.clone()],
+                outputs: vec![output.clone()],
+                run: Box::new(|| {
+                    runs.set(runs.get() + 1);
+                    std::fs::copy(&input, &output).map(|_| ()).map_err(|e| e.to_string())
+                }),
+            }];
+            run_stages(&dir, &mut stages, force, "0", None, &mut std::io::sink()).unwrap()
+        };
+        assert!(!go(false)[0].skipped);
+        let t = go(false);
+        assert!(t[0].skipped && t[0].seconds == 0.0 && runs.get() == 1, "up to date: skipped");
+        std::fs::write(&input, "b").unwrap();
+        go(false);
+        assert_eq!(runs.get(), 2, "a changed input runs it again");
+        std::fs::remove_file(&output).unwrap();
+        go(false);
+        assert_eq!(runs.get(), 3, "a missing output runs it again");
+        go(true);
+        assert_eq!(runs.get(), 4, "--force runs it again");
+        let manifest: BTreeMap<String, String> = serde_json::from_str(&std::fs::read_to_string(dir.join("stages.json")).unwrap()).unwrap();
+        assert!(manifest.contains_key("copy"));
+        std::fs::remove_dir_all(&dir).ok();
+    }
+}
