@@ -5,7 +5,7 @@
 //!   (the scripted demonstrator, raw space);
 //! - [`mlp`]: [`Mlp`], a stable-baselines3 actor exported to safetensors;
 //! - [`demonstrator`]: the scripted, human-like demonstrator that records the data set;
-//! - [`rollout`]: episodes of a policy and their figures;
+//! - [`rollout`](mod@rollout): episodes of a policy and their figures;
 //! - [`ablation`]: action spaces x modes x policies x grasp types, with confidence intervals.
 
 pub mod ablation;

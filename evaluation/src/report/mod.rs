@@ -1,6 +1,6 @@
 //! `REPORT.md` of `synergrasp reproduce`, written from the stages' results (no figure is copied
 //! by hand, so the report cannot drift from the results): [`ReportInputs`] reads them, typed, from
-//! the folder's JSON files; [`render`] writes the report's text; [`write`] does both. The README's
+//! the folder's JSON files; [`render`] writes the report's text; [`write()`] does both. The README's
 //! results section is made from the report ([`readme_section`], [`splice_readme`]).
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
