@@ -25,6 +25,7 @@ use pyo3::intern;
 use synergrasp_env::{EnvConfig, EnvError, StepInfo};
 
 mod quality;
+mod evaluation;
 
 /// The Python exception class of each `EnvError` variant (attribute names in `synergrasp.errors`).
 fn error_class_name(e: &EnvError) -> &'static str {
@@ -591,6 +592,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(default_config_json, m)?)?;
     m.add_function(wrap_pyfunction!(validate_config, m)?)?;
     quality::register(m)?;
+    m.add_function(wrap_pyfunction!(evaluation::evaluate_json, m)?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     // the shipped assets this module embeds, in the checkout it was built from: no command writes there
     m.add("SHIPPED_ASSETS_DIR", concat!(env!("CARGO_MANIFEST_DIR"), "/../env/assets"))?;

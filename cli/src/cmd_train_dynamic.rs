@@ -1,14 +1,14 @@
 //! `synergrasp train-dynamic --data FILE.npz --out MODEL.safetensors [--save-temporal FILE]`: the
 //! dynamic synergies, and with `--save-temporal` their per-type GMR and pooled statistics in the latent
-//! space ([`DynamicTemporal`], default GMM and sampling settings) as a second file.
+//! space ([`DynamicTemporal`], default GMM and sampling settings) as a second file; the summary
+//! is [`synergrasp_evaluation::training_summary`].
+use std::io::Write;
 use std::process::ExitCode;
 
 use indicatif::{ProgressBar, ProgressStyle};
-use synergrasp_synergies::dynamic::temporal::final_latents;
-use synergrasp_synergies::dynamic::{DynamicConfig, DynamicModel, DynamicTemporal, LATENT};
+use synergrasp_synergies::Dataset;
+use synergrasp_synergies::dynamic::{DynamicConfig, DynamicModel, DynamicTemporal};
 use synergrasp_synergies::gmm::{GmmConfig, SampleConfig};
-use synergrasp_synergies::metrics::separation_accuracy;
-use synergrasp_synergies::{DEFAULT_K, Dataset, NUM_STEPS, Pca};
 
 /// Arguments of `synergrasp train-dynamic`.
 #[derive(clap::Args, Debug)]
@@ -57,22 +57,23 @@ pub struct TrainDynamicArgs {
 
 /// Runs the subcommand.
 pub fn run(args: &TrainDynamicArgs) -> ExitCode {
-    let fail = |e: &dyn std::fmt::Display| {
-        eprintln!("synergrasp train-dynamic: {e}");
-        ExitCode::from(2)
-    };
-    let ds = match Dataset::load(&args.data) {
-        Ok(d) => d,
-        Err(e) => return fail(&e),
-    };
-    let outputs = crate::output::Policy::new(args.force);
-    if let Err(e) = outputs
-        .file("--out", &args.out)
-        .and_then(|()| outputs.maybe_file("--save-temporal", args.save_temporal.as_ref()))
-        .and_then(|()| outputs.maybe_file("--save-json", args.save_json.as_ref()))
-    {
-        return fail(&e);
+    match execute(args, &mut std::io::stdout()) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("synergrasp train-dynamic: {e}");
+            ExitCode::from(2)
+        }
     }
+}
+
+/// Trains the model of `args` and writes it (and `--save-temporal`, `--save-json`); the summary
+/// goes to `w`.
+pub fn execute(args: &TrainDynamicArgs, w: &mut dyn Write) -> Result<(), String> {
+    let ds = Dataset::load(&args.data).map_err(|e| e.to_string())?;
+    let outputs = crate::output::Policy::new(args.force);
+    outputs.file("--out", &args.out)?;
+    outputs.maybe_file("--save-temporal", args.save_temporal.as_ref())?;
+    outputs.maybe_file("--save-json", args.save_json.as_ref())?;
     let cfg = DynamicConfig {
         epochs_pretrain: args.epochs_pretrain,
         epochs_full: args.epochs_full,
@@ -101,61 +102,19 @@ pub fn run(args: &TrainDynamicArgs) -> ExitCode {
         ));
     });
     bar.finish();
-    let model = match trained {
-        Ok(m) => m,
-        Err(e) => return fail(&e),
-    };
-    if let Err(e) = model.save(&args.out) {
-        return fail(&e);
-    }
-    let pick = |idx: &[usize]| idx.iter().map(|&i| ds.forces[i]).collect::<Vec<_>>();
-    let mut report = serde_json::json!({
-        "epochs": model.epochs_trained,
-        "grasps": ds.len(),
-        "max_force_n": ds.max_force_n,
-        "dataset_hash": model.dataset_hash,
-        "tensors_sha256": model.tensors_sha256(),
-    });
+    let model = trained.map_err(|e| e.to_string())?;
+    model.save(&args.out).map_err(|e| e.to_string())?;
+    let mut temporal_types = None;
     if let Some(path) = &args.save_temporal {
-        let temporal = match DynamicTemporal::fit(&model, &ds, &GmmConfig::default(), &SampleConfig::default()) {
-            Ok(t) => t,
-            Err(e) => return fail(&e),
-        };
-        if let Err(e) = temporal.save(path) {
-            return fail(&e);
-        }
-        report["temporal_grasp_types"] = temporal.types.len().into();
+        let temporal = DynamicTemporal::fit(&model, &ds, &GmmConfig::default(), &SampleConfig::default()).map_err(|e| e.to_string())?;
+        temporal.save(path).map_err(|e| e.to_string())?;
+        temporal_types = Some(temporal.types.len());
     }
-    for (name, set) in [("train", pick(&model.split.train)), ("val", pick(&model.split.val)), ("test", pick(&model.split.test)), ("all", ds.forces.clone())] {
-        let r = model.reconstruction_rmse(&set);
-        report[format!("rmse_pct_{name}")] = (100.0 * r).into();
-        report[format!("rmse_n_{name}")] = (r * ds.max_force_n).into();
-    }
-    // grasp-type separation (leave-one-out nearest centroid) of the final latent state, against
-    // that of the final frame's static synergies
-    let dynamic = separation_accuracy(&final_latents(&model, &ds.forces), LATENT, &ds.grasp_type);
-    let pca = Pca::fit_dataset(&ds, DEFAULT_K);
-    if let (Ok(dynamic), Ok(pca)) = (dynamic, pca) {
-        let mut s = vec![0.0f32; DEFAULT_K];
-        let feats: Vec<f64> = ds
-            .forces
-            .iter()
-            .flat_map(|p| {
-                pca.encode_into(&p[NUM_STEPS - 1], &mut s);
-                s.iter().map(|&v| v as f64).collect::<Vec<_>>()
-            })
-            .collect();
-        report["separation_accuracy_dynamic"] = dynamic.into();
-        if let Ok(st) = separation_accuracy(&feats, DEFAULT_K, &ds.grasp_type) {
-            report["separation_accuracy_static"] = st.into();
-        }
-    }
+    let report = synergrasp_evaluation::training_summary(&model, &ds, temporal_types);
     let text = serde_json::to_string_pretty(&report).expect("plain values");
-    println!("{text}");
-    if let Some(path) = &args.save_json
-        && let Err(e) = std::fs::write(path, text + "\n")
-    {
-        return fail(&format!("cannot write {}: {e}", path.display()));
+    writeln!(w, "{text}").map_err(|e| format!("cannot print: {e}"))?;
+    if let Some(path) = &args.save_json {
+        std::fs::write(path, text + "\n").map_err(|e| format!("cannot write {}: {e}", path.display()))?;
     }
-    ExitCode::SUCCESS
+    Ok(())
 }

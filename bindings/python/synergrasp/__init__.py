@@ -10,6 +10,8 @@
 - The exceptions of :mod:`synergrasp.errors`, all subclasses of :class:`SynergraspError`.
 - :mod:`synergrasp.quality`: grasp quality of contact sets given as arrays (Ferrari-Canny
   epsilon, exact cones, force closure, Simox's epsilon), the Rust library the environment uses.
+- :mod:`synergrasp.evaluation`: the evaluation of a demonstration data set (the paper's figures),
+  as ``synergrasp evaluate`` computes it.
 - :func:`mujoco_warnings`: MuJoCo's warnings, which importing synergrasp collects instead of
   letting MuJoCo print each one and append it to ``MUJOCO_LOG.TXT`` in the working directory.
 
@@ -52,6 +54,7 @@ from .errors import (
     UnknownObjectError,
 )
 from .vector import GraspVectorEnv
+from . import evaluation
 
 if TYPE_CHECKING:
     from .sb3 import SynergraspVecEnv
@@ -95,6 +98,7 @@ __all__ = [
     "PanicException",
     "mujoco_warnings",
     "quality",
+    "evaluation",
 ]
 
 

@@ -63,6 +63,12 @@ class SimoxObject:
     @property
     def ows(self) -> float: ...
 
+def evaluate_json(
+    data_path: str, k: int, seed: int, dynamic: str | None = None, dynamic_temporal: str | None = None
+) -> str:
+    """``synergrasp evaluate --out`` JSON of a data set, GIL released; ValueError on bad inputs
+    (see ``synergrasp.evaluation.evaluate``)."""
+
 class Env:
     """One Rust ``GraspEnv``."""
 
