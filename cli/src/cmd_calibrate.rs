@@ -25,9 +25,11 @@ pub struct CalibrateArgs {
     pub extensors: bool,
     /// In which grasps the tendons of a loaded digit co-activate (pull together as the digit's
     /// balance needs) instead of only the loaded channels' tendons pulling, see
-    /// ForceControlConfig. Ignored with `--extensors`.
-    #[arg(long, value_enum, default_value_t)]
-    pub coactivation: crate::CoactivationArg,
+    /// ForceControlConfig: `pad-grasps` (pinches, tripod, prismatic grasps, parallel extension;
+    /// not the grasps that wrap, hook or cup the object), `always` or `never`. Ignored with
+    /// `--extensors`.
+    #[arg(long, value_parser = crate::coactivation_values(), default_value = "pad-grasps")]
+    pub coactivation: synergrasp_env::control::Coactivation,
     /// Calibrate only this object's grasps (repeat for several); the other objects' entries are
     /// copied from the table the library embeds. Default: every object (in parallel: 13 min on 2 cores).
     #[arg(long = "object", value_name = "NAME")]
@@ -52,7 +54,7 @@ pub fn run(args: &CalibrateArgs) -> ExitCode {
     // the objects are independent: one world per object, calibrated in parallel (rayon); the
     // report is printed in the object order
     use rayon::prelude::*;
-    let settings = CalibrationSettings { target_force: args.target_force, extensors: args.extensors, coactivation: args.coactivation.into() };
+    let settings = CalibrationSettings { target_force: args.target_force, extensors: args.extensors, coactivation: args.coactivation };
     let per_object: Result<Vec<Vec<Calibrated>>, _> =
         objects().par_iter().filter(|o| chosen(o.name)).map(|o| calibrate_object(&settings, o.name)).collect();
     let per_object = match per_object {

@@ -19,9 +19,11 @@ pub struct CheckArgs {
     pub extensors: bool,
     /// In which grasps the tendons of a loaded digit co-activate (pull together as the digit's
     /// balance needs) instead of only the loaded channels' tendons pulling, see
-    /// ForceControlConfig. Ignored with `--extensors`.
-    #[arg(long, value_enum, default_value_t)]
-    pub coactivation: crate::CoactivationArg,
+    /// ForceControlConfig: `pad-grasps` (pinches, tripod, prismatic grasps, parallel extension;
+    /// not the grasps that wrap, hook or cup the object), `always` or `never`. Ignored with
+    /// `--extensors`.
+    #[arg(long, value_parser = crate::coactivation_values(), default_value = "pad-grasps")]
+    pub coactivation: synergrasp_env::control::Coactivation,
     /// Only this object (default: all).
     #[arg(long)]
     pub object: Option<String>,
@@ -66,7 +68,7 @@ pub fn execute(args: &CheckArgs, w: &mut dyn Write) -> Result<(), String> {
     for o in objects().iter().filter(|o| args.object.as_deref().is_none_or(|n| n == o.name)) {
         let mut world = World::new(&HandSpec::default(), o.name).map_err(|e| e.to_string())?;
         world.control.extensors = args.extensors;
-        world.control.coactivation = args.coactivation.into();
+        world.control.coactivation = args.coactivation;
         if args.tracking {
             let (mut n, mut within) = (0, 0);
             for (g, _) in &o.affordances {

@@ -27,27 +27,11 @@ struct Cli {
     cmd: Cmd,
 }
 
-/// In which grasps the tendons of a loaded digit co-activate (`check`, `calibrate`).
-#[derive(Clone, Copy, Debug, Default, ValueEnum)]
-pub enum CoactivationArg {
-    /// Pad grasps (pinches, tripod, prismatic grasps, parallel extension), not the grasps that
-    /// wrap, hook or cup the object: the library's default.
-    #[default]
-    PadGrasps,
-    /// Every grasp.
-    Always,
-    /// No grasp: only the loaded channels' tendons pull.
-    Never,
-}
-
-impl From<CoactivationArg> for synergrasp_env::control::Coactivation {
-    fn from(a: CoactivationArg) -> Self {
-        match a {
-            CoactivationArg::PadGrasps => Self::PadGrasps,
-            CoactivationArg::Always => Self::Always,
-            CoactivationArg::Never => Self::Never,
-        }
-    }
+/// The values of `--coactivation` (`check`, `calibrate`), parsed by the library's
+/// [`Coactivation`](synergrasp_env::control::Coactivation) (`FromStr`).
+pub fn coactivation_values() -> impl clap::builder::TypedValueParser<Value = synergrasp_env::control::Coactivation> {
+    use clap::builder::TypedValueParser;
+    clap::builder::PossibleValuesParser::new(["pad-grasps", "always", "never"]).map(|s| s.parse().expect("one of the listed values"))
 }
 
 /// What `synergrasp list` lists.
