@@ -46,7 +46,7 @@ pub const MIN_SUPPORT: usize = 2;
 
 /// Demonstrations run from each of a pair's best candidates ([`ROBUSTNESS_CANDIDATES`]) to
 /// measure how the demonstrator's variation treats it, with seeds of their own
-/// ([`robustness_seed`]), not the recording's.
+/// (`robustness_seed`), not the recording's.
 pub const ROBUSTNESS_DEMOS: u64 = 8;
 
 /// Demonstrations (of [`ROBUSTNESS_DEMOS`]) a candidate must hold in for the calibration to

@@ -252,7 +252,7 @@ pub struct Demonstration {
     /// The final contacts of the hand on the object, in the object frame (position m, inward
     /// unit normal, normal force N).
     pub final_contacts: Vec<Contact>,
-    /// Per final contact, the force channel whose touch sensor counts it ([`touch_channels`](synergrasp_env::contacts::touch_channels)),
+    /// Per final contact, the force channel whose touch sensor counts it ([`touch_channels`]),
     /// `None` outside every sensor zone.
     pub final_contact_channels: Vec<Option<u8>>,
     /// Wall time of the physics, seconds of simulation (46 x frame_skip x timestep).

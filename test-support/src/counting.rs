@@ -1,12 +1,12 @@
 //! An allocator that counts allocations (`alloc` and `realloc`) while [`counted`] runs, for the
-//! no-allocation tests. A test binary installs it with [`counting_allocator!`]. It counts every
+//! no-allocation tests. A test binary installs it with [`counting_allocator!`](crate::counting_allocator). It counts every
 //! thread, so these binaries run without libtest (`harness = false` in their Cargo.toml) and
 //! with [`run_tests`]: libtest's main thread allocates while it waits for a test.
 
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 
-/// The system allocator, counting calls to `alloc` and `realloc` while [`ON`] is set.
+/// The system allocator, counting calls to `alloc` and `realloc` while counting is on ([`counted`]).
 pub struct Counting;
 
 static COUNT: AtomicUsize = AtomicUsize::new(0);
