@@ -98,14 +98,16 @@ pub struct TrackingTrial {
     pub steady_contact: [bool; NUM_CHANNELS],
 }
 
+/// (channel, (measured - target) / target) of each channel with a target in steady contact.
+fn relative_errors(target: &[f64; NUM_CHANNELS], measured: &[f64; NUM_CHANNELS], steady: &[bool; NUM_CHANNELS]) -> Vec<(usize, f64)> {
+    (0..NUM_CHANNELS).filter(|&i| target[i] > 0.0 && steady[i]).map(|i| (i, (measured[i] - target[i]) / target[i])).collect()
+}
+
 impl TrackingTrial {
     /// Relative steady-state error (measured - target) / target of each loaded channel in
     /// steady contact.
     pub fn tracking_errors(&self) -> Vec<(usize, f64)> {
-        (0..NUM_CHANNELS)
-            .filter(|&i| self.target[i] > 0.0 && self.steady_contact[i])
-            .map(|i| (i, (self.measured[i] - self.target[i]) / self.target[i]))
-            .collect()
+        relative_errors(&self.target, &self.measured, &self.steady_contact)
     }
 }
 
@@ -113,10 +115,7 @@ impl HoldTrial {
     /// Relative steady-state tracking error (measured - target) / target of each channel
     /// with a target and steady contact.
     pub fn tracking_errors(&self) -> Vec<(usize, f64)> {
-        (0..NUM_CHANNELS)
-            .filter(|&i| self.target[i] > 0.0 && self.steady_contact[i])
-            .map(|i| (i, (self.measured[i] - self.target[i]) / self.target[i]))
-            .collect()
+        relative_errors(&self.target, &self.measured, &self.steady_contact)
     }
 
     /// The share of the measured force (sum over channels) that lands on channels without a
