@@ -38,7 +38,8 @@ use synergrasp_synergies::channels::Region;
 use synergrasp_synergies::taxonomy::{Family, GraspType};
 use synergrasp_synergies::{CHANNELS, NUM_CHANNELS};
 
-use crate::ids::{Ids, names};
+use crate::ids::Ids;
+use crate::names;
 
 /// Settings of the force controller.
 #[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]

@@ -20,7 +20,7 @@ use std::fmt::Write;
 
 use synergrasp_synergies::CHANNELS;
 
-use crate::ids::names;
+use crate::names;
 
 /// Parameters of the generated hand.
 #[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]

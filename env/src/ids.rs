@@ -1,11 +1,4 @@
-//! The hand model's naming scheme and the ids the crate looks up once per compiled model.
-//!
-//! The hand builder ([`crate::hand`]) writes these names and everything else finds elements by
-//! them, so the scheme is stated once, here: every element of the hand starts with `rh_`; a force
-//! channel `<c>` (a [`CHANNELS`] name) has the pad geom `rh_<c>` (a phalanx's capsule, or a palm
-//! pad with its `rh_<c>_pad` box), the touch site `rh_<c>_site` with the sensor `rh_<c>_touch`,
-//! the fixed tendon `rh_T_<c>` and its motor `rh_A_<c>`; a hand joint `<j>` is `rh_<j>` and its
-//! posture servo, where it has one, `rh_P_<j>`.
+//! The ids the crate looks up once per compiled model, by the naming scheme of [`crate::names`].
 
 use mujoco_rs::prelude::*;
 use mujoco_rs::wrappers::mj_model::MjtObjBase as MjtObj;
@@ -13,54 +6,10 @@ use synergrasp_synergies::{CHANNELS, NUM_CHANNELS};
 
 use crate::error::{EnvError, Result};
 use crate::hand::POSTURE_SERVOS;
+use crate::names;
 
 /// Digits of the hand, for grouping geoms and joints.
 pub const DIGITS: [&str; 5] = ["thumb", "index", "middle", "ring", "little"];
-
-/// Names of the hand model's elements (see the module documentation).
-pub mod names {
-    /// The prefix of every element of the hand.
-    pub const PREFIX: &str = "rh_";
-    /// The mocap body that carries the hand (not part of the hand).
-    pub const MOUNT: &str = "rh_mount";
-    /// The hand's base body (the wrist centre).
-    pub const PALM: &str = "rh_palm";
-    /// The site at the centre of the palmar surface.
-    pub const PALM_CENTER: &str = "rh_palm_center";
-    /// The hand's free joint.
-    pub const ROOT: &str = "rh_root";
-
-    /// A hand part (body or geom) or joint: `rh_<part>`.
-    pub fn part(part: &str) -> String {
-        format!("{PREFIX}{part}")
-    }
-    /// The touch site of channel `c`.
-    pub fn touch_site(c: &str) -> String {
-        format!("{PREFIX}{c}_site")
-    }
-    /// The touch sensor of channel `c`.
-    pub fn touch_sensor(c: &str) -> String {
-        format!("{PREFIX}{c}_touch")
-    }
-    /// The fixed tendon of channel `c`.
-    pub fn tendon(c: &str) -> String {
-        format!("{PREFIX}T_{c}")
-    }
-    /// The motor on channel `c`'s tendon.
-    pub fn tendon_motor(c: &str) -> String {
-        format!("{PREFIX}A_{c}")
-    }
-    /// The posture servo of joint `j`.
-    pub fn posture_servo(j: &str) -> String {
-        format!("{PREFIX}P_{j}")
-    }
-    /// The force channel that a hand geom's contacts press (its name `rh_<c>` or
-    /// `rh_<c>_pad`), if any: the one geom -> channel rule.
-    pub fn channel_of_geom(geom: &str) -> Option<usize> {
-        let base = geom.strip_prefix(PREFIX)?.trim_end_matches("_pad");
-        synergrasp_synergies::CHANNELS.iter().position(|c| c.name == base)
-    }
-}
 
 /// A posture servo: its actuator and its joint's qpos address.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

@@ -26,8 +26,8 @@
 //! pose ([`randomise`]) and starts from the grasp type's pre-shape: a keyframe of the world
 //! ([`world::World`]) computed by [`preshape`] at the palm offset the calibration chose
 //! ([`calibration`]). The worlds are built from MJCF that [`hand`], [`objects`] and [`scene`]
-//! write (the shipped files: [`assets`]); [`ids`] states the model's naming scheme and looks
-//! the ids up once. [`trials`] holds the constant-pattern hold and tracking trials of
+//! write (the shipped files: [`assets`]); [`names`] states the model's naming scheme and
+//! [`ids`] looks the ids up once. [`trials`] holds the constant-pattern hold and tracking trials of
 //! `synergrasp check`; [`vec_env::VecEnv`] steps many environments in parallel.
 pub mod actions;
 pub mod assets;
@@ -42,6 +42,7 @@ pub mod hand;
 pub mod ids;
 pub mod models;
 pub mod mujoco_warnings;
+pub mod names;
 pub mod objects;
 mod optimise;
 pub mod preshape;

@@ -25,7 +25,8 @@ use crate::error::Result;
 use crate::hand::{HandSpec, POSTURE_SERVOS};
 use crate::objects::{GraspTarget, ObjectSpec};
 use crate::scene::Keyframe;
-use crate::ids::{DIGITS, Ids, names};
+use crate::ids::{DIGITS, Ids};
+use crate::names;
 use crate::optimise::nelder_mead;
 
 /// Clearance (m) between every digit and the object (or the table) in a pre-shape.
