@@ -158,6 +158,9 @@ impl GraspRun {
     /// Whether the object is held: the lift has started and [`HoldEvidence::held`] holds with
     /// the protocol's tolerance, the mount's rise so far and the touch readings now.
     pub fn held(&self, world: &World) -> bool {
+        if self.reference.is_none() {
+            return false;
+        }
         let evidence = HoldEvidence {
             displacement_m: self.displacement,
             object_rise_m: world.data.xipos()[world.ids.object_body][2] - self.object_z0,
@@ -165,7 +168,7 @@ impl GraspRun {
             touch_total_n: world.touch().iter().sum(),
             weight_n: world.object_weight(),
         };
-        self.reference.is_some() && evidence.held(self.protocol.hold_tolerance_m)
+        evidence.held(self.protocol.hold_tolerance_m)
     }
 
     /// Starts (or stops, `false`) timing the `mj_step` calls, from zero.
