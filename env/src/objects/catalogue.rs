@@ -2,7 +2,7 @@
 
 use super::part::Part;
 use super::spec::{GraspTarget, ObjectSpec};
-use super::vec3::{DOWN, NX, UP, X, Y};
+use super::vec3::{DOWN, NX, UP, X};
 
 fn cyl(r: f64, h: f64) -> Part {
     Part::Cylinder { center: [0.0, 0.0, h / 2.0], radius: r, half_height: h / 2.0 }

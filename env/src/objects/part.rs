@@ -3,7 +3,7 @@
 
 use std::fmt::Write;
 
-use super::vec3::{X, Y, add, basis, cross, dist, dot, lerp, normalize, scale, sub};
+use super::vec3::{add, basis, dist, dot, lerp, normalize, scale, sub};
 use crate::hand::f;
 
 /// A primitive part of an object, in the object frame (m, rad).
@@ -189,7 +189,8 @@ impl Part {
         }
     }
 
-    fn mjcf(&self, name: &str, mass: f64, friction: f64, w: &mut String) {
+    /// Writes the part as a geom `name` of `mass` (kg) and skin `friction` into `w`.
+    pub(super) fn mjcf(&self, name: &str, mass: f64, friction: f64, w: &mut String) {
         let friction = format!(r#"friction="{} 0.01 0.0001""#, f(friction));
         let v = |p: [f64; 3]| format!("{} {} {}", f(p[0]), f(p[1]), f(p[2]));
         let common = format!(r#"name="{name}" mass="{}" {friction} {OBJECT_GEOM}"#, f(mass));
