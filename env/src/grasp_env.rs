@@ -2,20 +2,19 @@
 
 use std::sync::Arc;
 
-use mujoco_rs::prelude::*;
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use synergrasp_synergies::{GRASP_TYPES, NUM_CHANNELS, NUM_GRASP_TYPES, taxonomy};
 
 use crate::actions::ActionMap;
 use crate::config::EnvConfig;
-use crate::episode::{GraspRun, Protocol};
+use crate::episode::Protocol;
 use crate::error::{EnvError, Result};
 use crate::hand::HandSpec;
 use crate::models::SynergyModels;
 use crate::contacts::{HandContact, object_contacts};
-use crate::randomise::{HandJoint, ObjectNominal};
 use crate::world::World;
+use crate::world_slot::{HAND_JOINTS, WorldSlot};
 use synergrasp_quality::{Contact, QualitySolver};
 
 /// One named slice of the observation vector.
@@ -125,18 +124,6 @@ struct Scenario {
     keyframe: usize,
 }
 
-struct WorldSlot {
-    world: World,
-    /// A second model of the same layout, held while the data's own is modified.
-    spare: Option<Arc<MjModel>>,
-    nominal: ObjectNominal,
-    joints: Vec<HandJoint>,
-    /// dof address of the object's free joint.
-    object_dof: usize,
-    /// The object's lowest point (world z) in each keyframe, nominal size.
-    lowest_z: Vec<f64>,
-    run: GraspRun,
-}
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 enum Phase {
@@ -216,8 +203,6 @@ pub struct GraspEnv {
     info: StepInfo,
     object_scales: [f64; 3],
 }
-
-const HAND_JOINTS: usize = 26;
 
 impl GraspEnv {
     /// An environment with the models of the configuration (the shipped ones by default).
@@ -605,44 +590,4 @@ fn quat_mul(a: [f64; 4], b: [f64; 4]) -> [f64; 4] {
         a[0] * b[2] - a[1] * b[3] + a[2] * b[0] + a[3] * b[1],
         a[0] * b[3] + a[1] * b[2] - a[2] * b[1] + a[3] * b[0],
     ]
-}
-
-impl WorldSlot {
-    fn new(mut world: World, protocol: Protocol) -> Result<WorldSlot> {
-        let mut lowest_z = Vec::new();
-        for k in 0..world.keyframes.len() {
-            world.data.reset_keyframe(k).expect("keyframes of the world");
-            world.data.forward();
-            lowest_z.push(world.object_lowest_z());
-        }
-        let nominal = ObjectNominal::of(&world);
-        let joints = world.hand_joints();
-        if joints.len() != HAND_JOINTS {
-            return Err(EnvError::InvalidValue { field: "model".into(), message: format!("the hand has {} joints, the observation expects {HAND_JOINTS}", joints.len()) });
-        }
-        let m = world.model();
-        let f = m.ffi();
-        let object_joint = m.name_to_id(mujoco_rs::wrappers::mj_model::MjtObjBase::mjOBJ_JOINT, "object_root").expect("looked up in Ids");
-        let object_dof = unsafe { *f.jnt_dofadr.add(object_joint) } as usize;
-        let spare = Some(Arc::new(m.clone()));
-        // every reset takes its scenario's grasp type; until then the first pre-shape's
-        let first = crate::world::find_grasp(&world.keyframes[0].name)?;
-        let run = GraspRun::from_here(&world, first, protocol);
-        Ok(WorldSlot { world, spare, nominal, joints, object_dof, lowest_z, run })
-    }
-
-    /// Sets the object's mass, size and friction to the nominal values times `[mass, size,
-    /// friction]` scales (mass and inertia also with size^3 and size^5). Allocation-free: the
-    /// data's model is swapped out for the spare while it is changed.
-    fn randomise(&mut self, scales: [f64; 3]) {
-        let spare = self.spare.take().expect("the spare model is back after every swap");
-        // SAFETY: the spare is a clone of the data's own model and only values change here, never
-        // a size, count or address: the layouts stay equal. (The checked `swap_model` would
-        // recompute the changed model's layout, about 200 allocations per reset.)
-        let mut own = unsafe { self.world.data.swap_model_unchecked(spare) };
-        let m = Arc::get_mut(&mut own).expect("a world's model is owned by its data alone");
-        self.nominal.apply(m, self.world.ids.object_body, scales);
-        // SAFETY: as above
-        self.spare = Some(unsafe { self.world.data.swap_model_unchecked(own) });
-    }
 }

@@ -51,6 +51,7 @@ pub mod scene;
 pub mod trials;
 pub mod vec_env;
 pub mod world;
+mod world_slot;
 
 pub use config::{ActionMode, ActionType, EnvConfig};
 pub use error::{EnvError, Result};
