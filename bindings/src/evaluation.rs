@@ -21,7 +21,7 @@ pub fn evaluate_json(py: Python<'_>, data_path: PathBuf, k: usize, seed: u64, dy
         let ds = Dataset::load(&data_path).map_err(|e| e.to_string())?;
         Ok(evaluate(&ds, &data_path, &cfg)?.to_json())
     };
-    match py.detach(|| super::guarded(run)) {
+    match py.detach(|| crate::convert::guarded(run)) {
         Ok(Ok(json)) => Ok(json),
         Ok(Err(message)) => Err(PyValueError::new_err(message)),
         Err(panic) => Err(PanicException::new_err(format!("internal error in synergrasp during the evaluation (a bug, please report it): {panic}"))),

@@ -20,7 +20,7 @@ use synergrasp_env::EnvError;
 use synergrasp_quality::simox::{SimoxObject as RustSimoxObject, SimoxParams, SurfaceSample};
 use synergrasp_quality::{Contact, GraspQuality, QualityError, QualityParams, QualitySolver};
 
-use crate::to_py_err;
+use crate::convert::to_py_err;
 
 /// The most wrench points (contacts x cone edges) a call may ask for: far beyond any grasp
 /// (18 contacts x 8 edges are 144), and small enough (200 MB of points) that the allocation
