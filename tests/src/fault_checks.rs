@@ -3,7 +3,7 @@
 //! a panic, an abort, a hang, a NaN that comes out, or a bad file that loads silently is a finding.
 //!
 //! Shared by `fuzz/fuzz_targets/*` (libFuzzer, through `synergrasp_fuzz::check`) and by the
-//! regression test `tests/tests/faults.rs` (which replays `fuzz/regressions/<target>/*`).
+//! regression test `tests/tests/fuzz_regressions.rs` (which replays `fuzz/regressions/<target>/*`).
 #![allow(dead_code, missing_docs, clippy::all)]
 
 use std::path::PathBuf;

@@ -1,16 +1,14 @@
 //! Faults at load time and in the physics: every one an error that names the file or field and
 //! what is valid, raised when the environment (or data set, or policy) is built, never
 //! mid-episode; unstable physics ends the episode as truncated with `sim_unstable` and the next
-//! reset is clean. Also replays the inputs that fuzzing found bugs with
-//! (`fuzz/regressions/<target>/*`, through the same checks as the fuzz targets, `fuzz/src/check.rs`).
+//! reset is clean. (The inputs that fuzzing found bugs with are replayed by
+//! `fuzz_regressions.rs`.)
 
 use std::path::{Path, PathBuf};
 
 use synergrasp_env::{ActionType, EnvConfig, EnvError, GraspEnv, VecEnv};
 use synergrasp_synergies::dynamic::{DynamicConfig, DynamicModel};
 use synergrasp_synergies::{Dataset, NUM_CHANNELS, NUM_STEPS, StaticModel};
-
-use synergrasp_tests::fault_checks as check;
 
 fn models_dir() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../env/assets/models")
@@ -280,24 +278,12 @@ fn a_data_set_of_the_wrong_shape_or_with_nan_is_an_error_naming_file_and_array()
     assert!(e.contains(&*missing.to_string_lossy()), "{e}");
 }
 
-/// Runs the ignored test `name` of this binary again in a child process whose address space is
-/// limited to `mb` MiB (as in a memory-limited container); true when it passed.
-fn passes_under_memory_limit(name: &str, mb: u64) -> bool {
-    let exe = std::env::current_exe().unwrap();
-    let status = std::process::Command::new("sh")
-        .arg("-c")
-        .arg(format!("ulimit -v {} && exec \"$0\" --exact {name} --ignored --test-threads 1", mb * 1024))
-        .arg(&exe)
-        .status()
-        .unwrap();
-    status.success()
-}
 
 /// An 8 kB archive whose zip directory claims a 2 GB `forces.npy` (found by fuzzing): an error
 /// naming the file, not an abort on the allocation, under a 1.5 GB memory limit.
 #[test]
 fn a_data_set_that_lies_about_its_size_does_not_abort_the_process() {
-    assert!(passes_under_memory_limit("load_the_lying_data_set", 1536), "the child aborted (see its output above)");
+    assert!(synergrasp_tests::passes_under_memory_limit("load_the_lying_data_set", 1536), "the child aborted (see its output above)");
 }
 
 #[test]
@@ -525,68 +511,7 @@ fn mlp_normalisation_values_that_break_predict_are_refused_at_load() {
 }
 
 // ---------------------------------------------------------------------------------------------
-// fuzzing's findings
-
-fn replay(folder: &str) -> usize {
-    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../fuzz").join(folder);
-    let mut n = 0;
-    for (target, f) in check::TARGETS {
-        let Ok(dir) = std::fs::read_dir(root.join(target)) else { continue };
-        let mut files: Vec<PathBuf> = dir.filter_map(|e| e.ok().map(|e| e.path())).filter(|p| p.is_file()).collect();
-        files.sort();
-        for p in files {
-            let bytes = std::fs::read(&p).unwrap();
-            let r = std::panic::catch_unwind(|| f(&bytes));
-            assert!(r.is_ok(), "{target}: {} fails its check", p.display());
-            n += 1;
-        }
-    }
-    n
-}
-
-/// Every input under `fuzz/regressions/<target>/` (inputs the fuzzer found bugs with that are
-/// fixed, as the final bytes given to the loader) passes its target's checks.
-#[test]
-fn fuzz_regressions_replay_clean() {
-    eprintln!("{} fuzz regressions replayed", replay("regressions"));
-}
-
-/// The open findings, `fuzz/findings/<target>/`: none at present (every finding so far is
-/// fixed and its inputs are under `fuzz/regressions/`), so this replays nothing. An input added
-/// there fails here until its fix (docs/robustness.md) is in: add it together with an
-/// `#[ignore = "..."]` on this test naming the finding, then move it to `fuzz/regressions/`
-/// with the fix.
-#[test]
-fn fuzz_findings_replay_clean() {
-    eprintln!("{} fuzz findings replayed", replay("findings"));
-}
-
-/// The former `epsilon_cone` findings (docs/robustness.md, findings 1 and 5: gigabytes and an
-/// abort after 14-33 s, or 2.8 s for the overflowing normal) replayed in a child process under
-/// a 1 GiB address-space limit, each within 20 s (about 1.1-1.4 s and 120-150 MB each with the
-/// facet budget on the machine that measured it).
-#[test]
-fn the_fixed_quality_findings_run_in_bounded_memory_and_time() {
-    assert!(passes_under_memory_limit("replay_the_fixed_quality_findings", 1024), "the child failed (see its output above)");
-}
-
-#[test]
-#[ignore = "run by the_fixed_quality_findings_run_in_bounded_memory_and_time under a memory limit"]
-fn replay_the_fixed_quality_findings() {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../fuzz/regressions/quality_problem");
-    let mut files: Vec<PathBuf> = std::fs::read_dir(&dir).unwrap().filter_map(|e| e.ok().map(|e| e.path())).collect();
-    files.sort();
-    for name in ["epsilon-cone-oom.json", "epsilon-cone-oom-force-ratio-1e6.json", "epsilon-cone-oom-tiny-forces.json", "normal-length-overflow.json"] {
-        assert!(files.iter().any(|p| p.ends_with(name)), "{name} is not in {}", dir.display());
-    }
-    for p in files {
-        let t0 = std::time::Instant::now();
-        check::quality_problem(&std::fs::read(&p).unwrap());
-        let t = t0.elapsed();
-        eprintln!("{}: {t:?}", p.display());
-        assert!(t.as_secs_f64() < 20.0, "{} took {t:?}", p.display());
-    }
-}
+// the build
 
 /// Without the MuJoCo library the build stops with "run scripts/setup": cargo runs every rustc
 /// through `scripts/rustc-wrapper` (`.cargo/config.toml`), which checks for the library first;
