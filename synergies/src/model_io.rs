@@ -159,10 +159,6 @@ pub(crate) fn read_f64_tensor(st: &SafeTensors<'_>, name: &str, shape: &[usize])
     Ok(v)
 }
 
-fn bytes(v: &[f64]) -> Vec<u8> {
-    v.iter().flat_map(|x| x.to_le_bytes()).collect()
-}
-
 impl StaticModel {
     /// The JSON header of this model, without the tensors' checksum (filled in by [`Self::to_bytes`]).
     pub fn header(&self) -> StaticHeader {
@@ -193,16 +189,16 @@ impl StaticModel {
     /// The model as safetensors bytes.
     pub fn to_bytes(&self) -> Result<Vec<u8>> {
         let mut owned: Vec<(String, Vec<usize>, Vec<u8>)> = vec![
-            ("pca.mean".into(), vec![NUM_CHANNELS], bytes(self.pca.mean())),
-            ("pca.components".into(), vec![NUM_CHANNELS, NUM_CHANNELS], bytes(self.pca.all_components().as_flattened())),
-            ("pca.variances".into(), vec![NUM_CHANNELS], bytes(self.pca.variances())),
-            ("max_force_n".into(), vec![1], bytes(&[self.max_force_n])),
+            ("pca.mean".into(), vec![NUM_CHANNELS], f64_le_bytes(self.pca.mean())),
+            ("pca.components".into(), vec![NUM_CHANNELS, NUM_CHANNELS], f64_le_bytes(self.pca.all_components().as_flattened())),
+            ("pca.variances".into(), vec![NUM_CHANNELS], f64_le_bytes(self.pca.variances())),
+            ("max_force_n".into(), vec![1], f64_le_bytes(&[self.max_force_n])),
         ];
         for t in &self.types {
             let (kc, d) = (t.gmm.num_components(), t.gmm.dim());
-            owned.push((format!("gmm.{}.weights", t.feix_id), vec![kc], bytes(t.gmm.weights())));
-            owned.push((format!("gmm.{}.means", t.feix_id), vec![kc, d], bytes(t.gmm.means())));
-            owned.push((format!("gmm.{}.covariances", t.feix_id), vec![kc, d, d], bytes(t.gmm.covariances())));
+            owned.push((format!("gmm.{}.weights", t.feix_id), vec![kc], f64_le_bytes(t.gmm.weights())));
+            owned.push((format!("gmm.{}.means", t.feix_id), vec![kc, d], f64_le_bytes(t.gmm.means())));
+            owned.push((format!("gmm.{}.covariances", t.feix_id), vec![kc, d, d], f64_le_bytes(t.gmm.covariances())));
         }
         let mut header = self.header();
         header.tensors_sha256 = tensors_sha256(owned.iter().map(|(n, _, b)| (n.as_str(), b.as_slice())));
