@@ -27,7 +27,7 @@ pub enum GraspTarget {
 /// One object of the set.
 #[derive(Clone, Debug)]
 pub struct ObjectSpec {
-    /// Index in [`objects`] (the order of `synergrasp list objects`).
+    /// Index in [`objects`](super::objects) (the order of `synergrasp list objects`).
     pub index: usize,
     /// snake_case name.
     pub name: &'static str,
