@@ -89,10 +89,11 @@ pub fn execute(args: &CheckArgs, w: &mut dyn Write) -> Result<(), String> {
                 .map(|(c, e)| format!("{} {:+.0}%", CHANNELS[c].name, 100.0 * e))
                 .unwrap_or_else(|| "-".into());
             let eps = t.quality.map_or("-".into(), |q| format!("{:.4}", q.epsilon));
+            let missing = if t.missing_contacts.is_empty() { "-".to_string() } else { t.missing_contacts.join(", ") };
             writeln!(
                 w,
-                "{:<12} {:<20} {:<5} displacement {:>6.1} mm  lift {:>6.1} mm  epsilon {:<7} worst tracking {}",
-                t.object, t.grasp, if t.held { "held" } else { "FAIL" }, 1e3 * t.displacement, 1e3 * t.lift, eps, worst
+                "{:<12} {:<20} {:<5} displacement {:>6.1} mm  lift {:>6.1} mm  epsilon {:<7} worst tracking {:<22} outside zones {:>3.0} %  required, not carried: {missing}",
+                t.object, t.grasp, if t.held { "held" } else { "FAIL" }, 1e3 * t.displacement, 1e3 * t.lift, eps, worst, 100.0 * t.outside_zones_share
             )
             .map_err(io)?;
             trials.push(t);

@@ -36,6 +36,12 @@ pub struct HoldTrial {
     pub warnings: u32,
     /// Grasp quality of the contacts at the end of the hold (None if it could not be scored).
     pub quality: Option<GraspQuality>,
+    /// The contacts the grasp type's taxonomy entry requires that `measured` does not carry
+    /// ([`taxonomy::GraspType::missing_contacts`]).
+    pub missing_contacts: Vec<String>,
+    /// Share of the hand's normal force on the object at the end of the hold that lands on no
+    /// sensor zone ([`World::outside_zones_share`]).
+    pub outside_zones_share: f64,
 }
 
 /// The uniform force pattern: `force` on every channel the grasp type loads (the hold trial's
@@ -226,6 +232,8 @@ impl World {
         let warnings = self.data.ffi().warning.iter().map(|w| w.number as u32).sum();
         let quality = self.grasp_quality(&mut QualitySolver::new()).ok();
         let lift = self.data.xipos()[self.ids.object_body][2] - obj_z0;
+        let missing_contacts = g.missing_contacts(&measured).into_iter().map(String::from).collect();
+        let outside_zones_share = self.outside_zones_share();
         Ok(HoldTrial {
             object: self.object.name.into(),
             grasp: grasp.into(),
@@ -244,6 +252,8 @@ impl World {
             steady_contact,
             warnings,
             quality,
+            missing_contacts,
+            outside_zones_share,
         })
     }
 }

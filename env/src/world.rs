@@ -165,6 +165,18 @@ impl World {
         solver.evaluate(&contacts, &self.quality_params())
     }
 
+    /// The share of the hand's normal force on the object that lands on no sensor zone (0 without
+    /// contact): what a glove would not record.
+    pub fn outside_zones_share(&self) -> f64 {
+        let mut hand = Vec::new();
+        crate::contacts::object_contacts(&self.data, self.ids.object_body, &self.ids.hand_bodies, &mut hand);
+        let channels = crate::contacts::touch_channels(&self.data, &self.ids, &hand);
+        // folds from +0: an empty f64 sum is -0
+        let total = hand.iter().map(|h| h.contact.force).fold(0.0, |a, f| a + f);
+        let outside = hand.iter().zip(&channels).filter(|(_, c)| c.is_none()).map(|(h, _)| h.contact.force).fold(0.0, |a, f| a + f);
+        if total > 0.0 { outside / total } else { 0.0 }
+    }
+
     /// The 18 touch sensor readings (N).
     pub fn touch(&self) -> [f64; NUM_CHANNELS] {
         let s = self.data.sensordata();

@@ -6,6 +6,7 @@ use std::path::{Path, PathBuf};
 use synergrasp_synergies::dynamic::{DynamicModel, DynamicTemporal};
 use synergrasp_synergies::{DEFAULT_K, Dataset, Pattern, StaticConfig, StaticModel};
 
+use crate::contacts::contacts_report;
 use crate::dynamic_figures::{dynamic_report, load_dynamic};
 use crate::figures::EvaluationReport;
 use crate::recording::{pair_means_report, recording_report};
@@ -69,7 +70,8 @@ pub fn evaluate(ds: &Dataset, data: &Path, cfg: &EvaluateConfig) -> Result<Evalu
         decoded.push(("dynamic", d));
     }
     let grasp_quality = crate::grasp_quality::evaluate(ds, &decoded)?;
-    let report = EvaluationReport { static_, recording, pair_means, dynamic: dynamic_fig, grasp_quality };
+    let contacts = contacts_report(ds);
+    let report = EvaluationReport { static_, recording, pair_means, dynamic: dynamic_fig, grasp_quality, contacts };
     Ok(Evaluation { report, static_model: model, dynamic, seed: cfg.seed })
 }
 

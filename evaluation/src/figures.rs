@@ -51,6 +51,7 @@ use std::collections::BTreeMap;
 
 use serde::{Deserialize, Serialize};
 
+use crate::contacts::ContactsReport;
 use crate::grasp_quality::GraspQualityReport;
 
 /// Reproduction error of one grasp type.
@@ -212,4 +213,6 @@ pub struct EvaluationReport {
     /// The paper's Fig. 11 (data sets with final contacts).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub grasp_quality: Option<GraspQualityReport>,
+    /// Whether the grasps make the contacts their types require.
+    pub contacts: ContactsReport,
 }

@@ -16,7 +16,10 @@
 //!    - [`DynamicReport`] (`dynamic_figures`): the dynamic model's reconstruction error on its
 //!      test split and all grasps, per type, separation;
 //!    - [`GraspQualityReport`] ([`grasp_quality`]): the paper's Fig. 11, epsilon of the
-//!      demonstrated against the decoded forces on the same final contacts.
+//!      demonstrated against the decoded forces on the same final contacts;
+//!    - [`ContactsReport`] ([`contacts`]): whether each grasp type's grasps carry the contacts
+//!      the taxonomy requires, how much of the commanded pattern touches, and the force outside
+//!      every sensor zone.
 //! 2. [`Evaluation::save_plots`] draws the paper's Figs. 2, 3, 6-9 and 11 as PNG files
 //!    ([`plots`]); [`evaluation_text`] is the summary `synergrasp evaluate` prints.
 //! 3. [`bench::measure`] measures the environment's speed against raw MuJoCo ([`BenchReport`]).
@@ -31,6 +34,7 @@
 
 mod ablation;
 pub mod bench;
+pub mod contacts;
 mod dynamic_figures;
 mod evaluate;
 mod figures;
@@ -45,6 +49,7 @@ mod training;
 
 pub use ablation::write_ablation;
 pub use bench::{BenchConfig, BenchReport};
+pub use contacts::{ContactsReport, TypeContacts};
 pub use evaluate::{EvaluateConfig, Evaluation, evaluate};
 pub use figures::{DynamicReport, EvaluationReport, PairError, PairMeansReport, RecordingReport, RecordingType, StaticReport, TypeError};
 pub use grasp_quality::GraspQualityReport;

@@ -4,6 +4,7 @@ use std::collections::BTreeMap;
 use std::fmt::Write as _;
 use std::path::Path;
 
+use crate::contacts::ContactsReport;
 use crate::figures::{EvaluationReport, PairError, TypeError};
 use crate::grasp_quality::{Group, GraspQualityReport};
 
@@ -11,6 +12,33 @@ fn per_type_table(w: &mut String, per_type: &BTreeMap<String, TypeError>) {
     writeln!(w, "{:<20} {:>4} {:>9} {:>8}", "grasp type", "n", "rmse_n", "rmse_%").unwrap();
     for (name, t) in per_type {
         writeln!(w, "{:<20} {:>4} {:>9.4} {:>8.3}", name, t.n, t.rmse_n, t.rmse_pct).unwrap();
+    }
+}
+
+/// The required-contacts table: per grasp type, the share of grasps carrying every contact its
+/// taxonomy entry requires, the contacts missing (in how many grasps), and the touch figures.
+fn contacts_table(w: &mut String, c: &ContactsReport) {
+    let pct = |v: Option<f64>| v.map_or("-".into(), |v| format!("{:.0} %", 100.0 * v));
+    writeln!(
+        w,
+        "required contacts (GRASP taxonomy): {} of {} types carry all in at least 90 % of their grasps; plateau channel-steps commanded above 1 N that touch: {}; final contact force outside every sensor zone: {}",
+        c.types_at_90pct, c.types, pct(c.commanded_touching_share), pct(c.outside_zones_share)
+    )
+    .unwrap();
+    writeln!(w, "{:<20} {:>4} {:>8} {:>8} {:>8}  missing (grasps without it)", "grasp type", "n", "all req.", "touch", "outside").unwrap();
+    for (name, t) in &c.per_type {
+        let missing: Vec<String> = t.missing.iter().filter(|(_, k)| **k > 0).map(|(m, k)| format!("{m} ({k})")).collect();
+        writeln!(
+            w,
+            "{:<20} {:>4} {:>8} {:>8} {:>8}  {}",
+            name,
+            t.n,
+            pct(Some(t.all_required_share)),
+            pct(t.commanded_touching_share),
+            pct(t.outside_zones_share),
+            if missing.is_empty() { "-".into() } else { missing.join(", ") }
+        )
+        .unwrap();
     }
 }
 
@@ -44,6 +72,7 @@ pub fn evaluation_text(r: &EvaluationReport, data: &Path) -> String {
         .unwrap();
         writeln!(w, "commanded targets: static k = {} RMSE {:.3} %, {} components for 95 %", st.k, rec.rmse_pct_targets, rec.components_95_targets).unwrap();
     }
+    contacts_table(w, &r.contacts);
     let pm = &r.pair_means;
     writeln!(
         w,

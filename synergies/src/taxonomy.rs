@@ -7,7 +7,7 @@
 //! fingers of virtual finger 2; a side opposition loads the thumb pad against the radial side of
 //! the index.
 
-use crate::channels::ChannelSet;
+use crate::channels::{CHANNELS, ChannelSet, Region};
 
 /// Power, intermediate or precision grasp.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
@@ -107,6 +107,57 @@ grasps! {
     15 24 "tip_pinch" Precision Pad true Pad ChannelSet::from_indices(&[0, 2]), false;
 }
 
+/// The force (N) above which a required contact counts as carried: a press, not a graze.
+pub const CARRIES_FORCE_N: f64 = 0.5;
+
+/// A part of the hand that a grasp type's taxonomy entry requires to press the object, with the
+/// channels whose summed force it carries.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct RequiredContact {
+    /// In words: "thumb tip", "index tip", "middle finger", "palm", ...
+    pub name: &'static str,
+    /// The channels it is read from.
+    pub channels: ChannelSet,
+}
+
+const FINGERS: [(Region, &str, &str); 4] =
+    [(Region::Index, "index tip", "index finger"), (Region::Middle, "middle tip", "middle finger"), (Region::Ring, "ring tip", "ring finger"), (Region::Little, "little tip", "little finger")];
+
+fn region_channels(region: Region) -> ChannelSet {
+    ChannelSet(CHANNELS.iter().filter(|c| c.region == region).fold(0, |bits, c| bits | 1 << c.index))
+}
+
+impl GraspType {
+    /// The contacts the taxonomy's definition of this type requires (GRASP taxonomy: opposition
+    /// type, virtual fingers, thumb position). Virtual finger 2 is the fingers whose channels the
+    /// type loads. Pad and side opposition: the thumb tip against the distal phalanx of every
+    /// finger of virtual finger 2. Palm opposition: the palm and every finger of virtual finger 2
+    /// (any of its phalanges), and the thumb where it is abducted.
+    pub fn required_contacts(&self) -> Vec<RequiredContact> {
+        let vf2 = FINGERS.iter().filter(|(r, _, _)| region_channels(*r).0 & self.channels.0 != 0);
+        let single = |i: usize| ChannelSet::from_indices(&[i]);
+        match self.opposition {
+            Opposition::Pad | Opposition::Side => std::iter::once(RequiredContact { name: "thumb tip", channels: single(0) })
+                .chain(vf2.map(|(r, tip, _)| {
+                    // a finger's channels run distal first
+                    let distal = region_channels(*r).iter().next().expect("a finger has channels");
+                    RequiredContact { name: tip, channels: single(distal) }
+                }))
+                .collect(),
+            Opposition::Palm => std::iter::once(RequiredContact { name: "palm", channels: region_channels(Region::Palm) })
+                .chain(vf2.map(|(r, _, finger)| RequiredContact { name: finger, channels: region_channels(*r) }))
+                .chain(self.thumb_abducted.then_some(RequiredContact { name: "thumb", channels: region_channels(Region::Thumb) }))
+                .collect(),
+        }
+    }
+
+    /// The required contacts (see [`Self::required_contacts`]) that `forces_n` (per channel, N)
+    /// does not carry: their summed force is under [`CARRIES_FORCE_N`].
+    pub fn missing_contacts(&self, forces_n: &[f64; crate::NUM_CHANNELS]) -> Vec<&'static str> {
+        self.required_contacts().into_iter().filter(|r| r.channels.iter().map(|c| forces_n[c]).sum::<f64>() < CARRIES_FORCE_N).map(|r| r.name).collect()
+    }
+}
+
 /// Number of grasp types.
 pub const NUM_GRASP_TYPES: usize = GRASP_TYPES.len();
 
@@ -133,6 +184,37 @@ pub fn grasp_names() -> Vec<&'static str> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    fn required(name: &str) -> Vec<&'static str> {
+        grasp_by_name(name).unwrap().required_contacts().iter().map(|r| r.name).collect()
+    }
+
+    #[test]
+    fn required_contacts_follow_the_opposition_and_virtual_fingers() {
+        assert_eq!(required("tripod"), ["thumb tip", "index tip", "middle tip"]);
+        assert_eq!(required("prismatic_4_finger"), ["thumb tip", "index tip", "middle tip", "ring tip", "little tip"]);
+        assert_eq!(required("lateral"), ["thumb tip", "index tip"]);
+        assert_eq!(required("large_diameter"), ["palm", "index finger", "middle finger", "ring finger", "little finger", "thumb"]);
+        // the hook's thumb is adducted: not required
+        assert_eq!(required("fixed_hook"), ["palm", "index finger", "middle finger", "ring finger", "little finger"]);
+        let g = grasp_by_name("tripod").unwrap();
+        let mut f = [0.0; crate::NUM_CHANNELS];
+        f[0] = 1.0;
+        f[2] = 0.6;
+        // the middle tip's 0.4 N is under the threshold; the index's mp does not stand for its tip
+        f[5] = 0.4;
+        f[3] = 5.0;
+        assert_eq!(g.missing_contacts(&f), ["middle tip"]);
+        f[5] = CARRIES_FORCE_N;
+        assert!(g.missing_contacts(&f).is_empty());
+        // a palm opposition's finger counts any of its phalanges
+        let w = grasp_by_name("medium_wrap").unwrap();
+        let mut f = [0.0; crate::NUM_CHANNELS];
+        for c in [0, 4, 7, 10, 13, 15] {
+            f[c] = 1.0;
+        }
+        assert!(w.missing_contacts(&f).is_empty(), "{:?}", w.missing_contacts(&f));
+    }
 
     #[test]
     fn seven_analysed_types_of_the_paper() {

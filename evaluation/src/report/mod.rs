@@ -91,6 +91,22 @@ pub fn render(inputs: &ReportInputs, out: &Path, quick: bool, timings: &[StageTi
         inputs.demos.max_force_n
     )
     .unwrap();
+    let c = &ev.contacts;
+    let pct = |v: Option<f64>| v.map_or("-".into(), |v| format!("{:.0} %", 100.0 * v));
+    writeln!(
+        w,
+        "\nDo the grasps make the contacts their names say? A type's required contacts follow its GRASP-taxonomy entry (pad and side opposition: the thumb tip against the distal phalanx of every finger of virtual finger 2; palm opposition: the palm, every finger of virtual finger 2 and the abducted thumb), each carried when it holds at least 0.5 N over the last 10 recorded steps. **{} of {} grasp types carry every required contact in at least 90 % of their grasps**; of the plateau channel-steps commanded above 1 N, {} touch (above 0.2 N); {} of the final contact force lands outside every sensor zone.\n\n| grasp type | grasps | all required | commanded that touch | outside the zones | missing (grasps without it) |\n|---|---|---|---|---|---|",
+        c.types_at_90pct,
+        c.types,
+        pct(c.commanded_touching_share),
+        pct(c.outside_zones_share)
+    )
+    .unwrap();
+    for (g, t) in &c.per_type {
+        let missing: Vec<String> = t.missing.iter().filter(|(_, k)| **k > 0).map(|(m, k)| format!("{m} ({k})")).collect();
+        let missing = if missing.is_empty() { "-".to_string() } else { missing.join(", ") };
+        writeln!(w, "| {g} | {} | {} | {} | {} | {missing} |", t.n, pct(Some(t.all_required_share)), pct(t.commanded_touching_share), pct(t.outside_zones_share)).unwrap();
+    }
 
     // 2. the paper
     writeln!(w, "\n## 2. Reproduction of the paper\n").unwrap();
