@@ -42,7 +42,7 @@ def test_the_python_evaluation_is_the_clis_json(recording, synergrasp_bin):
     cli = cli_evaluate(synergrasp_bin, d, "static", "--k", "6", "--seed", "2")
     py = evaluate(d / "demos.npz", k=6, seed=2)
     assert py == cli
-    assert set(py) == {"static", "recording", "pair_means", "grasp_quality"}
+    assert set(py) == {"static", "recording", "pair_means", "grasp_quality", "contacts"}
     assert py["static"]["k"] == 6 and py["static"]["num_grasps"] == 24
 
 

@@ -130,19 +130,24 @@ fn region_channels(region: Region) -> ChannelSet {
 impl GraspType {
     /// The contacts the taxonomy's definition of this type requires (GRASP taxonomy: opposition
     /// type, virtual fingers, thumb position). Virtual finger 2 is the fingers whose channels the
-    /// type loads. Pad and side opposition: the thumb tip against the distal phalanx of every
-    /// finger of virtual finger 2. Palm opposition: the palm and every finger of virtual finger 2
-    /// (any of its phalanges), and the thumb where it is abducted.
+    /// type loads. Pad opposition: the thumb tip against the distal phalanx of every finger of
+    /// virtual finger 2. Side opposition: the thumb tip against the side of the finger of virtual
+    /// finger 2 (the index in the lateral grasp; any of its phalanges, the middle one in a key
+    /// grip). Palm opposition: the palm and every finger of virtual finger 2 (any of its
+    /// phalanges), and the thumb where it is abducted.
     pub fn required_contacts(&self) -> Vec<RequiredContact> {
         let vf2 = FINGERS.iter().filter(|(r, _, _)| region_channels(*r).0 & self.channels.0 != 0);
         let single = |i: usize| ChannelSet::from_indices(&[i]);
         match self.opposition {
-            Opposition::Pad | Opposition::Side => std::iter::once(RequiredContact { name: "thumb tip", channels: single(0) })
+            Opposition::Pad => std::iter::once(RequiredContact { name: "thumb tip", channels: single(0) })
                 .chain(vf2.map(|(r, tip, _)| {
                     // a finger's channels run distal first
                     let distal = region_channels(*r).iter().next().expect("a finger has channels");
                     RequiredContact { name: tip, channels: single(distal) }
                 }))
+                .collect(),
+            Opposition::Side => std::iter::once(RequiredContact { name: "thumb tip", channels: single(0) })
+                .chain(vf2.map(|(r, _, finger)| RequiredContact { name: finger, channels: region_channels(*r) }))
                 .collect(),
             Opposition::Palm => std::iter::once(RequiredContact { name: "palm", channels: region_channels(Region::Palm) })
                 .chain(vf2.map(|(r, _, finger)| RequiredContact { name: finger, channels: region_channels(*r) }))
@@ -193,7 +198,7 @@ mod tests {
     fn required_contacts_follow_the_opposition_and_virtual_fingers() {
         assert_eq!(required("tripod"), ["thumb tip", "index tip", "middle tip"]);
         assert_eq!(required("prismatic_4_finger"), ["thumb tip", "index tip", "middle tip", "ring tip", "little tip"]);
-        assert_eq!(required("lateral"), ["thumb tip", "index tip"]);
+        assert_eq!(required("lateral"), ["thumb tip", "index finger"]);
         assert_eq!(required("large_diameter"), ["palm", "index finger", "middle finger", "ring finger", "little finger", "thumb"]);
         // the hook's thumb is adducted: not required
         assert_eq!(required("fixed_hook"), ["palm", "index finger", "middle finger", "ring finger", "little finger"]);

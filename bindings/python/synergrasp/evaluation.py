@@ -64,7 +64,8 @@ def evaluate(
         the keys ``"static"`` (``k``, ``rmse_n``, ``rmse_pct``, ``explained_variance``,
         ``cumulative_explained_variance``, ``components_95``, ``num_grasps``, ``max_force_n``,
         ``separation_accuracy``, ``dataset_hash``, ``per_type``, ``per_pair``) and
-        ``"pair_means"``; ``"recording"`` for a data set with commanded targets, ``"dynamic"`` with
+        ``"pair_means"`` and ``"contacts"`` (whether each grasp type's grasps carry the contacts
+        its taxonomy entry requires); ``"recording"`` for a data set with commanded targets, ``"dynamic"`` with
         ``dynamic``, ``"grasp_quality"`` for a data set with final contacts. A value that is not
         finite (NaN) is ``None``, as JSON writes it. The fields are documented on the Rust struct
         ``synergrasp_evaluation::EvaluationReport``.
