@@ -50,6 +50,21 @@ fn mujoco_warnings() -> Vec<(String, usize)> {
     synergrasp_env::mujoco_warnings::collected()
 }
 
+/// The contacts that grasp type `grasp`'s taxonomy entry requires which `forces_n` (18 touch
+/// readings, N) does not carry: their summed force is under 0.5 N (see
+/// `synergrasp_synergies::taxonomy::GraspType::required_contacts`). Raises ValueError for an
+/// unknown grasp type or a list of another length.
+#[pyfunction]
+fn missing_contacts(grasp: &str, forces_n: Vec<f64>) -> PyResult<Vec<&'static str>> {
+    use synergrasp_synergies::{NUM_CHANNELS, taxonomy};
+    let g = taxonomy::grasp_by_name(grasp)
+        .ok_or_else(|| pyo3::exceptions::PyValueError::new_err(format!("unknown grasp type {grasp:?}; valid: {}", taxonomy::grasp_names().join(", "))))?;
+    let f: [f64; NUM_CHANNELS] = forces_n
+        .try_into()
+        .map_err(|v: Vec<f64>| pyo3::exceptions::PyValueError::new_err(format!("forces_n has {} values; the glove has {NUM_CHANNELS} channels", v.len())))?;
+    Ok(g.missing_contacts(&f))
+}
+
 /// The native module `synergrasp._native`.
 #[pymodule]
 fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
@@ -61,6 +76,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<VecEnv>()?;
     m.add_function(wrap_pyfunction!(default_config_json, m)?)?;
     m.add_function(wrap_pyfunction!(validate_config, m)?)?;
+    m.add_function(wrap_pyfunction!(missing_contacts, m)?)?;
     quality::register(m)?;
     m.add_function(wrap_pyfunction!(evaluation::evaluate_json, m)?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;

@@ -89,7 +89,9 @@ fn scene_sections(object: &ObjectSpec, parts: &str, keyframes: &[Keyframe]) -> S
     w.push_str(parts);
     writeln!(w, "  <worldbody>").unwrap();
     writeln!(w, r#"    <light name="top" pos="0 0 1.5" dir="0 0 -1" directional="true"/>"#).unwrap();
+    // two views of the object, from its front right and front left
     writeln!(w, r#"    <camera name="front" pos="0.45 -0.45 0.35" xyaxes="0.707 0.707 0 -0.3 0.3 0.9"/>"#).unwrap();
+    writeln!(w, r#"    <camera name="front_left" pos="-0.45 -0.45 0.35" xyaxes="0.707 -0.707 0 0.3 0.3 0.9"/>"#).unwrap();
     // the table: top at z = 0, edge at x = TABLE_EDGE_X; a floor below catches what falls
     let (x0, x1) = (-0.3, TABLE_EDGE_X);
     writeln!(w, r#"    <geom name="table" type="box" pos="{} 0 -0.05" size="{} 0.3 0.05" contype="1" conaffinity="1" friction="0.5 0.005 0.0001" rgba="0.6 0.5 0.4 1"/>"#,

@@ -22,6 +22,10 @@ def default_config_json() -> str:
 def validate_config(config_json: str) -> None:
     """Checks a configuration; raises the error an environment would."""
 
+def missing_contacts(grasp: str, forces_n: list[float]) -> list[str]:
+    """The required contacts of the grasp type's taxonomy entry that the 18 touch readings (N)
+    do not carry (under 0.5 N)."""
+
 def mujoco_warnings() -> list[tuple[str, int]]:
     """MuJoCo's warnings since import, (kind, count), most frequent first."""
 
