@@ -23,7 +23,7 @@ What it writes into ``--out``:
 
 - ``env_config.json``: the environment's full ``EnvConfig`` (``synergrasp rollout --config``);
 - ``progress.jsonl``: one JSON object per training iteration (env steps, episodes per runner,
-  return mean/min/max, hold rate, sampling and iteration time, steps/s);
+  return mean/min/max, hold rate, the iteration's wall time and env steps/s);
 - ``episodes.csv``: one row per finished training episode: ``iteration, runner, return, length,
   is_success`` (runner: the env runner's index, 1 .. --env-runners; 0 is the driver's own);
 - ``checkpoints/iter_NNNN/``: RLlib checkpoints (``Algorithm.from_checkpoint``; every
@@ -306,8 +306,6 @@ def _summary(iteration: int, result: dict[str, Any], rows: list[tuple[int, float
         per_runner[str(r)] = per_runner.get(str(r), 0) + 1
     returns = [ret for _, ret, _, _ in rows]
     steps = int(runners.get("num_env_steps_sampled", 0))
-    timers = result.get("timers", {})
-    sample_s = timers.get("env_runner_sampling_timer")
     return {
         "iteration": iteration,
         "env_steps": steps,
@@ -319,29 +317,32 @@ def _summary(iteration: int, result: dict[str, Any], rows: list[tuple[int, float
         "return_max": float(np.max(returns)) if returns else None,
         "hold_rate": float(np.mean([ok for *_, ok in rows])) if rows else None,
         "iteration_seconds": seconds,
-        "sampling_seconds": float(sample_s) if sample_s is not None else None,
         "env_steps_per_s": steps / seconds if seconds > 0 else None,
     }
 
 
 def run(args: argparse.Namespace) -> dict[str, Any]:
     """Runs the command (parsed ``args``); returns ``run.json``'s content."""
-    import ray
-    import torch
-    from ray import tune
-
     import synergrasp
-
-    from ._rllib_callbacks import EPISODES_KEY
 
     out: Path = args.out
     kwargs = train_mod.env_kwargs(args)
-    probe = synergrasp.GraspEnv(**kwargs)  # a bad EnvConfig fails here, before Ray starts
+    probe = synergrasp.GraspEnv(**kwargs)  # a bad EnvConfig fails here, before Ray is imported
     config_full = probe.config
     obs_dim, action_dim = int(probe.observation_space.shape[0]), int(probe.action_space.shape[0])
     probe.close()
     if args.restore is not None and not args.restore.is_dir():
         raise SystemExit(f"--restore {args.restore}: no such checkpoint folder")
+    try:
+        import ray
+        import ray.rllib  # noqa: F401
+        from ray import tune
+    except ImportError as e:
+        raise SystemExit(f"python -m synergrasp.experiments.rllib: Ray RLlib is not installed ({e}); pip install 'ray[rllib]' (scripts/requirements.txt pins it)") from None
+    import torch
+
+    from ._rllib_callbacks import EPISODES_KEY
+
     out.mkdir(parents=True, exist_ok=True)
     (out / "env_config.json").write_text(json.dumps(config_full, indent=2) + "\n")
     torch.set_num_threads(1)
@@ -449,12 +450,6 @@ def main(argv: list[str] | None = None) -> int:
         check_folder("--out", args.out, args.force)
     except OutputError as e:
         print(f"python -m synergrasp.experiments.rllib: {e}", file=sys.stderr)
-        return 2
-    try:
-        import ray  # noqa: F401
-        import ray.rllib  # noqa: F401
-    except ImportError as e:
-        print(f"python -m synergrasp.experiments.rllib: Ray RLlib is not installed ({e}); pip install 'ray[rllib]' (scripts/requirements.txt pins it)", file=sys.stderr)
         return 2
     try:
         run(args)
