@@ -151,6 +151,8 @@ def main() -> int:
         "date": time.strftime("%Y-%m-%d"),
         "machine": cpu_model(),
         "cores": os.cpu_count(),
+        # the 1-minute load average when the run ended: a busy machine slows every figure alike
+        "load_average_1min": os.getloadavg()[0],
         "command": "bench/rllib_runners.py " + " ".join(sys.argv[1:]),
         "rounds": args.rounds,
         "batch": args.batch,
@@ -159,7 +161,7 @@ def main() -> int:
         "medians": {name: {k: statistics.median(v) for k, v in f.items()} for name, f in figures.items()},
         "rounds_raw": figures,
     }
-    print(f"\n{result['date']}, {result['machine']} ({result['cores']} cores), {args.action_type} actions, PPO batch {args.batch}, median of {args.rounds} rounds:\n")
+    print(f"\n{result['date']}, {result['machine']} ({result['cores']} cores, load average {result['load_average_1min']:.1f} at the end), {args.action_type} actions, PPO batch {args.batch}, median of {args.rounds} rounds:\n")
     print("| trainer | sampling steps/s | PPO iteration steps/s |\n|---|---:|---:|")
     for name, m in result["medians"].items():
         print(f"| {name} | {m['sample']:.0f} | {m['train']:.0f} |")

@@ -216,7 +216,7 @@ class Timed:
 
 def markdown(result: dict) -> str:
     lines = [
-        f"Peers benchmark, {result['date']}, {result['machine']} ({result['cores']} cores); median of {result['rounds']} interleaved rounds "
+        f"Peers benchmark, {result['date']}, {result['machine']} ({result['cores']} cores, load average {result['load_average_1min']:.1f} at the end); median of {result['rounds']} interleaved rounds "
         f"of {result['seconds']} s per environment; random actions, resets included. Command: `{result['command']}`.",
         "",
         "| suite | environment | env steps/s | raw mj_step/s | frame skip | timestep (s) | physics efficiency | sim s / wall s | reset (ms) |",
@@ -265,6 +265,8 @@ def main() -> int:
         "date": time.strftime("%Y-%m-%d"),
         "machine": cpu_model(),
         "cores": os.cpu_count(),
+        # the 1-minute load average when the run ended: a busy machine slows every figure alike
+        "load_average_1min": os.getloadavg()[0],
         "command": "bench/peers/run " + " ".join(sys.argv[1:]),
         "rounds": args.rounds,
         "seconds": args.seconds,
