@@ -153,7 +153,7 @@ def main() -> int:
         "cores": os.cpu_count(),
         # the 1-minute load average when the run ended: a busy machine slows every figure alike
         "load_average_1min": os.getloadavg()[0],
-        "command": "bench/rllib_runners.py " + " ".join(sys.argv[1:]),
+        "command": " ".join([".venv/bin/python bench/rllib_runners.py", *sys.argv[1:]]),
         "rounds": args.rounds,
         "batch": args.batch,
         "action_type": args.action_type,

@@ -267,7 +267,7 @@ def main() -> int:
         "cores": os.cpu_count(),
         # the 1-minute load average when the run ended: a busy machine slows every figure alike
         "load_average_1min": os.getloadavg()[0],
-        "command": "bench/peers/run " + " ".join(sys.argv[1:]),
+        "command": " ".join(["bench/peers/run", *sys.argv[1:]]),
         "rounds": args.rounds,
         "seconds": args.seconds,
         "versions": {name: version(name) for name in ("synergrasp", "mujoco", "gymnasium", "myosuite", "gymnasium-robotics", "numpy")} | {"python": platform.python_version()},
