@@ -27,7 +27,8 @@ What it writes into ``--out``:
 - ``episodes.csv``: one row per finished training episode: ``iteration, runner, return, length,
   is_success`` (runner: the env runner's index, 1 .. --env-runners; 0 is the driver's own);
 - ``checkpoints/iter_NNNN/``: RLlib checkpoints (``Algorithm.from_checkpoint``; every
-  ``--checkpoint-every`` iterations and after the last); ``--restore DIR`` continues from one;
+  ``--checkpoint-every`` iterations and after the last); ``--restore DIR`` continues from one
+  (the iterations then count on from the checkpoint's);
 - ``policy.safetensors``: the deterministic actor in the ``synergrasp-mlp-v1`` format, for
   ``synergrasp rollout --policy mlp:FILE`` (checked against the RLModule's own mean action);
 - ``eval.json``: the deterministic evaluation of that file after training (the episodes of
@@ -366,7 +367,9 @@ def run(args: argparse.Namespace) -> dict[str, Any]:
         total_steps = 0
         t0 = time.perf_counter()
         checkpoint = None
-        for it in range(1, args.iterations + 1):
+        # after --restore the iterations (and checkpoint names) continue the checkpoint's count
+        first = int(algo.iteration)
+        for it in range(first + 1, first + args.iterations + 1):
             t = time.perf_counter()
             result = algo.train()
             rows = [tuple(r) for r in result.get("env_runners", {}).get(EPISODES_KEY, [])]
@@ -381,12 +384,12 @@ def run(args: argparse.Namespace) -> dict[str, Any]:
                 ret = "-" if summary["return_mean"] is None else f"{summary['return_mean']:.2f}"
                 hold = "-" if summary["hold_rate"] is None else f"{100 * summary['hold_rate']:.0f}%"
                 print(
-                    f"[rllib] iteration {it}/{args.iterations}: {summary['env_steps']:,} steps ({summary['env_steps_per_s']:.0f} steps/s), "
+                    f"[rllib] iteration {it}/{first + args.iterations}: {summary['env_steps']:,} steps ({summary['env_steps_per_s']:.0f} steps/s), "
                     f"{summary['episodes']} episodes (per runner {summary['episodes_per_runner']}), return {ret}, hold {hold}",
                     file=sys.stderr,
                     flush=True,
                 )
-            if it == args.iterations or (args.checkpoint_every and it % args.checkpoint_every == 0):
+            if it == first + args.iterations or (args.checkpoint_every and it % args.checkpoint_every == 0):
                 checkpoint = out / "checkpoints" / f"iter_{it:04d}"
                 algo.save_to_path(str(checkpoint.resolve()))
         seconds = time.perf_counter() - t0
