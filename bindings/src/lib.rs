@@ -65,6 +65,12 @@ fn missing_contacts(grasp: &str, forces_n: Vec<f64>) -> PyResult<Vec<&'static st
     Ok(g.missing_contacts(&f))
 }
 
+/// Every (object, grasp type) pair of the object set, in `synergrasp list objects` order.
+#[pyfunction]
+fn afforded_pairs() -> Vec<(&'static str, &'static str)> {
+    synergrasp_env::objects::objects().iter().flat_map(|o| o.affordances.iter().map(move |(g, _)| (o.name, *g))).collect()
+}
+
 /// The native module `synergrasp._native`.
 #[pymodule]
 fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
@@ -77,6 +83,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(default_config_json, m)?)?;
     m.add_function(wrap_pyfunction!(validate_config, m)?)?;
     m.add_function(wrap_pyfunction!(missing_contacts, m)?)?;
+    m.add_function(wrap_pyfunction!(afforded_pairs, m)?)?;
     quality::register(m)?;
     m.add_function(wrap_pyfunction!(evaluation::evaluate_json, m)?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;

@@ -79,6 +79,10 @@ pub fn scene_xml(hand: &HandSpec, object: &ObjectSpec, keyframes: &[Keyframe]) -
     file(&format!("scene_{}", object.name), &scene_sections(object, &parts, keyframes))
 }
 
+/// The grasp views' cameras stand this far (m) from the object's rest place, right or left, in
+/// front of it and above the table: close enough that hand and object fill the frame.
+const GRASP_VIEW_M: f64 = 0.25;
+
 /// The scene around the hand and object `parts`: physics options, table, floor, the object's
 /// fixing weld (off; for force-tracking measurements) and the keyframes.
 fn scene_sections(object: &ObjectSpec, parts: &str, keyframes: &[Keyframe]) -> String {
@@ -89,9 +93,13 @@ fn scene_sections(object: &ObjectSpec, parts: &str, keyframes: &[Keyframe]) -> S
     w.push_str(parts);
     writeln!(w, "  <worldbody>").unwrap();
     writeln!(w, r#"    <light name="top" pos="0 0 1.5" dir="0 0 -1" directional="true"/>"#).unwrap();
-    // two views of the object, from its front right and front left
     writeln!(w, r#"    <camera name="front" pos="0.45 -0.45 0.35" xyaxes="0.707 0.707 0 -0.3 0.3 0.9"/>"#).unwrap();
-    writeln!(w, r#"    <camera name="front_left" pos="-0.45 -0.45 0.35" xyaxes="0.707 -0.707 0 0.3 0.3 0.9"/>"#).unwrap();
+    // close views of the grasp from the front right and the front left, turning to follow the
+    // object as it is lifted (the pictures of `synergrasp.grasp_pictures`)
+    let [ox, oy] = object.rest_xy;
+    for (name, dx) in [("grasp_right", GRASP_VIEW_M), ("grasp_left", -GRASP_VIEW_M)] {
+        writeln!(w, r#"    <camera name="{name}" mode="targetbody" target="object" pos="{} {} {}"/>"#, f(ox + dx), f(oy - GRASP_VIEW_M), f(GRASP_VIEW_M)).unwrap();
+    }
     // the table: top at z = 0, edge at x = TABLE_EDGE_X; a floor below catches what falls
     let (x0, x1) = (-0.3, TABLE_EDGE_X);
     writeln!(w, r#"    <geom name="table" type="box" pos="{} 0 -0.05" size="{} 0.3 0.05" contype="1" conaffinity="1" friction="0.5 0.005 0.0001" rgba="0.6 0.5 0.4 1"/>"#,

@@ -201,6 +201,8 @@ fn off_target_share_counts_the_force_on_channels_without_a_target() {
         steady_contact: [true; 18],
         warnings: 0,
         quality: None,
+        missing_contacts: Vec::new(),
+        outside_zones_share: 0.0,
     };
     assert!((t.off_target_share() - 0.1).abs() < 1e-12, "{}", t.off_target_share());
     t.measured[1] = 1.2; // 1.2 of 11.1 N: 10.8 %

@@ -26,6 +26,9 @@ def missing_contacts(grasp: str, forces_n: list[float]) -> list[str]:
     """The required contacts of the grasp type's taxonomy entry that the 18 touch readings (N)
     do not carry (under 0.5 N)."""
 
+def afforded_pairs() -> list[tuple[str, str]]:
+    """Every (object, grasp type) pair of the object set."""
+
 def mujoco_warnings() -> list[tuple[str, int]]:
     """MuJoCo's warnings since import, (kind, count), most frequent first."""
 

@@ -5,7 +5,7 @@
 
 A pair's picture has four panels: the pre-shape (the episode's start, seed 0) and the grasp at the
 end of the episode under the human prior (residual mode, the zero action: the grasp type's mean
-pattern), each from the scene's ``front`` and ``front_left`` cameras, with the required contacts
+pattern), each from the scene's ``grasp_right`` and ``grasp_left`` cameras (close, following the object), with the required contacts
 of the type's taxonomy entry that the last step's touch readings do not carry (under 0.5 N) in
 the caption. ``--contact-sheet DIR`` writes one such picture per afforded pair
 (``DIR/<object>-<grasp>.png``) and ``DIR/contact_sheet.png``: every pair's held grasp from both
@@ -25,7 +25,7 @@ from PIL import Image, ImageDraw
 from ._outputs import OutputError, check_file, check_folder
 from .env import GraspEnv
 
-VIEWS = ("front", "front_left")
+VIEWS = ("grasp_right", "grasp_left")
 CAPTION_PX = 22
 
 
@@ -89,7 +89,9 @@ def pair_picture(obj: str, grasp: str, size: int = 320) -> tuple[Image.Image, Im
 
 def contact_sheet(folder: Path, size: int = 240, columns: int = 3) -> None:
     """Writes every afforded pair's picture and ``contact_sheet.png`` into ``folder``."""
-    pairs = GraspEnv().scenarios
+    from . import _native
+
+    pairs = _native.afforded_pairs()
     folder.mkdir(parents=True, exist_ok=True)
     tiles = []
     for k, (obj, grasp) in enumerate(pairs):
