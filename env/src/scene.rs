@@ -80,7 +80,7 @@ pub fn scene_xml(hand: &HandSpec, object: &ObjectSpec, keyframes: &[Keyframe]) -
 }
 
 /// The grasp views' cameras stand this far (m) from the object's rest place, right or left, in
-/// front of it and above the table: close enough that hand and object fill the frame.
+/// front of it and above the table: close enough that the hand and the object fill the frame.
 const GRASP_VIEW_M: f64 = 0.25;
 
 /// The scene around the hand and object `parts`: physics options, table, floor, the object's
@@ -94,11 +94,12 @@ fn scene_sections(object: &ObjectSpec, parts: &str, keyframes: &[Keyframe]) -> S
     writeln!(w, "  <worldbody>").unwrap();
     writeln!(w, r#"    <light name="top" pos="0 0 1.5" dir="0 0 -1" directional="true"/>"#).unwrap();
     writeln!(w, r#"    <camera name="front" pos="0.45 -0.45 0.35" xyaxes="0.707 0.707 0 -0.3 0.3 0.9"/>"#).unwrap();
-    // close views of the grasp from the front right and the front left, turning to follow the
-    // object as it is lifted (the pictures of `synergrasp.grasp_pictures`)
+    // close views of the grasp from the front right and the front left, turned to the centre of
+    // mass of the hand, which holds the grasp in the middle of the frame as it lifts (the
+    // pictures of `synergrasp.grasp_pictures`)
     let [ox, oy] = object.rest_xy;
     for (name, dx) in [("grasp_right", GRASP_VIEW_M), ("grasp_left", -GRASP_VIEW_M)] {
-        writeln!(w, r#"    <camera name="{name}" mode="targetbody" target="object" pos="{} {} {}"/>"#, f(ox + dx), f(oy - GRASP_VIEW_M), f(GRASP_VIEW_M)).unwrap();
+        writeln!(w, r#"    <camera name="{name}" mode="targetbodycom" target="{}" pos="{} {} {}"/>"#, crate::names::part("palm"), f(ox + dx), f(oy - GRASP_VIEW_M), f(GRASP_VIEW_M)).unwrap();
     }
     // the table: top at z = 0, edge at x = TABLE_EDGE_X; a floor below catches what falls
     let (x0, x1) = (-0.3, TABLE_EDGE_X);

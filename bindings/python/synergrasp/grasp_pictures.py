@@ -5,7 +5,7 @@
 
 A pair's picture has four panels: the pre-shape (the episode's start, seed 0) and the grasp at the
 end of the episode under the human prior (residual mode, the zero action: the grasp type's mean
-pattern), each from the scene's ``grasp_right`` and ``grasp_left`` cameras (close, following the object), with the required contacts
+pattern), each from the scene's ``grasp_right`` and ``grasp_left`` cameras (close, turned to the hand), with the required contacts
 of the type's taxonomy entry that the last step's touch readings do not carry (under 0.5 N) in
 the caption. ``--contact-sheet DIR`` writes one such picture per afforded pair
 (``DIR/<object>-<grasp>.png``) and ``DIR/contact_sheet.png``: every pair's held grasp from both

@@ -6,8 +6,8 @@
   <worldbody>
     <light name="top" pos="0 0 1.5" dir="0 0 -1" directional="true"/>
     <camera name="front" pos="0.45 -0.45 0.35" xyaxes="0.707 0.707 0 -0.3 0.3 0.9"/>
-    <camera name="grasp_right" mode="targetbody" target="object" pos="0.25 -0.25 0.25"/>
-    <camera name="grasp_left" mode="targetbody" target="object" pos="-0.25 -0.25 0.25"/>
+    <camera name="grasp_right" mode="targetbodycom" target="rh_palm" pos="0.25 -0.25 0.25"/>
+    <camera name="grasp_left" mode="targetbodycom" target="rh_palm" pos="-0.25 -0.25 0.25"/>
     <geom name="table" type="box" pos="-0.025 0 -0.05" size="0.275 0.3 0.05" contype="1" conaffinity="1" friction="0.5 0.005 0.0001" rgba="0.6 0.5 0.4 1"/>
     <geom name="floor" type="plane" pos="0 0 -0.75" size="2 2 0.1" rgba="0.3 0.3 0.3 1"/>
   </worldbody>
