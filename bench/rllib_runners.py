@@ -24,22 +24,12 @@ import json
 import os
 import platform
 import statistics
-import subprocess
 import sys
 import time
 
 import numpy as np
 
-
-def cpu_model() -> str:
-    """The CPU's model name (``lscpu``'s), or ``platform.processor()`` without lscpu."""
-    try:
-        for line in subprocess.run(["lscpu"], capture_output=True, text=True, check=True).stdout.splitlines():
-            if line.startswith("Model name:"):
-                return line.split(":", 1)[1].strip()
-    except (OSError, subprocess.CalledProcessError):
-        pass
-    return platform.processor()
+from machine import cpu_model  # bench/, the folder of this script
 
 
 class Sb3Trainer:

@@ -37,13 +37,16 @@ import json
 import os
 import platform
 import statistics
-import subprocess
 import sys
 import time
 import types
 from importlib.metadata import version
 
 import numpy as np
+
+# bench/machine.py, shared with the other benchmarks
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
+from machine import cpu_model  # noqa: E402
 
 #: (suite, gymnasium id, make keywords): the environments timed, in table order.
 ENVS = [
@@ -54,17 +57,6 @@ ENVS = [
     ("Gymnasium-Robotics (Adroit)", "AdroitHandDoor-v1", {}),
     ("Gymnasium-Robotics (Shadow)", "HandManipulateBlock-v1", {}),
 ]
-
-
-def cpu_model() -> str:
-    """``lscpu``'s model name."""
-    try:
-        for line in subprocess.run(["lscpu"], capture_output=True, text=True, check=True).stdout.splitlines():
-            if line.startswith("Model name:"):
-                return line.split(":", 1)[1].strip()
-    except (OSError, subprocess.CalledProcessError):
-        pass
-    return platform.processor()
 
 
 def shadow_hand_shim() -> None:

@@ -29,16 +29,11 @@ VIEWS = ("grasp_right", "grasp_left")
 CAPTION_PX = 22
 
 
-def _required_missing(grasp: str, touch_n: np.ndarray) -> list[str]:
-    from . import _native
-
-    return list(_native.missing_contacts(grasp, [float(v) for v in touch_n]))
-
-
 def pair_frames(obj: str, grasp: str, size: int = 320, seed: int = 0) -> tuple[list[np.ndarray], list[str], bool]:
     """The four frames of a pair (pre-shape front, pre-shape front_left, held front, held
     front_left), the required contacts not carried at the end, and whether the object was held
     to the end (not dropped)."""
+    from . import _native
     from ._render import SceneRenderer
 
     env = GraspEnv(object=obj, grasp_type=grasp, action_mode="residual", size_scale_range=[1.0, 1.0])
@@ -58,8 +53,8 @@ def pair_frames(obj: str, grasp: str, size: int = 320, seed: int = 0) -> tuple[l
             _, _, terminated, truncated, info = env.step(zero)
             done = terminated or truncated
         shots += frames()
-        touch_n = np.asarray(info["measured_forces"])
-        return shots, _required_missing(grasp, touch_n), not info["dropped"]
+        missing = _native.missing_contacts(grasp, [float(v) for v in info["measured_forces"]])
+        return shots, missing, not info["dropped"]
     finally:
         for r in renderers:
             r.close()

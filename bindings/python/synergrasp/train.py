@@ -81,6 +81,24 @@ class _HelpFormatter(argparse.ArgumentDefaultsHelpFormatter):
         return super()._get_help_string(action)
 
 
+def add_env_arguments(p: argparse.ArgumentParser) -> argparse._ArgumentGroup:
+    """Adds the environment's options (the EnvConfig fields that :func:`env_kwargs` reads) to
+    ``p`` as a group, and returns the group for further options."""
+    env = p.add_argument_group("environment (EnvConfig fields; unset: the environment's defaults)")
+    env.add_argument("--action-type", choices=("dynamic", "static", "raw"), default="dynamic", help="the action space: dynamic synergies (LSTM decoder), static synergies (PCA), or the 18 raw forces")
+    env.add_argument("--action-mode", choices=("absolute", "residual"), default=None, help="absolute synergy coordinates, or offsets around the grasp type's human-like mean E_g(t) (unset: the environment's default, absolute)")
+    env.add_argument("--synergies", type=int, default=None, help="number of static synergies k (action_type static; unset: 8)")
+    env.add_argument("--grasp-type", default=None, help="train on this grasp type only (e.g. tripod, palmar_pinch; unset: all analysed types)")
+    env.add_argument("--object", default=None, help="train on this object only (unset: the objects of the grasp types)")
+    env.add_argument(
+        "--env-config",
+        default=None,
+        metavar="JSON",
+        help="further EnvConfig fields as a JSON object, inline or a file name (e.g. '{\"frame_skip\": 10}'); the options above override it",
+    )
+    return env
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The command line of ``python -m synergrasp.train``."""
     p = argparse.ArgumentParser(
@@ -110,18 +128,7 @@ def build_parser() -> argparse.ArgumentParser:
     )
     run.add_argument("--no-export", action="store_true", help="do not write OUT/policy.safetensors after training")
 
-    env = p.add_argument_group("environment (EnvConfig fields; unset: the environment's defaults)")
-    env.add_argument("--action-type", choices=("dynamic", "static", "raw"), default="dynamic", help="the action space: dynamic synergies (LSTM decoder), static synergies (PCA), or the 18 raw forces")
-    env.add_argument("--action-mode", choices=("absolute", "residual"), default=None, help="absolute synergy coordinates, or offsets around the grasp type's human-like mean E_g(t) (unset: the environment's default, absolute)")
-    env.add_argument("--synergies", type=int, default=None, help="number of static synergies k (action_type static; unset: 8)")
-    env.add_argument("--grasp-type", default=None, help="train on this grasp type only (e.g. tripod, palmar_pinch; unset: all analysed types)")
-    env.add_argument("--object", default=None, help="train on this object only (unset: the objects of the grasp types)")
-    env.add_argument(
-        "--env-config",
-        default=None,
-        metavar="JSON",
-        help="further EnvConfig fields as a JSON object, inline or a file name (e.g. '{\"frame_skip\": 10}'); the options above override it",
-    )
+    env = add_env_arguments(p)
     env.add_argument(
         "--normalize",
         action="store_true",

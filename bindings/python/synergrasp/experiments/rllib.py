@@ -118,18 +118,7 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument("--no-export", action="store_true", help="do not write OUT/policy.safetensors (nor evaluate)")
     run.add_argument("--no-progress", action="store_true", help="no per-iteration progress line on stderr")
 
-    env = p.add_argument_group("environment (EnvConfig fields; unset: the environment's defaults)")
-    env.add_argument("--action-type", choices=("dynamic", "static", "raw"), default="dynamic", help="the action space: dynamic synergies (LSTM decoder), static synergies (PCA), or the 18 raw forces")
-    env.add_argument("--action-mode", choices=("absolute", "residual"), default=None, help="absolute synergy coordinates, or offsets around the grasp type's human-like mean (unset: absolute)")
-    env.add_argument("--synergies", type=int, default=None, help="number of static synergies k (action_type static; unset: 8)")
-    env.add_argument("--grasp-type", default=None, help="train on this grasp type only (e.g. tripod; unset: all analysed types)")
-    env.add_argument("--object", default=None, help="train on this object only (unset: the objects of the grasp types)")
-    env.add_argument(
-        "--env-config",
-        default=None,
-        metavar="JSON",
-        help="further EnvConfig fields as a JSON object, inline or a file name (e.g. '{\"frame_skip\": 10}'); the options above override it",
-    )
+    train_mod.add_env_arguments(p)
 
     hp = p.add_argument_group("PPO hyperparameters (RLlib's names)")
     hp.add_argument("--train-batch", type=_positive, default=2048, help="env steps sampled per iteration (train_batch_size_per_learner), split evenly over the runners' environments")
