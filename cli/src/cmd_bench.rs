@@ -1,4 +1,4 @@
-//! `synergrasp bench`: the environment's speed against raw MuJoCo on the same scene, in one run
+//! `synergrasp bench`: the environment's speed against raw MuJoCo on the same states, in one run
 //! ([`synergrasp_evaluation::bench`] says what is measured, and how).
 use std::process::ExitCode;
 
@@ -14,7 +14,7 @@ pub struct BenchArgs {
     /// Action mode: absolute or residual.
     #[arg(long, default_value = "absolute")]
     pub action_mode: ActionMode,
-    /// Episodes of the single-environment measurement (the human-prior policy, seeds 0..).
+    /// Episodes of each single-environment workload (the human prior and random actions, seeds 0..).
     #[arg(long, default_value_t = BenchConfig::default().episodes)]
     pub episodes: usize,
     /// Environments of the VecEnv measurement (stepped in parallel on all cores).
@@ -36,8 +36,13 @@ pub fn run(args: &BenchArgs) -> ExitCode {
             if args.json {
                 println!("{}", serde_json::to_string_pretty(&r).expect("plain values"));
             } else {
-                println!("physics   {:>10.0} steps/s (raw mj_step, same scenes)", r.physics_steps_per_s);
-                println!("env       {:>10.0} steps/s x frame_skip {} -> efficiency {:.3}", r.env_steps_per_s, r.frame_skip, r.efficiency);
+                for (name, l) in [("human prior", &r.workloads.human_prior), ("random", &r.workloads.random)] {
+                    let s = &l.stages_us;
+                    println!("{name}: physics {:.0} steps/s (raw mj_step, same states), env {:.0} steps/s x frame_skip {} -> efficiency {:.3}, {:.1} simulated s per s, {:.1} contacts",
+                        l.physics_steps_per_s, l.env_steps_per_s, r.frame_skip, l.efficiency, l.sim_seconds_per_s, l.contacts_per_step);
+                    println!("  µs per step: decoder {:.1}, force control {:.1}, physics {:.1}, contacts {:.1}, epsilon {:.1}, observation {:.1}, rest {:.1}",
+                        s.decode, s.control, s.physics, s.contacts, s.epsilon, s.observation, s.other);
+                }
                 println!("vec env   {:>10.0} steps/s ({} envs, {} threads)", r.vec_env_steps_per_s, r.num_envs, r.threads);
                 println!("reset {:.1} µs, decoder step {:.2} µs, epsilon {:.1} µs ({} contacts)", r.reset_us, r.decoder_step_us, r.epsilon_us, r.epsilon_contacts);
             }

@@ -79,7 +79,8 @@ enum Cmd {
     /// Run a policy on the environment for a number of episodes; success rate, return,
     /// epsilon, force, length and speed, as a table or JSON.
     Rollout(cmd_rollout::RolloutArgs),
-    /// Measure the environment's speed against raw MuJoCo on the same scenes (efficiency),
+    /// Measure the environment's speed against raw MuJoCo on the same states (efficiency) under
+    /// the human prior and under random actions, with a per-stage breakdown of a control step,
     /// the reset, decoder-step and epsilon times, and the VecEnv's throughput.
     Bench(cmd_bench::BenchArgs),
     /// The synergy-space ablation: action spaces x modes x policies x grasp types, seeded

@@ -74,11 +74,26 @@ fn ablation_writes_its_tables_and_plots() {
 #[test]
 fn bench_reports_every_figure() {
     let b = json(&synergrasp(&["bench", "--json", "--episodes", "2", "--num-envs", "2", "--vec-steps", "20"]));
-    for k in ["physics_steps_per_s", "env_steps_per_s", "efficiency", "reset_us", "decoder_step_us", "vec_env_steps_per_s"] {
+    for k in ["reset_us", "decoder_step_us", "vec_env_steps_per_s", "timestep_s"] {
         let v = b[k].as_f64().unwrap_or_else(|| panic!("{k} missing: {b}"));
         assert!(v.is_finite() && v > 0.0, "{k} = {v}");
     }
     assert_eq!(b["frame_skip"], 20);
-    // physics is part of the env step: the env cannot step faster than its physics
-    assert!(b["efficiency"].as_f64().unwrap() <= 1.0, "{b}");
+    for name in ["human_prior", "random"] {
+        let l = &b["workloads"][name];
+        for k in ["physics_steps_per_s", "env_steps_per_s", "efficiency", "sim_seconds_per_s"] {
+            let v = l[k].as_f64().unwrap_or_else(|| panic!("{name}.{k} missing: {b}"));
+            assert!(v.is_finite() && v > 0.0, "{name}.{k} = {v}");
+        }
+        // physics is part of the env step: the env cannot step faster than its physics
+        assert!(l["efficiency"].as_f64().unwrap() <= 1.0, "{b}");
+        // simulated time per wall time is the env rate times the control step's length
+        let sim = l["env_steps_per_s"].as_f64().unwrap() * 20.0 * b["timestep_s"].as_f64().unwrap();
+        assert!((l["sim_seconds_per_s"].as_f64().unwrap() - sim).abs() <= 1e-9 * sim, "{b}");
+        // the stages are parts of the step: together no longer than it (1 % for clock reads)
+        let stages: f64 = ["decode", "control", "physics", "contacts", "epsilon", "observation"].iter().map(|k| l["stages_us"][k].as_f64().unwrap()).sum();
+        let step_us = 1e6 / l["env_steps_per_s"].as_f64().unwrap();
+        assert!(stages > 0.0 && stages <= 1.01 * step_us, "{name}: stages {stages} µs, step {step_us} µs");
+        assert!(l["stages_us"]["physics"].as_f64().unwrap() > 0.0, "{b}");
+    }
 }

@@ -6,6 +6,7 @@ use synergrasp_synergies::NUM_CHANNELS;
 use synergrasp_synergies::taxonomy::GraspType;
 
 use crate::control::ForceController;
+use crate::stage_timing::{StageTimes, timed};
 use crate::error::Result;
 use crate::world::World;
 
@@ -79,8 +80,8 @@ pub struct GraspRun {
     reference: Option<[f64; 3]>,
     displacement: f64,
     current: f64,
-    /// When set: the time spent in `mj_step` and the number of calls (for benchmarks).
-    timing: Option<(std::time::Duration, u64)>,
+    /// When set: the time of the force controller and of `mj_step`, and the calls (for benchmarks).
+    timing: Option<StageTimes>,
 }
 
 impl GraspRun {
@@ -132,15 +133,11 @@ impl GraspRun {
                 let s = ((physics - lift_start + 1) as f64 / lift_steps as f64).min(1.0);
                 world.data.mocap_pos_mut()[0][2] = self.mount_z0 + mount_lift(p.lift_height_m, s);
             }
-            self.ctl.apply(&mut world.data, targets);
-            match &mut self.timing {
-                None => world.data.step(),
-                Some((t, n)) => {
-                    let start = std::time::Instant::now();
-                    world.data.step();
-                    *t += start.elapsed();
-                    *n += 1;
-                }
+            let ctl = &mut self.ctl;
+            timed(&mut self.timing, |t| &mut t.control, || ctl.apply(&mut world.data, targets));
+            timed(&mut self.timing, |t| &mut t.physics, || world.data.step());
+            if let Some(t) = &mut self.timing {
+                t.physics_steps += 1;
             }
         }
         self.step += 1;
@@ -171,13 +168,14 @@ impl GraspRun {
         evidence.held(self.protocol.hold_tolerance_m)
     }
 
-    /// Starts (or stops, `false`) timing the `mj_step` calls, from zero.
+    /// Starts (or stops, `false`) timing the force controller and the `mj_step` calls, from zero.
     pub fn set_timing(&mut self, on: bool) {
-        self.timing = on.then_some((std::time::Duration::ZERO, 0));
+        self.timing = on.then(StageTimes::default);
     }
 
-    /// Time spent in `mj_step` and the number of calls since timing started.
-    pub fn timing(&self) -> Option<(std::time::Duration, u64)> {
+    /// The force controller's and `mj_step`'s time and the physics steps since timing started
+    /// (the other stages are zero).
+    pub fn timing(&self) -> Option<StageTimes> {
         self.timing
     }
 

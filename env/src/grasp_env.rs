@@ -13,6 +13,7 @@ use crate::error::{EnvError, Result};
 use crate::hand::HandSpec;
 use crate::models::SynergyModels;
 use crate::contacts::{HandContact, object_contacts};
+use crate::stage_timing::{StageTimes, timed};
 use crate::world::World;
 use crate::world_slot::{HAND_JOINTS, WorldSlot};
 use synergrasp_quality::{Contact, QualitySolver};
@@ -202,6 +203,8 @@ pub struct GraspEnv {
     prev_action: Vec<f32>,
     info: StepInfo,
     object_scales: [f64; 3],
+    /// The env's own stages' time, when timing is on (the physics' is in each world's run).
+    timing: Option<StageTimes>,
 }
 
 impl GraspEnv {
@@ -292,6 +295,7 @@ impl GraspEnv {
             prev_action: vec![0.0; dim],
             info: StepInfo::empty(),
             object_scales: [1.0; 3],
+            timing: None,
         })
     }
 
@@ -356,17 +360,18 @@ impl GraspEnv {
         self.worlds[self.scenarios[self.current].world].run.step_index()
     }
 
-    /// Starts (or stops) timing the physics: the time spent in `mj_step` itself, and its calls,
-    /// summed over all scenarios from now (for `synergrasp bench`).
-    pub fn set_physics_timing(&mut self, on: bool) {
+    /// Starts (or stops) timing the stages of [`Self::step`] (decoder, force control, physics,
+    /// contacts, epsilon, observation), summed over all scenarios from zero (for `synergrasp bench`).
+    pub fn set_stage_timing(&mut self, on: bool) {
         for w in &mut self.worlds {
             w.run.set_timing(on);
         }
+        self.timing = on.then(StageTimes::default);
     }
 
-    /// Time in `mj_step` and calls since [`Self::set_physics_timing`].
-    pub fn physics_timing(&self) -> (std::time::Duration, u64) {
-        self.worlds.iter().filter_map(|w| w.run.timing()).fold((std::time::Duration::ZERO, 0), |a, b| (a.0 + b.0, a.1 + b.1))
+    /// The stages' time since [`Self::set_stage_timing`] (zero when it is off).
+    pub fn stage_times(&self) -> StageTimes {
+        self.worlds.iter().filter_map(|w| w.run.timing()).fold(self.timing.unwrap_or_default(), |a, b| a.add(&b))
     }
 
     /// The current observation.
@@ -433,7 +438,8 @@ impl GraspEnv {
         let (gi, wi) = (s.grasp.index, s.world);
         let slot = &mut self.worlds[wi];
         let mut targets = [0.0; NUM_CHANNELS];
-        self.actions.decode(action, gi, slot.run.step_index(), &mut targets);
+        let actions = &mut self.actions;
+        timed(&mut self.timing, |t| &mut t.decode, || actions.decode(action, gi, slot.run.step_index(), &mut targets));
         slot.run.step(&mut slot.world, &targets);
         let unstable = unstable(&slot.world);
         for (p, &a) in self.prev_action.iter_mut().zip(action) {
@@ -443,7 +449,12 @@ impl GraspEnv {
         let dropped = !unstable && slot.run.lifting() && slot.run.current_displacement() > self.config.drop_distance_m;
         let done = slot.run.is_done();
         self.measure(&targets, dropped, unstable);
+        let start = self.timing.is_some().then(std::time::Instant::now);
         self.write_observation(&targets);
+        if let (Some(t), Some(start)) = (&mut self.timing, start) {
+            t.observation += start.elapsed();
+            t.control_steps += 1;
+        }
         self.phase = if dropped || done || unstable { Phase::Ended } else { Phase::Running };
         Ok(Step { reward: self.info.reward(), terminated: dropped, truncated: !dropped && (done || unstable) })
     }
@@ -457,21 +468,26 @@ impl GraspEnv {
         let (mut epsilon, mut epsilon_unit) = (0.0, 0.0);
         self.hand_contacts.clear();
         if !unstable {
-            object_contacts(&w.data, w.ids.object_body, &w.ids.hand_bodies, &mut self.hand_contacts);
-            self.contacts.clear();
+            let (hand_contacts, contacts) = (&mut self.hand_contacts, &mut self.contacts);
+            timed(&mut self.timing, |t| &mut t.contacts, || {
+                object_contacts(&w.data, w.ids.object_body, &w.ids.hand_bodies, hand_contacts);
+                contacts.clear();
+                for h in hand_contacts.iter() {
+                    let c = h.contact;
+                    contacts.push(Contact { force: c.force / f_max, ..c });
+                }
+            });
             self.unit_contacts.clear();
-            for h in &self.hand_contacts {
-                let c = h.contact;
-                self.contacts.push(Contact { force: c.force / f_max, ..c });
-            }
             let mut params = w.quality_params();
             params.friction *= self.object_scales[2];
             params.torque_scale /= self.object_scales[1];
             // a degenerate contact (zero normal) cannot occur in MuJoCo's output; treat an error as no closure
-            epsilon = self.solver.epsilon(&self.contacts, &params).unwrap_or(0.0);
-            if epsilon > 0.0 {
-                epsilon_unit = self.solver.epsilon_unit(&self.contacts, &params).unwrap_or(0.0);
-            }
+            let (solver, contacts) = (&mut self.solver, &self.contacts);
+            (epsilon, epsilon_unit) = timed(&mut self.timing, |t| &mut t.epsilon, || {
+                let epsilon = solver.epsilon(contacts, &params).unwrap_or(0.0);
+                let unit = if epsilon > 0.0 { solver.epsilon_unit(contacts, &params).unwrap_or(0.0) } else { 0.0 };
+                (epsilon, unit)
+            });
         }
         let run = &slot.run;
         let step = run.step_index();

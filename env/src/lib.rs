@@ -52,6 +52,7 @@ pub mod trials;
 pub mod vec_env;
 pub mod world;
 mod world_slot;
+pub mod stage_timing;
 
 pub use config::{ActionMode, ActionType, EnvConfig};
 pub use error::{EnvError, Result};

@@ -1,18 +1,23 @@
-//! The speed figures (`synergrasp bench`): the environment against raw MuJoCo on the same scenes.
+//! The speed figures (`synergrasp bench`): the environment against raw MuJoCo on the same states,
+//! for two workloads, the human prior and random actions.
 //!
 //! Raw physics is `mj_step` itself, timed call by call inside the same episodes (the same scenes,
 //! the same states, the same contacts); the environment's own cost (decoder, force controller,
-//! epsilon at every step, observation, the lift) is what `efficiency` = env_steps_per_s *
-//! frame_skip / physics_steps_per_s leaves out of 1. (Replaying the episode's controls on a copy
-//! instead drifts to other states: the controller changes its controls at every physics step.)
+//! contacts, epsilon at every step, observation, the lift) is what `efficiency` = env_steps_per_s *
+//! frame_skip / physics_steps_per_s leaves out of 1, and `stages_us` says where it goes.
+//! (Replaying the episode's controls on a copy instead drifts to other states: the controller
+//! changes its controls at every physics step.)
 use std::time::Instant;
 
 use serde::{Deserialize, Serialize};
-use synergrasp_quality::QualitySolver;
 use synergrasp_env::contacts::contacts;
 use synergrasp_env::{ActionMode, ActionType, EnvConfig, GraspEnv, VecEnv};
 use synergrasp_policies::ablation::nan_if_null;
-use synergrasp_policies::{HumanPrior, Policy};
+use synergrasp_policies::{HumanPrior, Policy, Random};
+use synergrasp_quality::{Contact, QualityParams, QualitySolver};
+
+/// The seed of the random workload's actions (episode e uses seed + e).
+pub const RANDOM_SEED: u64 = 0;
 
 /// What to measure (the options of `synergrasp bench`).
 #[derive(Clone, Debug)]
@@ -21,7 +26,8 @@ pub struct BenchConfig {
     pub action_type: ActionType,
     /// The action mode (default absolute).
     pub action_mode: ActionMode,
-    /// Episodes of the single-environment measurement (the human-prior policy, seeds 0..; default 30).
+    /// Episodes of each single-environment workload (the human prior, random actions; seeds 0..;
+    /// default 30).
     pub episodes: usize,
     /// Environments of the VecEnv measurement (default 8).
     pub num_envs: usize,
@@ -35,20 +41,69 @@ impl Default for BenchConfig {
     }
 }
 
-/// The figures (non-finite ones are written as `null` in JSON and read back as NaN).
+/// The stages of a control step, mean µs per control step (`other`: the rest of
+/// `GraspEnv::step`: checks, the lift, the hold test, the reward).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct BenchReport {
-    /// Raw `mj_step` calls per second: the calls of the measured episodes, timed one by one.
+pub struct StagesUs {
+    /// The action map (synergy decoder or raw forces).
+    pub decode: f64,
+    /// The force controller, summed over the control step's physics steps.
+    pub control: f64,
+    /// `mj_step`, summed over the control step's physics steps.
+    pub physics: f64,
+    /// The hand's contacts on the object.
+    pub contacts: f64,
+    /// Epsilon (and the unit-force epsilon where the grasp is in force closure).
+    pub epsilon: f64,
+    /// The observation.
+    pub observation: f64,
+    /// The rest of the step.
+    pub other: f64,
+}
+
+/// The figures of one workload: a policy's episodes (seeds 0..), resets included in none of them.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Workload {
+    /// Raw `mj_step` calls per second: the calls of these episodes, timed one by one.
     #[serde(deserialize_with = "nan_if_null")]
     pub physics_steps_per_s: f64,
     /// `GraspEnv::step` per second (the policy's time excluded).
     #[serde(deserialize_with = "nan_if_null")]
     pub env_steps_per_s: f64,
-    /// Physics steps per env step.
-    pub frame_skip: usize,
-    /// env_steps_per_s * frame_skip / physics_steps_per_s.
+    /// env_steps_per_s * frame_skip / physics_steps_per_s: the share of a step's time in `mj_step`.
     #[serde(deserialize_with = "nan_if_null")]
     pub efficiency: f64,
+    /// Simulated seconds per wall-clock second: env_steps_per_s * frame_skip * timestep.
+    #[serde(deserialize_with = "nan_if_null")]
+    pub sim_seconds_per_s: f64,
+    /// Mean hand-object contacts after a control step.
+    #[serde(deserialize_with = "nan_if_null")]
+    pub contacts_per_step: f64,
+    /// Control steps measured.
+    pub env_steps: usize,
+    /// Where a control step's time goes.
+    pub stages_us: StagesUs,
+}
+
+/// The two workloads: the human prior (held grasps, few contacts) and uniform random actions
+/// (what an agent does before it learns).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Workloads {
+    /// The human-like mean pattern of the episode's grasp type.
+    pub human_prior: Workload,
+    /// Uniform actions in [-1, 1] (seeded).
+    pub random: Workload,
+}
+
+/// The figures (non-finite ones are written as `null` in JSON and read back as NaN).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct BenchReport {
+    /// The single environment under each policy, episodes interleaved.
+    pub workloads: Workloads,
+    /// Physics steps per env step.
+    pub frame_skip: usize,
+    /// The physics timestep (s).
+    pub timestep_s: f64,
     /// Mean `GraspEnv::reset` time (µs).
     #[serde(deserialize_with = "nan_if_null")]
     pub reset_us: f64,
@@ -71,40 +126,90 @@ pub struct BenchReport {
     pub action_type: String,
 }
 
-/// Measures the figures of [`BenchReport`].
-pub fn measure(args: &BenchConfig) -> Result<BenchReport, Box<dyn std::error::Error>> {
-    let cfg = EnvConfig { action_type: args.action_type, action_mode: args.action_mode, ..EnvConfig::default() };
-    let mut env = GraspEnv::new(cfg.clone())?;
-    let fs = env.frame_skip();
-    let mut policy = HumanPrior;
-    let mut action = vec![0.0f32; env.action_dim()];
-    let (mut env_time, mut reset_time) = (0.0, 0.0);
-    let mut env_steps = 0usize;
-    let mut held_contacts = None;
-    env.set_physics_timing(true);
-    for e in 0..args.episodes {
+/// One workload's running sums.
+struct Tally {
+    env: GraspEnv,
+    policy: Box<dyn Policy>,
+    action: Vec<f32>,
+    env_time: f64,
+    env_steps: usize,
+    contacts: usize,
+}
+
+impl Tally {
+    fn new(cfg: &EnvConfig, policy: Box<dyn Policy>) -> Result<Tally, Box<dyn std::error::Error>> {
+        let mut env = GraspEnv::new(cfg.clone())?;
+        env.set_stage_timing(true);
+        let action = vec![0.0f32; env.action_dim()];
+        Ok(Tally { env, policy, action, env_time: 0.0, env_steps: 0, contacts: 0 })
+    }
+
+    /// Runs one episode; returns the reset time (s) and, for a held grasp, its final contacts.
+    #[allow(clippy::type_complexity)]
+    fn episode(&mut self, seed: u64) -> Result<(f64, Option<(Vec<Contact>, QualityParams)>), Box<dyn std::error::Error>> {
         let t = Instant::now();
-        env.reset(Some(e as u64))?;
-        reset_time += t.elapsed().as_secs_f64();
-        policy.reset(&env)?;
+        self.env.reset(Some(seed))?;
+        let reset = t.elapsed().as_secs_f64();
+        self.policy.reset(&self.env)?;
         loop {
-            let obs = env.observation().to_vec();
-            policy.act(&env, &obs, &mut action)?;
+            let obs = self.env.observation().to_vec();
+            self.policy.act(&self.env, &obs, &mut self.action)?;
             let t = Instant::now();
-            let s = env.step(&action)?;
-            env_time += t.elapsed().as_secs_f64();
-            env_steps += 1;
+            let s = self.env.step(&self.action)?;
+            self.env_time += t.elapsed().as_secs_f64();
+            self.env_steps += 1;
+            self.contacts += self.env.info().num_contacts;
             if s.terminated || s.truncated {
-                if env.info().is_success && held_contacts.is_none() {
-                    let w = env.world();
-                    held_contacts = Some((contacts(&w.data, w.ids.object_body, &w.ids.hand_bodies), w.quality_params()));
-                }
-                break;
+                let w = self.env.world();
+                let held = self.env.info().is_success.then(|| (contacts(&w.data, w.ids.object_body, &w.ids.hand_bodies), w.quality_params()));
+                return Ok((reset, held));
             }
         }
     }
-    let (raw_time, raw_steps) = env.physics_timing();
-    let (raw_time, raw_steps) = (raw_time.as_secs_f64(), raw_steps as usize);
+
+    fn workload(&self, frame_skip: usize, timestep: f64) -> Workload {
+        let st = self.env.stage_times();
+        let n = st.control_steps.max(1) as f64;
+        let us = |d: std::time::Duration| d.as_secs_f64() * 1e6 / n;
+        let staged = st.decode + st.control + st.physics + st.contacts + st.epsilon + st.observation;
+        let env_steps_per_s = self.env_steps as f64 / self.env_time;
+        let physics_steps_per_s = st.physics_steps as f64 / st.physics.as_secs_f64();
+        Workload {
+            physics_steps_per_s,
+            env_steps_per_s,
+            efficiency: env_steps_per_s * frame_skip as f64 / physics_steps_per_s,
+            sim_seconds_per_s: env_steps_per_s * frame_skip as f64 * timestep,
+            contacts_per_step: self.contacts as f64 / self.env_steps.max(1) as f64,
+            env_steps: self.env_steps,
+            stages_us: StagesUs {
+                decode: us(st.decode),
+                control: us(st.control),
+                physics: us(st.physics),
+                contacts: us(st.contacts),
+                epsilon: us(st.epsilon),
+                observation: us(st.observation),
+                other: (self.env_time * 1e6 / n - us(staged)).max(0.0),
+            },
+        }
+    }
+}
+
+/// Measures the figures of [`BenchReport`].
+pub fn measure(args: &BenchConfig) -> Result<BenchReport, Box<dyn std::error::Error>> {
+    let cfg = EnvConfig { action_type: args.action_type, action_mode: args.action_mode, ..EnvConfig::default() };
+    let mut prior = Tally::new(&cfg, Box::new(HumanPrior))?;
+    let mut random = Tally::new(&cfg, Box::new(Random::new(RANDOM_SEED)))?;
+    let fs = prior.env.frame_skip();
+    let timestep = prior.env.world().data.model().opt().timestep;
+    let mut reset_time = 0.0;
+    let mut held_contacts = None;
+    // interleaved, so that both workloads see the same machine load
+    for e in 0..args.episodes {
+        let (reset, held) = prior.episode(e as u64)?;
+        reset_time += reset;
+        held_contacts = held_contacts.or(held);
+        random.episode(e as u64)?;
+    }
     // decoder step
     let models = synergrasp_env::models::shipped()?;
     let mut dec = models.dynamic.decoder();
@@ -142,13 +247,10 @@ pub fn measure(args: &BenchConfig) -> Result<BenchReport, Box<dyn std::error::Er
         venv.step(&actions)?;
     }
     let vec_env_steps_per_s = (args.vec_steps * n) as f64 / t.elapsed().as_secs_f64();
-    let physics_steps_per_s = raw_steps as f64 / raw_time;
-    let env_steps_per_s = env_steps as f64 / env_time;
     Ok(BenchReport {
-        physics_steps_per_s,
-        env_steps_per_s,
+        workloads: Workloads { human_prior: prior.workload(fs, timestep), random: random.workload(fs, timestep) },
         frame_skip: fs,
-        efficiency: env_steps_per_s * fs as f64 / physics_steps_per_s,
+        timestep_s: timestep,
         reset_us: reset_time * 1e6 / args.episodes.max(1) as f64,
         decoder_step_us,
         epsilon_us,

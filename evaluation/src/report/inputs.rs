@@ -72,11 +72,17 @@ mod tests {
         let dir = std::env::temp_dir().join(format!("synergrasp-report-inputs-{}", std::process::id()));
         std::fs::create_dir_all(&dir).unwrap();
         let path = dir.join("bench.json");
-        // a bench.json whose `efficiency` was renamed
-        let text = r#"{"physics_steps_per_s": 1.0, "env_steps_per_s": 1.0, "frame_skip": 20, "eff": 1.0,
+        // a bench.json whose random workload's `efficiency` was renamed
+        let stages = r#""stages_us": {"decode": 1.0, "control": 1.0, "physics": 1.0, "contacts": 1.0, "epsilon": 1.0, "observation": 1.0, "other": 1.0}"#;
+        let workload = |eff: &str| format!(r#"{{"physics_steps_per_s": 1.0, "env_steps_per_s": 1.0, "{eff}": 1.0, "sim_seconds_per_s": 1.0, "contacts_per_step": 1.0, "env_steps": 1, {stages}}}"#);
+        let text = format!(
+            r#"{{"workloads": {{"human_prior": {}, "random": {}}}, "frame_skip": 20, "timestep_s": 0.002,
             "reset_us": 1.0, "decoder_step_us": 1.0, "epsilon_us": null, "epsilon_contacts": 0,
-            "vec_env_steps_per_s": 1.0, "num_envs": 8, "threads": 2, "action_type": "dynamic"}"#;
-        std::fs::write(&path, text).unwrap();
+            "vec_env_steps_per_s": 1.0, "num_envs": 8, "threads": 2, "action_type": "dynamic"}}"#,
+            workload("efficiency"),
+            workload("eff")
+        );
+        std::fs::write(&path, &text).unwrap();
         let e = load_json::<BenchReport>(&path).unwrap_err();
         assert!(e.contains("bench.json") && e.contains("missing field `efficiency`"), "{e}");
         // with the field, it reads, and the null (a NaN written) is NaN again

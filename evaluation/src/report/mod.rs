@@ -214,15 +214,31 @@ pub fn render(inputs: &ReportInputs, out: &Path, quick: bool, timings: &[StageTi
 
     // 5. speed
     writeln!(w, "## 5. Speed\n").unwrap();
-    writeln!(w, "| figure | value |\n|---|---|").unwrap();
     let b = &inputs.bench;
     // as the JSON reads: a float with 3 decimals, or none when whole; a non-finite one is JSON's null
     let x = |v: f64| if !v.is_finite() { "null".to_string() } else if v.fract() == 0.0 { format!("{v:.0}") } else { format!("{v:.3}") };
+    let (prior, random) = (&b.workloads.human_prior, &b.workloads.random);
+    writeln!(w, "`synergrasp bench --json` ({} actions, frame_skip {}), the single environment's episodes of both workloads interleaved; raw `mj_step` timed on the same states.\n", b.action_type, b.frame_skip).unwrap();
+    writeln!(w, "| figure | human prior | random actions |\n|---|---|---|").unwrap();
+    let rows: [(&str, fn(&crate::bench::Workload) -> f64); 12] = [
+        ("raw mj_step per s (the same episodes)", |l| l.physics_steps_per_s),
+        ("GraspEnv steps per s (epsilon at every step)", |l| l.env_steps_per_s),
+        ("efficiency = env x frame_skip / physics", |l| l.efficiency),
+        ("simulated s per wall-clock s", |l| l.sim_seconds_per_s),
+        ("hand-object contacts per step", |l| l.contacts_per_step),
+        ("µs per step: decoder", |l| l.stages_us.decode),
+        ("µs per step: force control", |l| l.stages_us.control),
+        ("µs per step: physics", |l| l.stages_us.physics),
+        ("µs per step: contacts", |l| l.stages_us.contacts),
+        ("µs per step: epsilon", |l| l.stages_us.epsilon),
+        ("µs per step: observation", |l| l.stages_us.observation),
+        ("µs per step: the rest", |l| l.stages_us.other),
+    ];
+    for (label, value) in rows {
+        writeln!(w, "| {label} | {} | {} |", x(value(prior)), x(value(random))).unwrap();
+    }
+    writeln!(w, "\n| figure | value |\n|---|---|").unwrap();
     for (label, value) in [
-        ("raw mj_step per s (the same episodes)", x(b.physics_steps_per_s)),
-        ("GraspEnv steps per s (epsilon at every step)", x(b.env_steps_per_s)),
-        ("frame_skip", b.frame_skip.to_string()),
-        ("efficiency = env x frame_skip / physics", x(b.efficiency)),
         ("reset (µs)", x(b.reset_us)),
         ("dynamic decoder step (µs)", x(b.decoder_step_us)),
         ("epsilon of a held grasp (µs)", x(b.epsilon_us)),
