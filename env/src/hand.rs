@@ -91,6 +91,8 @@ const THUMB_RADIUS: f64 = 0.052;
 const PALM_LENGTH: f64 = 1.0 - 0.266 - 0.170 - 0.108;
 const PALM_HALF_WIDTH: f64 = 0.22;
 const PALM_HALF_THICKNESS: f64 = 0.065;
+/// Height of the finger MCPs over the palm's mid-plane, a fraction of its half thickness.
+const MCP_HEIGHT: f64 = -0.25;
 
 /// Moment arms of the flexor tendons at the knuckle (MCP/CMC), middle (PIP/MCP) and distal
 /// (DIP/IP) joint, as fractions of hand length (about 10, 8 and 6 mm for a 1.75 m body).
@@ -244,9 +246,8 @@ impl HandSpec {
 }
 
 /// The posture servos outside the force channels, with their stiffness (N m / rad).
-pub const POSTURE_SERVOS: [(&str, f64); 7] = [
+pub const POSTURE_SERVOS: [(&str, f64); 6] = [
     ("thumb_cmc_abd", 8.0),
-    ("thumb_cmc_rot", 4.0),
     ("index_mcp_abd", 1.0),
     ("middle_mcp_abd", 1.0),
     ("ring_mcp_abd", 1.0),
@@ -351,7 +352,7 @@ fn finger(w: &mut String, fg: &FingerGeom, l: f64, pl: f64, hw: f64, ht: f64, in
     let i2 = format!("{ind}  ");
     let i3 = format!("{ind}    ");
     let i4 = format!("{ind}      ");
-    writeln!(w, r#"{ind}<body name="rh_{n}_pp" pos="{} {} {}">"#, f(fg.mcp_x * pl), f(fg.mcp_y * hw), f(-0.25 * ht)).unwrap();
+    writeln!(w, r#"{ind}<body name="rh_{n}_pp" pos="{} {} {}">"#, f(fg.mcp_x * pl), f(fg.mcp_y * hw), f(MCP_HEIGHT * ht)).unwrap();
     writeln!(w, r#"{i2}<joint name="rh_{n}_mcp_abd" axis="0 0 1" range="-20 20"/>"#).unwrap();
     writeln!(w, r#"{i2}<joint name="rh_{n}_mcp" range="-10 90"/>"#).unwrap();
     phalanx(w, &i2, &format!("{n}_pp"), lpp, r, Some(&format!("{n}_pp")), false);
@@ -375,49 +376,83 @@ fn finger(w: &mut String, fg: &FingerGeom, l: f64, pl: f64, hw: f64, ht: f64, in
     writeln!(w, "{ind}</body>").unwrap();
 }
 
+/// The thumb's geometry from the MyoHand model (myosuite 3.0.0,
+/// `envs/myo/assets/hand/assets/myohand_body.xml`, Apache-2.0; derived from the ARMS /
+/// Holzbaur upper-limb models), in its hand frame: x radial, y proximal, z dorsal, origin at
+/// the lunate, in m. Joint axes as MyoHand gives them; their ranges in degrees.
+mod myohand {
+    /// The CMC: the `firstmc` body's origin (lunate + capitate + trapezium + firstmc offsets).
+    pub const CMC: [f64; 3] = [0.026485, -0.025023, -0.010481];
+    /// The middle finger's MCP (`proxph3`'s origin): with the lunate it fixes the palm's axis.
+    pub const MIDDLE_MCP: [f64; 3] = [0.004709, -0.080583, 0.011482];
+    /// Metacarpal, proximal and distal phalanx at rest (`proximal_thumb`, `distal_thumb`, `THtip`).
+    pub const SEGMENTS: [[f64; 3]; 3] = [[0.0165, -0.0292, -0.0127], [0.014, -0.0259, -0.0101], [0.010, -0.020, -0.008]];
+    /// `cmc_abduction`, `cmc_flexion`, `mp_flexion`, `ip_flexion`, and their ranges.
+    pub const CMC_ABDUCTION: ([f64; 3], [f64; 2]) = ([-0.042399, -0.665286, 0.745384], [-28.65, 44.69]);
+    pub const CMC_FLEXION: ([f64; 3], [f64; 2]) = ([0.495557, 0.731736, 0.467959], [-44.69, 40.11]);
+    pub const MP_FLEXION: ([f64; 3], [f64; 2]) = ([-0.084295, -0.203488, 0.975442], [-45.0, 40.0]);
+    pub const IP_FLEXION: ([f64; 3], [f64; 2]) = ([-0.050102, -0.479623, 0.876043], [-75.0, 25.0]);
+}
+
+/// A MyoHand vector in the palm frame: x distal (-y there), y radial (x there), z dorsal, turned
+/// about y so that the wrist-to-middle-MCP axis is the palm's x axis (MyoHand's metacarpals rise
+/// 8 degrees dorsally from its forearm frame; ours lie along the palm).
+fn from_myohand(v: [f64; 3]) -> nalgebra::Vector3<f64> {
+    use nalgebra::{Rotation3, Vector3};
+    let ours = |v: [f64; 3]| Vector3::new(-v[1], v[0], v[2]);
+    let mcp = ours(myohand::MIDDLE_MCP);
+    let tilt = Rotation3::rotation_between(&mcp, &Vector3::new(mcp.norm(), 0.0, 0.0)).expect("not opposite");
+    tilt * ours(v)
+}
+
 fn thumb(w: &mut String, l: f64, pl: f64, hw: f64, ht: f64) {
-    use nalgebra::{UnitQuaternion, Vector3};
+    use nalgebra::{Rotation3, UnitQuaternion, Vector3};
     let r = THUMB_RADIUS * l;
-    let (lmc, lpp, ldp) = (THUMB_MC * l, THUMB_PP * l, THUMB_DP * l);
-    // The thumb base frame: x along the metacarpal at rest (in the palm plane, 35 degrees
-    // radial of the palm's long axis), turned 38 degrees about that axis. With every thumb joint
-    // at 0 the pad (the distal phalanx's -z) faces (-0.35, 0.50, -0.79) in the palm frame,
-    // palmar and radial. The MCP and IP flex about local y, towards the pad.
-    let q = UnitQuaternion::from_axis_angle(&Vector3::z_axis(), 35f64.to_radians())
-        * UnitQuaternion::from_axis_angle(&Vector3::x_axis(), 38f64.to_radians());
-    writeln!(w, r#"      <body name="rh_thumb_mc" pos="{} {} {}" quat="{} {} {} {}">"#,
-        f(0.25 * pl), f(0.80 * hw), f(-0.45 * ht), f(q.w), f(q.i), f(q.j), f(q.k)).unwrap();
-    // CMC, a saddle joint modelled as two axes across the metacarpal and its axial rotation, in
-    // this order (axes given in the palm frame at rest, written in the thumb's):
-    // - palmar abduction about the palm-plane axis square to the metacarpal: at 90 degrees the
-    //   metacarpal points straight out of the palm, (0, 0, -1);
-    // - flexion (opposition across the palm) about the palm normal, turned with the abduction,
-    //   so that it always swings the metacarpal square to itself;
-    // - axial rotation (pronation) about the metacarpal, turning the pad towards the finger pads:
-    //   (0.10, -0.90, -0.44) at 45 degrees of abduction and 90 of rotation.
-    // The abduction used to turn about the palm's long axis, 35 degrees off the metacarpal, so
-    // it mostly rolled the metacarpal, which could leave the palm plane by 35 degrees at most:
-    // no thumb posture reached the far side of a 6.6 to 12 cm cylinder from the palm (of 20 000
-    // random postures on the can's wrap, those touching it within 30 degrees of the wrist side
-    // all stood beyond its end), and no large-diameter grasp held. Every posture of the old
-    // axes has an exact equivalent on these (the same metacarpal orientation; the rotation then
-    // needs up to 111 degrees, hence its range); the pre-shapes' fixed thumb postures were
-    // converted so (see `preshape`).
-    let local = |v: Vector3<f64>| q.inverse() * v;
-    let (s, c) = 35f64.to_radians().sin_cos();
-    let abd = local(Vector3::new(-s, c, 0.0));
-    let flex = local(-Vector3::z());
-    writeln!(w, r#"        <joint name="rh_thumb_cmc_abd" axis="{} {} {}" range="0 90"/>"#, f(abd.x), f(abd.y), f(abd.z)).unwrap();
-    writeln!(w, r#"        <joint name="rh_thumb_cmc_flex" axis="{} {} {}" range="-20 50"/>"#, f(flex.x), f(flex.y), f(flex.z)).unwrap();
-    writeln!(w, r#"        <joint name="rh_thumb_cmc_rot" axis="-1 0 0" range="-45 120"/>"#).unwrap();
-    writeln!(w, r#"        <geom name="rh_thumb_mc" fromto="0 0 0 {} 0 0" size="{}"/>"#, f(lmc), f(1.1 * r)).unwrap();
-    writeln!(w, r#"        <body name="rh_thumb_pp" pos="{} 0 0">"#, f(lmc)).unwrap();
-    writeln!(w, r#"          <joint name="rh_thumb_mcp" range="-10 60"/>"#).unwrap();
-    phalanx(w, "          ", "thumb_pp", lpp, r, Some("thumb_pp"), false);
-    writeln!(w, r#"          <body name="rh_thumb_dp" pos="{} 0 0">"#, f(lpp)).unwrap();
-    writeln!(w, r#"            <joint name="rh_thumb_ip" range="-15 85"/>"#).unwrap();
-    phalanx(w, "            ", "thumb_dp", ldp, 0.95 * r, Some("thumb_dp"), true);
-    writeln!(w, r#"            <site name="rh_thumb_tip" pos="{} 0 0" size="0.002" type="sphere"/>"#, f(ldp)).unwrap();
+    let lengths = [THUMB_MC * l, THUMB_PP * l, THUMB_DP * l];
+    // the CMC where MyoHand has it relative to the middle finger's MCP, scaled by the palms'
+    // lengths; the segments' rest directions and the joint axes are MyoHand's, the lengths MMM's
+    let middle = &FINGERS[1];
+    let mcp = Vector3::new(middle.mcp_x * pl, middle.mcp_y * hw, MCP_HEIGHT * ht);
+    let scale = pl / from_myohand(myohand::MIDDLE_MCP).norm();
+    let cmc = mcp + scale * (from_myohand(myohand::CMC) - from_myohand(myohand::MIDDLE_MCP));
+    let dirs = myohand::SEGMENTS.map(|s| from_myohand(s).normalize());
+    // MyoHand flexes the MP and IP by negative angles and moves the metacarpal across the palm
+    // by negative `cmc_abduction`: our axes are signed so that flexion (towards the pad, and the
+    // metacarpal across the palm) is positive; `cmc_flexion` moves the metacarpal out of the
+    // palm plane, our palmar abduction `cmc_abd`
+    let axis = |(a, range): ([f64; 3], [f64; 2]), sign: f64| (sign * from_myohand(a).normalize(), if sign > 0.0 { range } else { [-range[1], -range[0]] });
+    let cmc_abd = axis(myohand::CMC_FLEXION, 1.0);
+    let cmc_flex = axis(myohand::CMC_ABDUCTION, -1.0);
+    let mp = axis(myohand::MP_FLEXION, -1.0);
+    let ip = axis(myohand::IP_FLEXION, -1.0);
+    // each segment's frame: x along it, the pad (-z) where its distal joint's flexion moves it
+    // (the metacarpal's palmar side faces as the proximal phalanx's pad)
+    let frame = |x: Vector3<f64>, flex: Vector3<f64>| {
+        let z = -flex.cross(&x);
+        let z = (z - x * x.dot(&z)).normalize();
+        Rotation3::from_basis_unchecked(&[x, z.cross(&x), z])
+    };
+    let frames = [frame(dirs[0], mp.0), frame(dirs[1], mp.0), frame(dirs[2], ip.0)];
+    let quat = |parent: &Rotation3<f64>, child: &Rotation3<f64>| {
+        let q = UnitQuaternion::from_rotation_matrix(&(parent.inverse() * child));
+        format!("{} {} {} {}", f(q.w), f(q.i), f(q.j), f(q.k))
+    };
+    let joint = |w: &mut String, ind: &str, name: &str, frame: &Rotation3<f64>, (a, range): (Vector3<f64>, [f64; 2])| {
+        let a = frame.inverse() * a;
+        writeln!(w, r#"{ind}<joint name="rh_thumb_{name}" axis="{} {} {}" range="{} {}"/>"#, f(a.x), f(a.y), f(a.z), f(range[0]), f(range[1])).unwrap();
+    };
+    let id = Rotation3::identity();
+    writeln!(w, r#"      <body name="rh_thumb_mc" pos="{} {} {}" quat="{}">"#, f(cmc.x), f(cmc.y), f(cmc.z), quat(&id, &frames[0])).unwrap();
+    joint(w, "        ", "cmc_abd", &frames[0], cmc_abd);
+    joint(w, "        ", "cmc_flex", &frames[0], cmc_flex);
+    writeln!(w, r#"        <geom name="rh_thumb_mc" fromto="0 0 0 {} 0 0" size="{}"/>"#, f(lengths[0]), f(1.1 * r)).unwrap();
+    writeln!(w, r#"        <body name="rh_thumb_pp" pos="{} 0 0" quat="{}">"#, f(lengths[0]), quat(&frames[0], &frames[1])).unwrap();
+    joint(w, "          ", "mcp", &frames[1], mp);
+    phalanx(w, "          ", "thumb_pp", lengths[1], r, Some("thumb_pp"), false);
+    writeln!(w, r#"          <body name="rh_thumb_dp" pos="{} 0 0" quat="{}">"#, f(lengths[1]), quat(&frames[1], &frames[2])).unwrap();
+    joint(w, "            ", "ip", &frames[2], ip);
+    phalanx(w, "            ", "thumb_dp", lengths[2], 0.95 * r, Some("thumb_dp"), true);
+    writeln!(w, r#"            <site name="rh_thumb_tip" pos="{} 0 0" size="0.002" type="sphere"/>"#, f(lengths[2])).unwrap();
     writeln!(w, "          </body>").unwrap();
     writeln!(w, "        </body>").unwrap();
     writeln!(w, "      </body>").unwrap();

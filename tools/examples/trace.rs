@@ -38,7 +38,7 @@ fn main() {
     let target = synergrasp_env::trials::trial_pattern(g.name, 5.0);
     let mut ctl = synergrasp_env::control::ForceController::new(w.data.model(), &w.ids, w.control.clone(), g);
     let m = w.model();
-    let joints = ["rh_thumb_cmc_abd", "rh_thumb_cmc_flex", "rh_thumb_cmc_rot", "rh_thumb_mcp", "rh_thumb_ip", "rh_index_mcp", "rh_index_pip", "rh_index_dip"];
+    let joints = ["rh_thumb_cmc_abd", "rh_thumb_cmc_flex", "rh_thumb_mcp", "rh_thumb_ip", "rh_index_mcp", "rh_index_pip", "rh_index_dip"];
     let qa: Vec<usize> = joints.iter().map(|j| unsafe { *m.ffi().jnt_qposadr.add(m.name_to_id(MjtObj::mjOBJ_JOINT, j).unwrap()) as usize }).collect();
     let names: Vec<String> = (0..m.ffi().ngeom as usize).map(|g| m.id_to_name(MjtObj::mjOBJ_GEOM, g).unwrap_or("?").to_string()).collect();
     let dt = m.opt().timestep;
@@ -53,7 +53,7 @@ fn main() {
         let p = [sp[0] + n[0] * 0.0093, sp[1] + n[1] * 0.0093, sp[2] + n[2] * 0.0093];
         let mut jacp = vec![0.0; 3 * nv];
         unsafe { mj_jac(m.ffi(), w.data.ffi(), jacp.as_mut_ptr(), std::ptr::null_mut(), &p, body as i32) };
-        let dofs: Vec<(String, usize)> = ["rh_thumb_cmc_abd", "rh_thumb_cmc_flex", "rh_thumb_cmc_rot", "rh_thumb_mcp", "rh_thumb_ip"].iter().map(|j| (j.to_string(), unsafe { *m.ffi().jnt_dofadr.add(m.name_to_id(MjtObj::mjOBJ_JOINT, j).unwrap()) as usize })).collect();
+        let dofs: Vec<(String, usize)> = ["rh_thumb_cmc_abd", "rh_thumb_cmc_flex", "rh_thumb_mcp", "rh_thumb_ip"].iter().map(|j| (j.to_string(), unsafe { *m.ffi().jnt_dofadr.add(m.name_to_id(MjtObj::mjOBJ_JOINT, j).unwrap()) as usize })).collect();
         let tau: Vec<String> = dofs.iter().map(|(j, v)| format!("{j}={:.1}mm", 1e3 * (jacp[*v] * n[0] + jacp[nv + *v] * n[1] + jacp[2 * nv + *v] * n[2]))).collect();
         let bi = m.name_to_id(MjtObj::mjOBJ_BODY, "rh_index_dp").unwrap();
         let c = w.data.xmat()[bi];

@@ -30,8 +30,8 @@ pub(super) struct Posture {
 /// recomputed). They were found on the CMC's earlier axes (see `hand`) and are given here as
 /// their equivalents on the present ones: the same metacarpal orientation (solved by least
 /// squares to a residual under 1e-11, written to 0.01 degrees).
-fn thumb(open: [f64; 5], closed: [f64; 5]) -> DigitPosture {
-    ["cmc_abd", "cmc_flex", "cmc_rot", "mcp", "ip"].iter().zip(open.iter().zip(closed)).map(|(j, (o, c))| (*j, *o, c)).collect()
+fn thumb(open: [f64; 4], closed: [f64; 4]) -> DigitPosture {
+    ["cmc_abd", "cmc_flex", "mcp", "ip"].iter().zip(open.iter().zip(closed)).map(|(j, (o, c))| (*j, *o, c)).collect()
 }
 
 /// Whether grasp type `g` loads a channel of digit `d` (0 thumb, 1..4 index..little).
@@ -48,22 +48,22 @@ pub(super) fn posture(g: &GraspType) -> Posture {
     let mut fixed: Vec<(String, f64)> = Vec::new();
     let mut set = |j: &str, v: f64| fixed.push((j.to_string(), v));
     // thumb pad onto the index's middle phalanx (lateral, and closed over the fingers in a wrap)
-    let over_closed = [0.0, 50.0, 21.0, 53.0, 27.0];
-    let thumb_over = thumb([21.67, -2.98, 56.69, 0.0, 0.0], over_closed);
+    let over_closed = [-23.8, 3.2, 40.0, 70.0];
+    let thumb_over = thumb([-0.5, -37.6, 40.0, -2.6], over_closed);
     // thumb pad against the index pad in a pinch
-    let thumb_pinch = thumb([19.27, -4.57, 31.43, 0.0, -10.0], [24.83, 38.43, 13.79, 29.0, 0.0]);
+    let thumb_pinch = thumb([-1.2, -39.7, 40.0, -20.0], [-5.6, 2.9, 40.0, 37.7]);
     // thumb tip against the index tip
-    let thumb_tip = thumb([31.96, 3.99, 30.12, -6.0, -15.0], [38.16, 31.29, 10.41, -6.0, -15.0]);
-    let thumb_around = thumb([29.79, 0.61, 44.47, 0.0, 0.0], [39.34, 38.40, 17.84, 20.0, 10.0]);
-    let thumb_away = thumb([0.0, -15.0, 0.0, 0.0, 0.0], [0.0, -15.0, 0.0, 0.0, 0.0]);
+    let thumb_tip = thumb([2.3, -26.8, 40.0, -20.0], [-15.3, 3.7, 40.0, -20.0]);
+    let thumb_around = thumb([6.3, -30.7, 40.0, 1.8], [15.0, 12.7, 40.0, 42.6]);
+    let thumb_away = thumb([-9.4, -39.7, -15.4, 16.7], [-9.4, -39.7, -15.4, 16.7]);
     let (thumb, fingers): (DigitPosture, DigitPosture) = match g.family {
         // a large diameter: the thumb closes abducted out of the palm, round the cylinder's
         // wrist side opposite the fingers (its closed posture by inverse kinematics, step 4d),
         // from open in the palm plane (opened out of the palm it stands in the object)
-        Family::Wrap if g.name == "large_diameter" => (thumb([0.0, -15.0, 0.0, 0.0, 0.0], [45.0, 0.0, 0.0, 40.0, 20.0]), finger((0.0, 90.0), (0.0, 100.0), (0.0, 80.0))),
+        Family::Wrap if g.name == "large_diameter" => (thumb([-9.4, -39.7, -15.4, 16.7], [35.1, -38.5, 40.0, 70.0]), finger((0.0, 90.0), (0.0, 100.0), (0.0, 80.0))),
         // a wrap's thumb opens in the palm plane, spread radially, and closes over the fingers
         // as `thumb_over` (opened as `thumb_over` it stands in the object and backs the palm off)
-        Family::Wrap => (thumb([0.0, -20.0, 21.0, 0.0, 0.0], over_closed), finger((0.0, 90.0), (0.0, 100.0), (0.0, 80.0))),
+        Family::Wrap => (thumb([-6.6, -39.7, -22.0, 20.8], over_closed), finger((0.0, 90.0), (0.0, 100.0), (0.0, 80.0))),
         // a hook: the knuckles stay nearly straight and the middle and distal joints curl round
         // the handle, placed in their crook (step 2); closed knuckles drive the fingertips
         // through the handle's gap onto the body
@@ -88,7 +88,7 @@ pub(super) fn posture(g: &GraspType) -> Posture {
             // jar lid); closing, it comes down onto the face (it cannot reach round the rim of
             // the 10 cm lid)
             if power_disk {
-                (thumb([0.0, -15.0, -10.0, 0.0, 0.0], [39.34, 38.40, 17.84, 20.0, 10.0]), fingers)
+                (thumb([-12.8, -26.6, -35.0, -20.0], [15.0, 12.7, 40.0, 42.6]), fingers)
             } else {
                 (thumb_around, fingers)
             }
@@ -103,7 +103,7 @@ pub(super) fn posture(g: &GraspType) -> Posture {
             // 5 degrees off the joint limits where it could)
             "palmar_pinch" => {
                 set("index_mcp_abd", -15.0);
-                (thumb([34.13, 5.01, 110.87, -10.0, -15.0], [34.57, 9.97, 107.46, -4.0, -4.0]), finger((20.0, 54.0), (10.0, 29.0), (10.0, 32.0)))
+                (thumb([5.7, -26.9, 40.0, -20.0], [1.9, -17.4, 40.0, -9.5]), finger((20.0, 54.0), (10.0, 29.0), (10.0, 32.0)))
             }
             _ => (thumb_pinch, finger((0.0, 50.0), (10.0, 60.0), (0.0, 30.0))),
         },
