@@ -246,8 +246,9 @@ impl HandSpec {
 }
 
 /// The posture servos outside the force channels, with their stiffness (N m / rad).
-pub const POSTURE_SERVOS: [(&str, f64); 6] = [
+pub const POSTURE_SERVOS: [(&str, f64); 7] = [
     ("thumb_cmc_abd", 8.0),
+    ("thumb_cmc_flex", 8.0),
     ("index_mcp_abd", 1.0),
     ("middle_mcp_abd", 1.0),
     ("ring_mcp_abd", 1.0),

@@ -143,6 +143,30 @@ fn the_palmar_pinch_turns_the_pads_towards_each_other() {
     }
 }
 
+/// No pre-shape puts a thumb joint within `THUMB_LIMIT_MARGIN_DEG` of a limit: a human grasp
+/// does not start at the end of a joint's range (and a servo or tendon there has no room left).
+#[test]
+fn no_preshape_puts_a_thumb_joint_near_its_limit() {
+    use synergrasp_env::preshape::THUMB_LIMIT_MARGIN_DEG;
+    let mut near = Vec::new();
+    for o in objects().iter() {
+        let w = world(o.name);
+        let m = w.model();
+        for key in &w.keyframes {
+            for j in ["cmc_abd", "cmc_flex", "mcp", "ip"] {
+                let id = m.name_to_id(MjtObj::mjOBJ_JOINT, &format!("rh_thumb_{j}")).unwrap();
+                let (lo, hi) = (m.jnt_range()[id][0].to_degrees(), m.jnt_range()[id][1].to_degrees());
+                let q = key.qpos[m.jnt_qposadr()[id] as usize].to_degrees();
+                // 1e-6 degrees: the keyframe's angle written and read back
+                if q < lo + THUMB_LIMIT_MARGIN_DEG - 1e-6 || q > hi - THUMB_LIMIT_MARGIN_DEG + 1e-6 {
+                    near.push(format!("{} {} thumb_{j} = {q:.1} in [{lo:.1}, {hi:.1}]", o.name, key.name));
+                }
+            }
+        }
+    }
+    assert!(near.is_empty(), "{near:#?}");
+}
+
 /// Each touch sensor reads the whole normal force on its phalanx, knuckles included: at the end
 /// of the hold trials in which a knuckle carries load (the can's large diameter presses it with
 /// the middle finger's PIP knuckle, 5.5 N on the proximal end cap of middle_mp; the marker's

@@ -23,7 +23,8 @@ pub(super) fn frame(a: Vector3<f64>, b: Vector3<f64>, wa: Vector3<f64>, wb: Vect
 
 /// Moves digit `d`'s distal pad (the skin point under its distal touch site) onto `goal` with
 /// its normal along `normal`, over the joints of its posture (Nelder-Mead within the joint
-/// ranges, started from the closed and the open posture). Returns the joint angles and their
+/// ranges, the thumb's [`THUMB_LIMIT_MARGIN_DEG`](super::THUMB_LIMIT_MARGIN_DEG) inside them,
+/// started from the closed and the open posture). Returns the joint angles and their
 /// cost: the squared miss in cm², plus 0.3 x (1 - cos) of the normals' angle, plus penalties
 /// for leaving the joint ranges and for proximal phalanges within `gap` of `obstacles`.
 #[allow(clippy::too_many_arguments)]
@@ -44,6 +45,8 @@ pub(super) fn pad_ik(
             let name = names::part(&format!("{}_{j}", DIGITS[d]));
             let id = model.name_to_id(MjtObj::mjOBJ_JOINT, &name).unwrap_or_else(|| panic!("joint {name}"));
             let (lo, hi) = unsafe { (*f.jnt_range.add(2 * id), *f.jnt_range.add(2 * id + 1)) };
+            let margin = if d == 0 { super::THUMB_LIMIT_MARGIN_DEG.to_radians() } else { 0.0 };
+            let (lo, hi) = (lo + margin, hi - margin);
             (qpos_adr(model, &format!("{}_{j}", DIGITS[d])), lo, hi)
         })
         .collect();

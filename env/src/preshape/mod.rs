@@ -50,6 +50,10 @@ pub const LATERAL_TILT_DEG: f64 = 15.0;
 /// from open instead would move its pad off the target (`docs/decisions/preshape-postures.md`).
 pub const IK_PENETRATION_M: f64 = 0.003;
 
+/// How far (degrees) every thumb posture of a pre-shape stays inside the thumb joints' ranges,
+/// tabulated or found by inverse kinematics: a human grasp does not start at the end of a range.
+pub const THUMB_LIMIT_MARGIN_DEG: f64 = 5.0;
+
 /// A large diameter's thumb goal: turned this far (degrees) from the cylinder's wrist side away
 /// from the palm, the smallest inverse-kinematics miss among the goals that hold.
 pub const THUMB_WRAP_TURN_DEG: f64 = 20.0;
