@@ -7,7 +7,7 @@ The figures behind `INDEX_PAD_TWIST` in env/src/hand.rs. It does this:
 - takes the hand of the box's palmar pinch scene (`synergrasp scene`), with its base at the origin;
 - turns the index's distal phalanx by each twist about its long axis (the DIP still flexes about
   the middle phalanx's axis);
-- searches the thumb's five joints and the index's MCP flexion and spread, PIP and DIP (within a
+- searches the thumb's four joints and the index's MCP flexion and spread, PIP and DIP (within a
   human pinch's range: MCP up to 60, PIP up to 70, DIP up to 40 degrees) for the posture that puts
   the thumb pad W in front of the index pad, along the index pad's normal, with the two pad
   normals opposed (L-BFGS-B from 40 seeded random starts).
@@ -25,7 +25,7 @@ import numpy as np
 from scipy.optimize import minimize
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
-THUMB = ["thumb_cmc_flex", "thumb_cmc_abd", "thumb_cmc_rot", "thumb_mcp", "thumb_ip"]
+THUMB = ["thumb_cmc_flex", "thumb_cmc_abd", "thumb_mcp", "thumb_ip"]
 INDEX = ["index_mcp", "index_pip", "index_dip", "index_mcp_abd"]
 HUMAN_MAX_DEG = {"index_mcp": 60, "index_pip": 70, "index_dip": 40}
 WIDTHS = [0.018, 0.035, 0.05]
