@@ -22,7 +22,6 @@ use mujoco_rs::wrappers::mj_model::traits::ModelType;
 use serde::{Deserialize, Serialize};
 
 use synergrasp_quality::Contact;
-use synergrasp_synergies::NUM_CHANNELS;
 
 use crate::ids::Ids;
 
@@ -84,21 +83,19 @@ pub fn contacts<M: ModelType>(data: &MjData<M>, object_body: usize, hand_bodies:
 /// The force channel whose touch sensor counts each of `contacts` (of `data`'s current state,
 /// as [`object_contacts`] lists them), `None` for a contact that no touch sensor counts.
 ///
-/// This is MuJoCo's own touch-sensor rule (`mj_sensorAcc`, `mjSENS_TOUCH`), applied per contact:
-/// a contact counts for channel c's sensor when it is active (`efc_address >= 0`), one of its
-/// geoms belongs to the body of c's site (`rh_<channel>_site`), its normal force from
-/// `mj_contactForce` is positive, and the ray from the contact point along the contact normal
-/// (flipped when the site's body is the contact's second body) meets the site's volume
-/// (`mju_rayGeom`; always true when the point lies inside it: MuJoCo's re-projection of soft
-/// contacts that sank through the zone). Each hand body carries at most one touch site, so a
-/// contact has at most one channel; contacts on the palm base or the thumb metacarpal (no site)
-/// and contacts outside a site's zone have none. The sum of the normal forces of a channel's
-/// contacts is then its touch reading, less the contacts of that body with other things than the
-/// object (the table).
+/// This is MuJoCo's own touch-sensor rule (`mj_sensorAcc`, `mjSENS_TOUCH`), applied per contact
+/// and zone ([`Ids::touch_zones`]): a contact counts for a zone's sensor when it is active
+/// (`efc_address >= 0`), one of its geoms belongs to the body of the zone's site, its normal
+/// force from `mj_contactForce` is positive, and the ray from the contact point along the
+/// contact normal (flipped when the site's body is the contact's second body) meets the site's
+/// volume (`mju_rayGeom`; always true when the point lies inside it: MuJoCo's re-projection of
+/// soft contacts that sank through the zone). The zones of one body do not overlap, so a contact
+/// has at most one channel; contacts on the palm base, on a segment's back and outside every
+/// zone have none. The sum of the normal forces of a channel's contacts is then its touch
+/// reading, less the contacts of its bodies with other things than the object (the table).
 pub fn touch_channels<M: ModelType>(data: &MjData<M>, ids: &Ids, contacts: &[HandContact]) -> Vec<Option<u8>> {
     use mujoco_rs::wrappers::fun::mju_ray_geom;
     let (m, d) = (data.model(), data);
-    let sites = &ids.touch_site;
     let (site_body, site_type, site_size) = (m.site_bodyid(), m.site_type(), m.site_size());
     let (site_xpos, site_xmat) = (d.site_xpos(), d.site_xmat());
     let geom_body = m.geom_bodyid();
@@ -116,15 +113,15 @@ pub fn touch_channels<M: ModelType>(data: &MjData<M>, ids: &Ids, contacts: &[Han
             }
             let (b1, b2) = (geom_body[con.geom1 as usize], geom_body[con.geom2 as usize]);
             let len = (con.frame[0] * con.frame[0] + con.frame[1] * con.frame[1] + con.frame[2] * con.frame[2]).sqrt();
-            (0..NUM_CHANNELS).find_map(|c| {
-                let s = sites[c];
+            ids.touch_zones.iter().find_map(|z| {
+                let s = z.site;
                 let b = site_body[s];
                 if b != b1 && b != b2 {
                     return None;
                 }
                 let sign = if b == b2 { -1.0 } else { 1.0 };
                 let ray = [sign * con.frame[0] / len, sign * con.frame[1] / len, sign * con.frame[2] / len];
-                (mju_ray_geom(&site_xpos[s], &site_xmat[s], &site_size[s], &con.pos, &ray, site_type[s], None) >= 0.0).then_some(c as u8)
+                (mju_ray_geom(&site_xpos[s], &site_xmat[s], &site_size[s], &con.pos, &ray, site_type[s], None) >= 0.0).then_some(z.channel as u8)
             })
         })
         .collect()

@@ -38,7 +38,7 @@ use synergrasp_synergies::channels::Region;
 use synergrasp_synergies::taxonomy::{Family, GraspType};
 use synergrasp_synergies::{CHANNELS, NUM_CHANNELS};
 
-use crate::ids::Ids;
+use crate::ids::{Ids, TouchZone, touch_readings};
 use crate::names;
 
 /// Settings of the force controller.
@@ -139,8 +139,8 @@ pub struct ForceController {
     /// Body of each channel's site, the site id.
     site_body: [usize; NUM_CHANNELS],
     site: [usize; NUM_CHANNELS],
-    /// sensordata address of each touch sensor.
-    touch_adr: [usize; NUM_CHANNELS],
+    /// The touch zones; a channel's reading is the sum of its zones'.
+    touch_zones: Vec<TouchZone>,
     /// Actuator of each channel.
     actuator: [usize; NUM_CHANNELS],
     /// Moment arm of each channel's tendon on each dof (row-major 18 x nv): the fixed
@@ -171,9 +171,9 @@ impl ForceController {
         let f = model.ffi();
         let id = |t: MjtObj, n: &str| model.name_to_id(t, n).unwrap_or_else(|| panic!("{t:?} {n} missing"));
         let geom_channel = ids.geom_channel.clone();
-        let site = ids.touch_site;
+        let site = ids.channel_site;
         let site_body = site.map(|s| unsafe { *f.site_bodyid.add(s) } as usize);
-        let touch_adr = ids.touch_adr;
+        let touch_zones = ids.touch_zones.clone();
         let actuator = ids.tendon_actuator;
         let nv = f.nv as usize;
         let mut arm = vec![0.0; NUM_CHANNELS * nv];
@@ -218,7 +218,7 @@ impl ForceController {
             geom_channel,
             site_body,
             site,
-            touch_adr,
+            touch_zones,
             actuator,
             arm,
             order,
@@ -271,8 +271,9 @@ impl ForceController {
         let mut demand = [0.0; NUM_CHANNELS];
         {
             let s = data.sensordata();
+            let reading = touch_readings(&self.touch_zones, s);
             for i in 0..NUM_CHANNELS {
-                self.filtered[i] += alpha * (s[self.touch_adr[i]] - self.filtered[i]);
+                self.filtered[i] += alpha * (reading[i] - self.filtered[i]);
                 let e = targets[i] - self.filtered[i];
                 let touching = self.filtered[i] > self.cfg.contact_threshold;
                 // with extensors, a channel without a target that touches is driven back to

@@ -104,6 +104,31 @@ const ARM_DISTAL: f64 = 0.032;
 /// mid-travel, so they can yield to and press on an object.
 const PAD_TRAVEL: f64 = 0.03;
 
+/// How far a touch zone reaches beyond its segment's surface (m): MuJoCo's contact point lies
+/// midway between the surfaces, inside a soft contact's penetration.
+const ZONE_MARGIN: f64 = 0.003;
+
+/// The touch zones besides each channel's own, as (zone, channel): the radial side of the
+/// index's phalanges, which the thumb presses in the lateral grasp; the thumb metacarpal's
+/// palmar side (the thenar eminence), which a glove's thenar sensor covers with the palm's;
+/// and the palm's own palmar face round the pads, edges included, in the quarters of the four
+/// palm channels (a glove's palm sensors cover the whole palm; the pads stand for the palm's
+/// soft tissue, and the wraps and hooks press the palm's ulnar edge beside them).
+pub const EXTRA_TOUCH_ZONES: [(&str, &str); 8] = [
+    ("index_pp_radial", "index_pp"),
+    ("index_mp_radial", "index_mp"),
+    ("index_dp_radial", "index_dp"),
+    ("thumb_mc", "palm_thenar"),
+    ("palm_radial_proximal", "palm_thenar"),
+    ("palm_radial_distal", "palm_distal_radial"),
+    ("palm_ulnar_proximal", "palm_hypothenar"),
+    ("palm_ulnar_distal", "palm_distal_ulnar"),
+];
+
+/// Where the palm's proximal and distal quarters meet, as a fraction of the palm length:
+/// between the proximal pads (0.1 to 0.5) and the distal ones (0.58 to 0.98).
+const PALM_ZONE_SPLIT: f64 = 0.54;
+
 /// Joint passive stiffness (N m / rad) and damping (N m s / rad) that open the hand, per
 /// degree of hand length^3 scaling kept simple: values for the default hand.
 const JOINT_STIFFNESS: f64 = 0.03;
@@ -175,6 +200,7 @@ impl HandSpec {
             f(pl / 2.0), f(hw / 2.0), f(pl / 2.0), f(hw / 2.0), f(ht)).unwrap();
         writeln!(w, r#"      <site name="rh_palm_center" pos="{} 0 {}" size="0.004" rgba="1 1 0 1"/>"#,
             f(pl / 2.0), f(-ht)).unwrap();
+        palm_zones(w, "      ", "palm_radial", 1.0, pl, hw, ht);
         palm_pad(w, "palm_thenar", 0.30 * pl, 0.5 * hw, pl, hw, ht, l);
         palm_pad(w, "palm_distal_radial", 0.78 * pl, 0.5 * hw, pl, hw, ht, l);
         thumb(w, l, pl, hw, ht);
@@ -186,6 +212,7 @@ impl HandSpec {
         writeln!(w, r#"        <joint name="rh_palm_arch" axis="1 0 0" range="0 20"/>"#).unwrap();
         writeln!(w, r#"        <geom name="rh_palm_ulnar" type="box" pos="{} {} 0" size="{} {} {}"/>"#,
             f(0.97 * pl / 2.0), f(-hw / 2.0), f(0.97 * pl / 2.0), f(hw / 2.0), f(ht)).unwrap();
+        palm_zones(w, "        ", "palm_ulnar", -1.0, pl, hw, ht);
         palm_pad(w, "palm_hypothenar", 0.30 * pl, -0.5 * hw, pl, hw, ht, l);
         palm_pad(w, "palm_distal_ulnar", 0.76 * pl, -0.5 * hw, pl, hw, ht, l);
         for fg in FINGERS.iter().filter(|fg| fg.ulnar) {
@@ -237,8 +264,8 @@ impl HandSpec {
         }
         writeln!(w, "  </actuator>").unwrap();
         writeln!(w, "  <sensor>").unwrap();
-        for c in CHANNELS.iter() {
-            writeln!(w, r#"    <touch name="{}" site="{}"/>"#, names::touch_sensor(c.name), names::touch_site(c.name)).unwrap();
+        for zone in CHANNELS.iter().map(|c| c.name).chain(EXTRA_TOUCH_ZONES.iter().map(|(z, _)| *z)) {
+            writeln!(w, r#"    <touch name="{}" site="{}"/>"#, names::touch_sensor(zone), names::touch_zone(zone)).unwrap();
         }
         writeln!(w, "  </sensor>").unwrap();
         HandMjcf { default, body, rest }
@@ -308,6 +335,16 @@ pub(crate) fn f(x: f64) -> String {
     if s == "-0" { "0".into() } else { s.to_string() }
 }
 
+/// The proximal and distal zones `<half>_proximal`, `<half>_distal` of one half of the palm
+/// (`side` +1 radial, -1 ulnar): its palmar half, out past its outer edge.
+fn palm_zones(w: &mut String, ind: &str, half: &str, side: f64, pl: f64, hw: f64, ht: f64) {
+    let m = ZONE_MARGIN;
+    let y = if side > 0.0 { [-m, hw + m] } else { [-hw - m, m] };
+    let split = PALM_ZONE_SPLIT * pl;
+    zone_box(w, ind, &format!("{half}_proximal"), [-m, split], y, [-ht - m, 0.0]);
+    zone_box(w, ind, &format!("{half}_distal"), [split, pl + m], y, [-ht - m, 0.0]);
+}
+
 #[allow(clippy::too_many_arguments)]
 fn palm_pad(w: &mut String, ch: &str, x: f64, y: f64, pl: f64, hw: f64, ht: f64, l: f64) {
     let (sx, sy, sz) = (0.2 * pl, 0.42 * hw, 0.015 * l);
@@ -315,7 +352,10 @@ fn palm_pad(w: &mut String, ch: &str, x: f64, y: f64, pl: f64, hw: f64, ht: f64,
     writeln!(w, r#"      <body name="rh_{ch}" pos="{} {} {}" childclass="rh_pad">"#, f(x), f(y), f(-ht)).unwrap();
     writeln!(w, r#"        <joint name="rh_{ch}_slide" range="{} {}"/>"#, f(-travel / 2.0), f(travel / 2.0)).unwrap();
     writeln!(w, r#"        <geom name="rh_{ch}" size="{} {} {}" pos="0 0 {}"/>"#, f(sx), f(sy), f(sz), f(-sz)).unwrap();
-    writeln!(w, r#"        <site name="{}" size="{} {} {}" pos="0 0 {}"/>"#, names::touch_site(ch),
+    writeln!(w, r#"        <site name="{}" size="{} {} {}" pos="0 0 {}"/>"#, names::channel_site(ch),
+        f(sx + 0.002), f(sy + 0.002), f(sz + 0.003), f(-sz)).unwrap();
+    // the pad's zone: all of it (its back lies against the palm)
+    writeln!(w, r#"        <site name="{}" size="{} {} {}" pos="0 0 {}"/>"#, names::touch_zone(ch),
         f(sx + 0.002), f(sy + 0.002), f(sz + 0.003), f(-sz)).unwrap();
     writeln!(w, "      </body>").unwrap();
 }
@@ -330,19 +370,32 @@ fn phalanx(w: &mut String, ind: &str, name: &str, len: f64, r: f64, channel: Opt
             f(0.55 * reach), f(-0.35 * r), f(0.5 * len), f(0.8 * r), f(0.7 * r)).unwrap();
     }
     if let Some(ch) = channel {
-        // the site encloses the capsule with its rounded ends (the knuckles) and the pad: a
-        // touch sensor counts only the contacts of its own body's geoms, so no contact is
-        // counted by two channels, and none on a knuckle is lost (sites that stopped short of
-        // the joints missed 3.9 N on the index's PIP knuckle in the card's lateral grasp and
-        // 3.4 N on the ring's in the bowl's precision disk). A distal site still starts 12 %
-        // in, so that its centre, the pad's reference point in the pre-shapes, stays; its
-        // radius is larger by as much, so that its rounded end still reaches 3 mm round the
-        // joint's end (with the 3 mm margin alone, a contact on the back of the thumb tip's
-        // knuckle cap, 0.28 N in the wood block's tip pinch, was counted by no channel)
+        // the reference site: the pad's centre, where inverse kinematics puts it. A distal
+        // site starts 12 % in, so that its centre lies over the pad.
         let a = if tip { 0.12 * len } else { 0.0 };
-        writeln!(w, r#"{ind}<site name="{}" fromto="{} 0 0 {} 0 0" size="{}"/>"#, names::touch_site(ch),
+        writeln!(w, r#"{ind}<site name="{}" fromto="{} 0 0 {} 0 0" size="{}"/>"#, names::channel_site(ch),
             f(a), f(reach), f(r + 0.003 + a)).unwrap();
+        // the touch zone, as a glove's sensor: the palmar half (-z) of the segment from one
+        // end cap to the other, the knuckles' palmar side included (the can's large diameter
+        // loads the middle's PIP knuckle); the index's phalanges also sense their radial side
+        let (x0, x1) = (-r - ZONE_MARGIN, reach + r + ZONE_MARGIN);
+        let (side, deep) = (r + ZONE_MARGIN, PAD_DEPTH * r + ZONE_MARGIN);
+        zone_box(w, ind, ch, [x0, x1], [-side, side], [-deep, 0.0]);
+        if EXTRA_TOUCH_ZONES.iter().any(|(z, _)| *z == format!("{ch}_radial")) {
+            zone_box(w, ind, &format!("{ch}_radial"), [x0, x1], [0.0, side], [0.0, side]);
+        }
     }
+}
+
+/// How far below a phalanx's axis its palmar surface reaches, in radii: the distal pad's
+/// ellipsoid (centred 0.35 r below the axis, 0.7 r deep) reaches 1.05 r.
+const PAD_DEPTH: f64 = 1.05;
+
+/// A box touch zone `rh_<zone>_zone` spanning [lo, hi] on each axis of its body's frame.
+fn zone_box(w: &mut String, ind: &str, zone: &str, x: [f64; 2], y: [f64; 2], z: [f64; 2]) {
+    let c = |a: [f64; 2]| f((a[0] + a[1]) / 2.0);
+    let h = |a: [f64; 2]| f((a[1] - a[0]) / 2.0);
+    writeln!(w, r#"{ind}<site name="{}" type="box" pos="{} {} {}" size="{} {} {}"/>"#, names::touch_zone(zone), c(x), c(y), c(z), h(x), h(y), h(z)).unwrap();
 }
 
 #[allow(clippy::too_many_arguments)]
@@ -447,6 +500,8 @@ fn thumb(w: &mut String, l: f64, pl: f64, hw: f64, ht: f64) {
     joint(w, "        ", "cmc_abd", &frames[0], cmc_abd);
     joint(w, "        ", "cmc_flex", &frames[0], cmc_flex);
     writeln!(w, r#"        <geom name="rh_thumb_mc" fromto="0 0 0 {} 0 0" size="{}"/>"#, f(lengths[0]), f(1.1 * r)).unwrap();
+    let (mc_r, m) = (1.1 * r, ZONE_MARGIN);
+    zone_box(w, "        ", "thumb_mc", [-mc_r - m, lengths[0] + mc_r + m], [-mc_r - m, mc_r + m], [-mc_r - m, 0.0]);
     writeln!(w, r#"        <body name="rh_thumb_pp" pos="{} 0 0" quat="{}">"#, f(lengths[0]), quat(&frames[0], &frames[1])).unwrap();
     joint(w, "          ", "mcp", &frames[1], mp);
     phalanx(w, "          ", "thumb_pp", lengths[1], r, Some("thumb_pp"), false);

@@ -5,7 +5,7 @@ use mujoco_rs::wrappers::mj_model::MjtObjBase as MjtObj;
 use synergrasp_synergies::{CHANNELS, NUM_CHANNELS};
 
 use crate::error::{EnvError, Result};
-use crate::hand::POSTURE_SERVOS;
+use crate::hand::{EXTRA_TOUCH_ZONES, POSTURE_SERVOS};
 use crate::names;
 
 /// Digits of the hand, for grouping geoms and joints.
@@ -20,13 +20,25 @@ pub struct PostureServo {
     pub qpos: usize,
 }
 
+/// A touch zone: the site whose volume its sensor counts, and the channel it reports to.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct TouchZone {
+    /// The channel (index into `CHANNELS`) whose reading the zone adds to.
+    pub channel: usize,
+    /// The zone's site.
+    pub site: usize,
+    /// The sensordata address of its touch sensor.
+    pub sensor_adr: usize,
+}
+
 /// Ids in the compiled model.
 #[derive(Clone, Debug)]
 pub struct Ids {
-    /// sensordata address of each channel's touch sensor.
-    pub touch_adr: [usize; NUM_CHANNELS],
-    /// Site id of each channel's touch sensor.
-    pub touch_site: [usize; NUM_CHANNELS],
+    /// The touch zones: each channel's own (in channel order), then the extra ones
+    /// ([`EXTRA_TOUCH_ZONES`]). A channel's reading is the sum of its zones'.
+    pub touch_zones: Vec<TouchZone>,
+    /// The reference site of each channel ([`names::channel_site`]).
+    pub channel_site: [usize; NUM_CHANNELS],
     /// Actuator id of each channel's tendon motor.
     pub tendon_actuator: [usize; NUM_CHANNELS],
     /// Tendon id of each channel.
@@ -67,18 +79,24 @@ impl Ids {
                 message: format!("the scene has no {t:?} named '{n}'"),
             })
         };
-        let mut touch_adr = [0; NUM_CHANNELS];
-        let mut touch_site = [0; NUM_CHANNELS];
+        let mut channel_site = [0; NUM_CHANNELS];
         let mut tendon_actuator = [0; NUM_CHANNELS];
         let mut tendon = [0; NUM_CHANNELS];
         let f = m.ffi();
         for (i, c) in CHANNELS.iter().enumerate() {
-            let s = id(MjtObj::mjOBJ_SENSOR, &names::touch_sensor(c.name))?;
-            touch_adr[i] = unsafe { *f.sensor_adr.add(s) } as usize;
-            touch_site[i] = id(MjtObj::mjOBJ_SITE, &names::touch_site(c.name))?;
+            channel_site[i] = id(MjtObj::mjOBJ_SITE, &names::channel_site(c.name))?;
             tendon_actuator[i] = id(MjtObj::mjOBJ_ACTUATOR, &names::tendon_motor(c.name))?;
             tendon[i] = id(MjtObj::mjOBJ_TENDON, &names::tendon(c.name))?;
         }
+        let own = CHANNELS.iter().enumerate().map(|(i, c)| (c.name, i));
+        let extra = EXTRA_TOUCH_ZONES.iter().map(|(z, c)| (*z, CHANNELS.iter().position(|k| k.name == *c).expect("an extra zone's channel")));
+        let touch_zones = own
+            .chain(extra)
+            .map(|(zone, channel)| {
+                let sensor = id(MjtObj::mjOBJ_SENSOR, &names::touch_sensor(zone))?;
+                Ok(TouchZone { channel, site: id(MjtObj::mjOBJ_SITE, &names::touch_zone(zone))?, sensor_adr: unsafe { *f.sensor_adr.add(sensor) } as usize })
+            })
+            .collect::<Result<Vec<_>>>()?;
         let jnt_qposadr = |j: usize| unsafe { *f.jnt_qposadr.add(j) } as usize;
         let mut posture = Vec::new();
         for (joint, _) in POSTURE_SERVOS {
@@ -114,8 +132,8 @@ impl Ids {
             .collect();
         Ok(Ids {
             hand_bodies,
-            touch_adr,
-            touch_site,
+            touch_zones,
+            channel_site,
             tendon_actuator,
             tendon,
             geom_channel,
@@ -131,4 +149,18 @@ impl Ids {
             palm_geoms,
         })
     }
+
+    /// The channels' touch readings from `sensordata` (N): each channel's zones summed.
+    pub fn touch(&self, sensordata: &[f64]) -> [f64; NUM_CHANNELS] {
+        touch_readings(&self.touch_zones, sensordata)
+    }
+}
+
+/// The channels' touch readings (N) of `zones` from `sensordata`: each channel's zones summed.
+pub fn touch_readings(zones: &[TouchZone], sensordata: &[f64]) -> [f64; NUM_CHANNELS] {
+    let mut t = [0.0; NUM_CHANNELS];
+    for z in zones {
+        t[z.channel] += sensordata[z.sensor_adr];
+    }
+    t
 }

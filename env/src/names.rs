@@ -4,8 +4,9 @@
 //! them ([`crate::ids`] once per model), so the scheme is stated once, here: every element of
 //! the hand starts with `rh_`; a force channel `<c>` (a
 //! [`CHANNELS`](synergrasp_synergies::CHANNELS) name) has the pad geom `rh_<c>` (a phalanx's capsule, or a palm
-//! pad with its `rh_<c>_pad` box), the touch site `rh_<c>_site` with the sensor `rh_<c>_touch`,
-//! the fixed tendon `rh_T_<c>` and its motor `rh_A_<c>`; a hand joint `<j>` is `rh_<j>` and its
+//! pad with its `rh_<c>_pad` box), the reference site `rh_<c>_site` (its pad's centre), the
+//! touch zones `rh_<z>_zone` with their sensors `rh_<z>_touch` (zone `<c>` and the extra zones
+//! of [`crate::hand::EXTRA_TOUCH_ZONES`]), the fixed tendon `rh_T_<c>` and its motor `rh_A_<c>`; a hand joint `<j>` is `rh_<j>` and its
 //! posture servo, where it has one, `rh_P_<j>`.
 
 /// The prefix of every element of the hand.
@@ -23,13 +24,18 @@ pub const ROOT: &str = "rh_root";
 pub fn part(part: &str) -> String {
     format!("{PREFIX}{part}")
 }
-/// The touch site of channel `c`.
-pub fn touch_site(c: &str) -> String {
+/// The reference site of channel `c`: the centre of its pad, where inverse kinematics places
+/// it and where the controller pushes while it touches nothing.
+pub fn channel_site(c: &str) -> String {
     format!("{PREFIX}{c}_site")
 }
-/// The touch sensor of channel `c`.
-pub fn touch_sensor(c: &str) -> String {
-    format!("{PREFIX}{c}_touch")
+/// The site of touch zone `z` (a channel's own zone has the channel's name).
+pub fn touch_zone(z: &str) -> String {
+    format!("{PREFIX}{z}_zone")
+}
+/// The touch sensor of zone `z`.
+pub fn touch_sensor(z: &str) -> String {
+    format!("{PREFIX}{z}_touch")
 }
 /// The fixed tendon of channel `c`.
 pub fn tendon(c: &str) -> String {

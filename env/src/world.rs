@@ -179,8 +179,7 @@ impl World {
 
     /// The 18 touch sensor readings (N).
     pub fn touch(&self) -> [f64; NUM_CHANNELS] {
-        let s = self.data.sensordata();
-        std::array::from_fn(|i| s[self.ids.touch_adr[i]])
+        self.ids.touch(self.data.sensordata())
     }
 
     /// The object's weight (N): its mass in the current model (a demonstration's or an

@@ -99,7 +99,7 @@ fn main() {
             let nv = m.ffi().nv as usize;
             let mut jac = vec![0.0; 3 * nv];
             for i in (0..18).filter(|&i| now[i] > 0.0) {
-                let body = unsafe { *m.ffi().site_bodyid.add(w.ids.touch_site[i]) };
+                let body = unsafe { *m.ffi().site_bodyid.add(w.ids.channel_site[i]) };
                 unsafe { mujoco_rs::mujoco_c::mj_jac(m.ffi(), w.data.ffi(), jac.as_mut_ptr(), std::ptr::null_mut(), &pts[i], body) };
                 let digit = CHANNELS[i].name.split('_').next().unwrap();
                 let levers: Vec<String> = (0..m.ffi().njnt as usize)

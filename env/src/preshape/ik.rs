@@ -50,7 +50,7 @@ pub(super) fn pad_ik(
             (qpos_adr(model, &format!("{}_{j}", DIGITS[d])), lo, hi)
         })
         .collect();
-    let site = model.name_to_id(MjtObj::mjOBJ_SITE, &names::touch_site(&format!("{}_dp", DIGITS[d]))).expect("distal site");
+    let site = model.name_to_id(MjtObj::mjOBJ_SITE, &names::channel_site(&format!("{}_dp", DIGITS[d]))).expect("distal site");
     let body = unsafe { *f.site_bodyid.add(site) } as usize;
     let geom = model.name_to_id(MjtObj::mjOBJ_GEOM, &names::part(&format!("{}_dp", DIGITS[d]))).expect("distal geom");
     let radius = unsafe { *f.geom_size.add(3 * geom) };

@@ -264,17 +264,17 @@ impl<'m> Shaper<'m> {
                 let t = LATERAL_TILT_DEG.to_radians();
                 let side = radial * t.cos() + outward * t.sin();
                 let r = frame(side, Vector3::x(), up, v3(approach));
-                let index_mp = self.site(&names::touch_site("index_mp"));
+                let index_mp = self.site(&names::channel_site("index_mp"));
                 let radius = 0.95 * 0.047 * dims.hand_length;
                 (r, index_mp + side * radius, v3(center) + rest - up * (width / 2.0 + GAP))
             }
             GraspTarget::Pinch { center, opposition, width: _, approach } => {
-                let thumb = self.site(&names::touch_site("thumb_dp"));
+                let thumb = self.site(&names::channel_site("thumb_dp"));
                 let fingers: Vec<Vector3<f64>> = (1..5)
                     .filter(|&d| digit_loaded(g, d))
                     .map(|d| {
                         let part = if g.family == Family::Lateral { "mp" } else { "dp" };
-                        self.site(&names::touch_site(&format!("{}_{part}", DIGITS[d])))
+                        self.site(&names::channel_site(&format!("{}_{part}", DIGITS[d])))
                     })
                     .collect();
                 let fmean = fingers.iter().sum::<Vector3<f64>>() / fingers.len() as f64;
@@ -366,7 +366,7 @@ impl<'m> Shaper<'m> {
             }
         }
         self.data.forward_kinematics();
-        let pads = (1..5).filter(|&d| self.p.digits[d] != tucked()).map(|d| (d, self.site(&names::touch_site(&format!("{}_dp", DIGITS[d]))))).collect();
+        let pads = (1..5).filter(|&d| self.p.digits[d] != tucked()).map(|d| (d, self.site(&names::channel_site(&format!("{}_dp", DIGITS[d]))))).collect();
         self.data.qpos_mut().copy_from_slice(&saved);
         self.data.forward_kinematics();
         pads
