@@ -10,8 +10,7 @@ use synergrasp_synergies::{Dataset, NUM_CHANNELS, NUM_STEPS};
 
 use crate::static_figures::type_name;
 
-/// The recorded steps at the end of a grasp over which a required contact's force is averaged.
-pub const FINAL_STEPS: usize = 10;
+pub use synergrasp_synergies::taxonomy::FINAL_STEPS;
 
 /// A step belongs to the plateau of a grasp when its summed commanded force is at least this
 /// share of the grasp's largest.

@@ -14,9 +14,12 @@
 //! holding offsets by the single trial ([`Candidate::trial_key`]) each get [`ROBUSTNESS_DEMOS`]
 //! demonstrations, and the winner is, in this order ([`Candidate::better_than`]): one that tracks
 //! its targets (`HoldTrial::tracks`); the one whose demonstrations hold most often, up to
-//! [`ENOUGH_HELD`]; one that holds on the grasp's own pattern (`HoldTrial::on_pattern`); the one
-//! whose held demonstrations' forces spread least (a place where the same phalanges touch from
-//! one grasp to the next); then the single trial's order. The rule-based place is kept when none
+//! [`ENOUGH_HELD`]; the one whose held demonstrations most often carry every contact that the
+//! grasp type's taxonomy entry requires (`GraspType::missing_contacts_at_end`); one that holds on
+//! the grasp's own pattern (`HoldTrial::on_pattern`); the one whose held demonstrations' forces
+//! spread least (a place where the same phalanges touch from one grasp to the next); then the
+//! single trial's order. Every criterion is physical: holding, the contacts made, robustness;
+//! none is a figure of the synergy evaluation. The rule-based place is kept when none
 //! holds. The figures behind each constant: `docs/decisions/calibration.md`.
 
 use synergrasp_env::World;
@@ -82,8 +85,12 @@ pub struct Candidate {
     pub support: usize,
     /// Its trial's largest displacement of the object in the palm (m).
     pub displacement: f64,
+    /// The required contacts its trial did not carry (`HoldTrial::missing_contacts`).
+    pub missing: usize,
     /// Of its [`ROBUSTNESS_DEMOS`] demonstrations, how many held (0 before they ran).
     pub demos_held: u64,
+    /// Of those, how many carried every required contact at the end (0 before they ran).
+    pub demos_complete: u64,
     /// The spread of the held demonstrations' recorded forces: the RMS distance of their 46 x 18
     /// values from their mean pattern, N (infinite before they ran or with fewer than two held).
     pub spread_n: f64,
@@ -91,18 +98,19 @@ pub struct Candidate {
 
 impl Candidate {
     /// The single trial's order: tracking first, then not a knife edge (at least
-    /// [`MIN_SUPPORT`] holding lattice neighbours), then on pattern, then the most holding
-    /// neighbours.
-    pub fn trial_key(&self) -> (bool, bool, bool, usize) {
-        (self.tracks, self.support >= MIN_SUPPORT, self.on, self.support)
+    /// [`MIN_SUPPORT`] holding lattice neighbours), then the fewest required contacts missing,
+    /// then on pattern, then the most holding neighbours.
+    pub fn trial_key(&self) -> (bool, bool, std::cmp::Reverse<usize>, bool, usize) {
+        (self.tracks, self.support >= MIN_SUPPORT, std::cmp::Reverse(self.missing), self.on, self.support)
     }
 
     /// The calibration's order: tracking first, then the most held demonstrations up to
-    /// [`ENOUGH_HELD`] (more do not count), then on pattern, then the smallest spread of their
-    /// forces, then the single trial's order ([`trial_key`](Self::trial_key)), then the
-    /// smallest displacement; on a tie the earlier candidate stays.
+    /// [`ENOUGH_HELD`] (more do not count), then the most of them with every required contact,
+    /// then on pattern, then the smallest spread of their forces, then the single trial's order
+    /// ([`trial_key`](Self::trial_key)), then the smallest displacement; on a tie the earlier
+    /// candidate stays.
     pub fn better_than(&self, other: &Candidate) -> bool {
-        let key = |c: &Candidate| (c.tracks, c.demos_held.min(ENOUGH_HELD), c.on);
+        let key = |c: &Candidate| (c.tracks, c.demos_held.min(ENOUGH_HELD), c.demos_complete, c.on);
         key(self)
             .cmp(&key(other))
             .then(other.spread_n.total_cmp(&self.spread_n))
@@ -112,11 +120,19 @@ impl Candidate {
     }
 }
 
-/// Runs [`ROBUSTNESS_DEMOS`] demonstrations of `grasp` from `key` and returns how many held
-/// and the spread of their recorded forces (see [`Candidate::spread_n`]). The world's pre-shape
-/// of `grasp` is `key` afterwards.
-fn robustness(world: &mut World, grasp: &str, key: &Keyframe) -> Result<(u64, f64)> {
+/// What a candidate's demonstrations show: how many held, how many of those carried every
+/// required contact at the end, and the spread of the held ones' forces.
+struct Robustness {
+    held: u64,
+    complete: u64,
+    spread_n: f64,
+}
+
+/// Runs [`ROBUSTNESS_DEMOS`] demonstrations of `grasp` from `key` (see [`Robustness`]). The
+/// world's pre-shape of `grasp` is `key` afterwards.
+fn robustness(world: &mut World, grasp: &str, key: &Keyframe) -> Result<Robustness> {
     world.set_preshape(grasp, key)?;
+    let g = synergrasp_env::world::find_grasp(grasp)?;
     let cfg = DemoConfig::default();
     let mut held: Vec<Vec<[f64; NUM_CHANNELS]>> = Vec::new();
     for i in 0..ROBUSTNESS_DEMOS {
@@ -125,7 +141,8 @@ fn robustness(world: &mut World, grasp: &str, key: &Keyframe) -> Result<(u64, f6
             held.push(d.forces_n);
         }
     }
-    Ok((held.len() as u64, force_spread(&held)))
+    let complete = held.iter().filter(|f| g.missing_contacts_at_end(f).is_empty()).count() as u64;
+    Ok(Robustness { held: held.len() as u64, complete, spread_n: force_spread(&held) })
 }
 
 
@@ -136,6 +153,8 @@ struct TrialOutcome {
     tracks: bool,
     /// Held on the grasp's own pattern (`HoldTrial::on_pattern`).
     on: bool,
+    /// Required contacts not carried at the end of the trial.
+    missing: usize,
     displacement: f64,
 }
 
@@ -179,10 +198,10 @@ pub fn calibrate_object(settings: &CalibrationSettings, object: &str) -> Result<
                 let key = world.preshape_with_offset(g, offset)?;
                 world.set_state(&key);
                 trials.push(if world.touch().iter().any(|&f| f > START_FORCE_FACTOR * settings.target_force) {
-                    TrialOutcome { held: false, tracks: false, on: false, displacement: f64::INFINITY }
+                    TrialOutcome { held: false, tracks: false, on: false, missing: usize::MAX, displacement: f64::INFINITY }
                 } else {
                     let t = world.hold_trial_from_here(g, settings.target_force)?;
-                    TrialOutcome { held: t.held, tracks: t.held && t.tracks(), on: t.held && t.on_pattern(), displacement: t.displacement }
+                    TrialOutcome { held: t.held, tracks: t.held && t.tracks(), on: t.held && t.on_pattern(), missing: t.missing_contacts.len(), displacement: t.displacement }
                 });
             }
             let n_held = trials.iter().filter(|t| t.held).count();
@@ -196,8 +215,10 @@ pub fn calibrate_object(settings: &CalibrationSettings, object: &str) -> Result<
                         tracks: t.tracks,
                         on: t.on,
                         support,
+                        missing: t.missing,
                         displacement: t.displacement,
                         demos_held: 0,
+                        demos_complete: 0,
                         spread_n: f64::INFINITY,
                     });
                 }
@@ -210,7 +231,8 @@ pub fn calibrate_object(settings: &CalibrationSettings, object: &str) -> Result<
         let original = world.keyframes[world.keyframe_of(g)?].clone();
         for c in &mut holding {
             let key = world.preshape_with_offset(g, c.offset)?;
-            (c.demos_held, c.spread_n) = robustness(&mut world, g, &key)?;
+            let r = robustness(&mut world, g, &key)?;
+            (c.demos_held, c.demos_complete, c.spread_n) = (r.held, r.complete, r.spread_n);
         }
         world.set_preshape(g, &original)?;
         let mut best: Option<Candidate> = None;
@@ -221,7 +243,7 @@ pub fn calibrate_object(settings: &CalibrationSettings, object: &str) -> Result<
         }
         let result = best.map(|c| {
             let line = format!(
-                "{object:<12} {g:<20} held from {}; offset {:?} m ({}{}{} holding neighbours), displacement {:.1} mm, {} of {ROBUSTNESS_DEMOS} demonstrations held, spread {:.2} N",
+                "{object:<12} {g:<20} held from {}; offset {:?} m ({}{}{} holding neighbours), displacement {:.1} mm, {} of {ROBUSTNESS_DEMOS} demonstrations held, {} with every required contact, spread {:.2} N",
                 summary.join(", "),
                 c.offset,
                 if c.tracks { "tracks, " } else { "" },
@@ -229,6 +251,7 @@ pub fn calibrate_object(settings: &CalibrationSettings, object: &str) -> Result<
                 c.support,
                 1e3 * c.displacement,
                 c.demos_held,
+                c.demos_complete,
                 c.spread_n
             );
             ChosenOffset { offset: c.offset, report: line }
@@ -243,7 +266,7 @@ mod tests {
     use super::*;
 
     fn c(tracks: bool, on: bool, support: usize, displacement: f64) -> Candidate {
-        Candidate { offset: [0.0; 3], tracks, on, support, displacement, demos_held: 0, spread_n: f64::INFINITY }
+        Candidate { offset: [0.0; 3], tracks, on, support, missing: 0, displacement, demos_held: 0, demos_complete: 0, spread_n: f64::INFINITY }
     }
 
     fn d(demos_held: u64, spread_n: f64, support: usize) -> Candidate {
@@ -251,7 +274,7 @@ mod tests {
     }
 
     #[test]
-    fn candidates_rank_tracking_then_demonstrations_then_pattern_then_spread_then_the_single_trial() {
+    fn candidates_rank_tracking_then_demonstrations_then_required_contacts_then_pattern_then_spread_then_the_single_trial() {
         // tracking beats a well-supported offset that does not track, even with more held demonstrations
         assert!(c(true, false, 0, 0.009).better_than(&Candidate { demos_held: 8, spread_n: 0.5, ..c(false, true, 6, 0.001) }));
         // then more held demonstrations, whatever the pattern and the lattice support, up to
@@ -260,6 +283,10 @@ mod tests {
         assert!(Candidate { demos_held: ENOUGH_HELD, ..c(true, true, 0, 0.009) }.better_than(&Candidate { demos_held: 8, ..c(true, false, 6, 0.001) }));
         assert!(d(ENOUGH_HELD, 1.0, 0).better_than(&d(8, 1.5, 6)));
         assert!(d(8, 1.0, 0).better_than(&d(ENOUGH_HELD, 1.5, 6)));
+        // then more held demonstrations with every required contact, before the pattern and
+        // the spread
+        assert!(Candidate { demos_complete: 3, spread_n: 2.0, ..d(8, 2.0, 0) }.better_than(&Candidate { demos_complete: 2, ..d(8, 0.5, 6) }));
+        assert!(Candidate { demos_complete: 3, ..c(true, false, 0, 0.009) }.better_than(&Candidate { demos_complete: 2, ..c(true, true, 6, 0.001) }));
         // then on pattern
         assert!(Candidate { demos_held: 8, spread_n: 2.0, ..c(true, true, 0, 0.009) }.better_than(&Candidate { demos_held: 8, spread_n: 0.5, ..c(true, false, 6, 0.001) }));
         // then the smaller spread, whatever the lattice support
@@ -268,6 +295,9 @@ mod tests {
         // not a knife edge, on pattern, more support, then the smaller displacement
         assert!(c(true, false, 2, 0.009).better_than(&c(true, false, 1, 0.001)));
         assert!(c(true, true, 3, 0.009).better_than(&c(true, true, 2, 0.001)));
+        // the single trial's order (which picks the candidates that get demonstrations): fewer
+        // missing contacts before the pattern and the support
+        assert!(Candidate { missing: 0, ..c(true, false, 2, 0.009) }.trial_key() > Candidate { missing: 1, ..c(true, true, 6, 0.001) }.trial_key());
         assert!(c(true, true, 3, 0.002).better_than(&c(true, true, 3, 0.004)));
         // a tie keeps the earlier candidate
         assert!(!c(true, true, 3, 0.002).better_than(&c(true, true, 3, 0.002)));

@@ -110,6 +110,10 @@ grasps! {
 /// The force (N) above which a required contact counts as carried: a press, not a graze.
 pub const CARRIES_FORCE_N: f64 = 0.5;
 
+/// The recorded steps at the end of a grasp over which a required contact's force is averaged
+/// (the end of the hold, not one step's transient).
+pub const FINAL_STEPS: usize = 10;
+
 /// A part of the hand that a grasp type's taxonomy entry requires to press the object, with the
 /// channels whose summed force it carries.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -160,6 +164,19 @@ impl GraspType {
     /// does not carry: their summed force is under [`CARRIES_FORCE_N`].
     pub fn missing_contacts(&self, forces_n: &[f64; crate::NUM_CHANNELS]) -> Vec<&'static str> {
         self.required_contacts().into_iter().filter(|r| r.channels.iter().map(|c| forces_n[c]).sum::<f64>() < CARRIES_FORCE_N).map(|r| r.name).collect()
+    }
+
+    /// The required contacts that a recorded grasp (per step, per channel, N) does not carry,
+    /// its forces averaged over its last [`FINAL_STEPS`] steps (all of them when it has fewer).
+    pub fn missing_contacts_at_end(&self, steps: &[[f64; crate::NUM_CHANNELS]]) -> Vec<&'static str> {
+        let end = &steps[steps.len().saturating_sub(FINAL_STEPS)..];
+        let mut f = [0.0; crate::NUM_CHANNELS];
+        for step in end {
+            for (a, v) in f.iter_mut().zip(step) {
+                *a += v / end.len() as f64;
+            }
+        }
+        self.missing_contacts(&f)
     }
 }
 

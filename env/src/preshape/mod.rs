@@ -107,7 +107,7 @@ pub fn compute(
         }
     }
     if let GraspTarget::Wrap { center, axis, radius, .. } = *target
-        && g.name == "large_diameter"
+        && g.family == Family::Wrap
     {
         s.wrap_thumb(r, center, axis, radius);
     }
@@ -405,11 +405,12 @@ impl<'m> Shaper<'m> {
         self.place_pad(0, goal, normal, true);
     }
 
-    /// Step 4d, a large diameter: the thumb pad onto the cylinder's wrist side, turned
-    /// [`THUMB_WRAP_TURN_DEG`] from it away from the palm, level with the fingers' closed pads.
+    /// Step 4d, a wrap: the thumb pad onto the cylinder's wrist side, turned
+    /// [`THUMB_WRAP_TURN_DEG`] from it away from the palm, level with the index's closed pad:
+    /// thumb and index encircle the cylinder side by side, as in the taxonomy's wraps.
     fn wrap_thumb(&mut self, r: Matrix3<f64>, center: [f64; 3], axis: [f64; 3], radius: f64) {
         let ax = Vector3::from(axis).normalize();
-        let fmean = self.closed_finger_mean();
+        let fmean = self.closed_finger_pads().into_iter().find(|(d, _)| *d == 1).map_or_else(|| self.closed_finger_mean(), |(_, s)| s);
         let on_axis = Vector3::from(center) + self.rest;
         let c = on_axis + ax * ax.dot(&(fmean - on_axis));
         let turn = (-THUMB_WRAP_TURN_DEG).to_radians();
