@@ -3,6 +3,7 @@ use mujoco_rs::prelude::*;
 use mujoco_rs::wrappers::mj_model::MjtObjBase as MjtObj;
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
+use synergrasp_env::hand::EXTRA_TOUCH_ZONES;
 use synergrasp_env::objects::objects;
 use synergrasp_env::trials::{HoldTrial, TRIAL_FORCE_N};
 use synergrasp_env::{EnvError, World};
@@ -17,17 +18,27 @@ fn sensor_and_actuator_names_and_order_follow_the_design() {
     let w = world("can");
     let m = w.model();
     let f = m.ffi();
-    assert_eq!(f.nsensor as usize, CHANNELS.len());
-    for (i, c) in CHANNELS.iter().enumerate() {
-        assert_eq!(m.id_to_name(MjtObj::mjOBJ_SENSOR, i), Some(format!("rh_{}_touch", c.name).as_str()));
-        assert_eq!(m.id_to_name(MjtObj::mjOBJ_ACTUATOR, i), Some(format!("rh_A_{}", c.name).as_str()));
-        // each sensor reads the site of its channel
+    // the channels' own zones in channel order, then the extra zones
+    let zones: Vec<(String, usize)> = CHANNELS
+        .iter()
+        .enumerate()
+        .map(|(i, c)| (c.name.to_string(), i))
+        .chain(EXTRA_TOUCH_ZONES.iter().map(|(z, c)| (z.to_string(), CHANNELS.iter().position(|k| k.name == *c).unwrap())))
+        .collect();
+    assert_eq!(f.nsensor as usize, zones.len());
+    for (i, (zone, channel)) in zones.iter().enumerate() {
+        assert_eq!(m.id_to_name(MjtObj::mjOBJ_SENSOR, i), Some(format!("rh_{zone}_touch").as_str()));
+        // each sensor reads its zone's site, and the zone reports to its channel
         let site = unsafe { *f.sensor_objid.add(i) } as usize;
-        assert_eq!(m.id_to_name(MjtObj::mjOBJ_SITE, site), Some(format!("rh_{}_site", c.name).as_str()));
+        assert_eq!(m.id_to_name(MjtObj::mjOBJ_SITE, site), Some(format!("rh_{zone}_zone").as_str()));
+        assert_eq!((w.ids.touch_zones[i].site, w.ids.touch_zones[i].channel), (site, *channel));
     }
-    // 22 hand joints with human ranges, 4 palm pad slides, two free joints (hand base, object)
+    for (i, c) in CHANNELS.iter().enumerate() {
+        assert_eq!(m.id_to_name(MjtObj::mjOBJ_ACTUATOR, i), Some(format!("rh_A_{}", c.name).as_str()));
+    }
+    // 21 hand joints with human ranges, 4 palm pad slides, two free joints (hand base, object)
     let hinges = (0..f.njnt as usize).filter(|&j| unsafe { *f.jnt_type.add(j) } == 3).count();
-    assert_eq!(hinges, 22);
+    assert_eq!(hinges, 21);
 }
 
 #[test]
@@ -167,14 +178,13 @@ fn no_preshape_puts_a_thumb_joint_near_its_limit() {
     assert!(near.is_empty(), "{near:#?}");
 }
 
-/// Each touch sensor reads the whole normal force on its phalanx, knuckles included: at the end
-/// of the hold trials in which a knuckle carries load (the can's large diameter presses it with
-/// the middle finger's PIP knuckle, 5.5 N on the proximal end cap of middle_mp; the marker's
-/// tripod with the index's, 3.0 N), the reading of every finger channel equals the summed
-/// normal force of its geoms' contacts. (The wood block's prismatic 3 finger and the box's
-/// prismatic 4 finger loaded MCP knuckles until their row of fingertips was turned onto the
-/// face, see `preshape`; the card's lateral grasp and the wood block's tip pinch until the
-/// thumb's CMC axes changed.)
+/// A finger channel reads the force on the palmar side of its phalanx, the knuckles' included:
+/// at the end of the hold trials in which a knuckle carries load (the can's large diameter
+/// presses the middle finger's PIP knuckle; the marker's tripod the index's), and in which no
+/// finger touches with its back, the reading of every finger channel equals the summed normal
+/// force of its geoms' contacts. (The wood block's prismatic 3 finger and the box's prismatic 4
+/// finger loaded MCP knuckles until their row of fingertips was turned onto the face, see
+/// `preshape`.)
 #[test]
 fn touch_sensors_read_the_force_on_the_knuckles_too() {
     use mujoco_rs::mujoco_c::mj_contactForce;
@@ -498,19 +508,16 @@ fn object_parts_agree_with_their_mujoco_geoms() {
     }
 }
 
-/// A hold counts only when the touch sensors carry the object's weight: with every touch site
-/// moved 10 m off its phalanx, the hammer's small diameter still lifts the hammer and keeps it in
+/// A hold counts only when the touch sensors carry the object's weight: with every touch zone
+/// moved 10 m off its segment, the hammer's small diameter still lifts the hammer and keeps it in
 /// place, but no sensor reads anything, and the trial is not a hold. (The bowl's parallel
-/// extension once did this for real, on the thumb's metacarpal, which has no sensor; no pre-shape
-/// does since the thumb's CMC axes changed, so the test blinds the sensors instead.)
+/// extension once did this for real, on the thumb's metacarpal, which had no sensor then.)
 #[test]
 fn an_object_carried_on_parts_without_a_sensor_is_not_held() {
     let mut w = world("hammer");
     let mut m = w.data.model().clone();
-    for c in CHANNELS.iter() {
-        let sensor = m.name_to_id(MjtObj::mjOBJ_SENSOR, &format!("rh_{}_touch", c.name)).unwrap();
-        let site = unsafe { *m.ffi().sensor_objid.add(sensor) } as usize;
-        m.site_pos_mut()[site] = [0.0, 0.0, 10.0];
+    for z in &w.ids.touch_zones {
+        m.site_pos_mut()[z.site] = [0.0, 0.0, 10.0];
     }
     w.data.swap_model(std::sync::Arc::new(m));
     w.reset_to("small_diameter").unwrap();

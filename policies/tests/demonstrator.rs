@@ -170,8 +170,8 @@ fn object_size_and_hand_pose_vary_between_demonstrations() {
 /// The channel of each final contact follows the touch sensors: on held grasps, the normal forces
 /// of the contacts given channel c sum to c's touch reading in that state (MuJoCo's own sum,
 /// which also holds contacts with other things than the object: none after the lift), every
-/// contact given c is on a geom of c's phalanx or pad (by geom name, an independent reference),
-/// and every reading above noise has its contacts.
+/// contact given c is on a geom that one of c's zones covers (by geom name, an independent
+/// reference), and every reading above noise has its contacts.
 #[test]
 fn final_contact_channels_sum_to_the_touch_readings() {
     use mujoco_rs::wrappers::mj_model::MjtObjBase as MjtObj;
@@ -210,7 +210,15 @@ fn final_contact_channels_sum_to_the_touch_readings() {
                 sum[*c as usize] += h.contact.force;
                 let name = w.model().id_to_name(MjtObj::mjOBJ_GEOM, h.hand_geom).unwrap_or("");
                 let part = name.strip_prefix("rh_").unwrap_or(name).trim_end_matches("_pad");
-                assert_eq!(part, CHANNELS[*c as usize].name, "{object}/{grasp}: a contact of geom {name} given channel {}", CHANNELS[*c as usize].name);
+                // a phalanx or pad senses for its own channel; the palm's frame and the thumb's
+                // metacarpal for the palm channels of their zones (the model card's zone table)
+                let allowed: &[&str] = match part {
+                    "thumb_mc" => &["palm_thenar"],
+                    "palm_radial" => &["palm_thenar", "palm_distal_radial"],
+                    "palm_ulnar" => &["palm_hypothenar", "palm_distal_ulnar"],
+                    own => &[own][..],
+                };
+                assert!(allowed.contains(&CHANNELS[*c as usize].name), "{object}/{grasp}: a contact of geom {name} given channel {}", CHANNELS[*c as usize].name);
             }
         }
         let touch = w.touch();

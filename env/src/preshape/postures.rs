@@ -23,13 +23,11 @@ pub(super) struct Posture {
     pub(super) fixed: Vec<(String, f64)>,
 }
 
-/// Thumb posture (open, closed) over its five joints (CMC abduction, flexion, rotation, MCP, IP).
-/// The closed postures were found by minimising, over the thumb's joint ranges, the distance
-/// between the thumb pad and the pad it opposes in the closed finger posture plus the
-/// misalignment of their normals (a development script; the values are kept here, not
-/// recomputed). They were found on the CMC's earlier axes (see `hand`) and are given here as
-/// their equivalents on the present ones: the same metacarpal orientation (solved by least
-/// squares to a residual under 1e-11, written to 0.01 degrees).
+/// Thumb posture (open, closed) over its four joints (CMC abduction, CMC flexion, MCP, IP), in
+/// degrees. The values were converted from the postures of an earlier, five-axis thumb by
+/// matching the pad's position and normal and the IP joint's position in the palm frame
+/// (`docs/decisions/anatomical-thumb.md`); where inverse kinematics places the thumb pad
+/// (pinches, spheres, disks, wraps) the closed posture is only its start.
 fn thumb(open: [f64; 4], closed: [f64; 4]) -> DigitPosture {
     ["cmc_abd", "cmc_flex", "mcp", "ip"].iter().zip(open.iter().zip(closed)).map(|(j, (o, c))| (*j, *o, c)).collect()
 }
