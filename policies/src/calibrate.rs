@@ -14,7 +14,9 @@
 //! holding offsets by the single trial ([`Candidate::trial_key`]) each get [`ROBUSTNESS_DEMOS`]
 //! demonstrations, and the winner is, in this order ([`Candidate::better_than`]): one that tracks
 //! its targets (`HoldTrial::tracks`); the one whose demonstrations hold most often, up to
-//! [`ENOUGH_HELD`]; the one whose held demonstrations most often carry every contact that the
+//! [`ENOUGH_HELD`]; one whose trial presses the object with the sensed, palmar surfaces (less
+//! than [`OUTSIDE_ZONES_MAX`] of its force outside every touch zone: a grasp that holds on the
+//! backs of its fingers is not its type); the one whose held demonstrations most often carry every contact that the
 //! grasp type's taxonomy entry requires (`GraspType::missing_contacts_at_end`); one that holds on
 //! the grasp's own pattern (`HoldTrial::on_pattern`); the one whose held demonstrations' forces
 //! spread least (a place where the same phalanges touch from one grasp to the next); then the
@@ -73,6 +75,11 @@ fn robustness_seed(i: u64) -> u64 {
 /// before contact (a digit placed by inverse kinematics may start slightly inside the object).
 pub const START_FORCE_FACTOR: f64 = 2.0;
 
+/// A candidate presses with its palmar surfaces when less than this share of its trial's force
+/// on the object lands outside every touch zone (`HoldTrial::outside_zones_share`): the rest
+/// is the backs and sides of the segments, which a grasp of its type does not press with.
+pub const OUTSIDE_ZONES_MAX: f64 = 0.1;
+
 /// A holding candidate offset of the calibration.
 pub struct Candidate {
     /// The palm offset (hand frame, m).
@@ -87,6 +94,8 @@ pub struct Candidate {
     pub displacement: f64,
     /// The required contacts its trial did not carry (`HoldTrial::missing_contacts`).
     pub missing: usize,
+    /// Its trial pressed with less than [`OUTSIDE_ZONES_MAX`] of its force outside the zones.
+    pub palmar: bool,
     /// Of its [`ROBUSTNESS_DEMOS`] demonstrations, how many held (0 before they ran).
     pub demos_held: u64,
     /// Of those, how many carried every required contact at the end (0 before they ran).
@@ -98,19 +107,21 @@ pub struct Candidate {
 
 impl Candidate {
     /// The single trial's order: tracking first, then not a knife edge (at least
-    /// [`MIN_SUPPORT`] holding lattice neighbours), then the fewest required contacts missing,
-    /// then on pattern, then the most holding neighbours.
-    pub fn trial_key(&self) -> (bool, bool, std::cmp::Reverse<usize>, bool, usize) {
-        (self.tracks, self.support >= MIN_SUPPORT, std::cmp::Reverse(self.missing), self.on, self.support)
+    /// [`MIN_SUPPORT`] holding lattice neighbours), then pressing with its palmar surfaces,
+    /// then the fewest required contacts missing, then on pattern, then the most holding
+    /// neighbours.
+    pub fn trial_key(&self) -> (bool, bool, bool, std::cmp::Reverse<usize>, bool, usize) {
+        (self.tracks, self.support >= MIN_SUPPORT, self.palmar, std::cmp::Reverse(self.missing), self.on, self.support)
     }
 
     /// The calibration's order: tracking first, then the most held demonstrations up to
-    /// [`ENOUGH_HELD`] (more do not count), then the most of them with every required contact,
+    /// [`ENOUGH_HELD`] (more do not count), then pressing with its palmar surfaces (the
+    /// single trial), then the most of them with every required contact,
     /// then on pattern, then the smallest spread of their forces, then the single trial's order
     /// ([`trial_key`](Self::trial_key)), then the smallest displacement; on a tie the earlier
     /// candidate stays.
     pub fn better_than(&self, other: &Candidate) -> bool {
-        let key = |c: &Candidate| (c.tracks, c.demos_held.min(ENOUGH_HELD), c.demos_complete, c.on);
+        let key = |c: &Candidate| (c.tracks, c.demos_held.min(ENOUGH_HELD), c.palmar, c.demos_complete, c.on);
         key(self)
             .cmp(&key(other))
             .then(other.spread_n.total_cmp(&self.spread_n))
@@ -155,6 +166,8 @@ struct TrialOutcome {
     on: bool,
     /// Required contacts not carried at the end of the trial.
     missing: usize,
+    /// Less than [`OUTSIDE_ZONES_MAX`] of the force outside the zones.
+    palmar: bool,
     displacement: f64,
 }
 
@@ -198,10 +211,10 @@ pub fn calibrate_object(settings: &CalibrationSettings, object: &str) -> Result<
                 let key = world.preshape_with_offset(g, offset)?;
                 world.set_state(&key);
                 trials.push(if world.touch().iter().any(|&f| f > START_FORCE_FACTOR * settings.target_force) {
-                    TrialOutcome { held: false, tracks: false, on: false, missing: usize::MAX, displacement: f64::INFINITY }
+                    TrialOutcome { held: false, tracks: false, on: false, missing: usize::MAX, palmar: false, displacement: f64::INFINITY }
                 } else {
                     let t = world.hold_trial_from_here(g, settings.target_force)?;
-                    TrialOutcome { held: t.held, tracks: t.held && t.tracks(), on: t.held && t.on_pattern(), missing: t.missing_contacts.len(), displacement: t.displacement }
+                    TrialOutcome { held: t.held, tracks: t.held && t.tracks(), on: t.held && t.on_pattern(), missing: t.missing_contacts.len(), palmar: t.outside_zones_share < OUTSIDE_ZONES_MAX, displacement: t.displacement }
                 });
             }
             let n_held = trials.iter().filter(|t| t.held).count();
@@ -216,6 +229,7 @@ pub fn calibrate_object(settings: &CalibrationSettings, object: &str) -> Result<
                         on: t.on,
                         support,
                         missing: t.missing,
+                        palmar: t.palmar,
                         displacement: t.displacement,
                         demos_held: 0,
                         demos_complete: 0,
@@ -243,12 +257,13 @@ pub fn calibrate_object(settings: &CalibrationSettings, object: &str) -> Result<
         }
         let result = best.map(|c| {
             let line = format!(
-                "{object:<12} {g:<20} held from {}; offset {:?} m ({}{}{} holding neighbours), displacement {:.1} mm, {} of {ROBUSTNESS_DEMOS} demonstrations held, {} with every required contact, spread {:.2} N",
+                "{object:<12} {g:<20} held from {}; offset {:?} m ({}{}{} holding neighbours){}, displacement {:.1} mm, {} of {ROBUSTNESS_DEMOS} demonstrations held, {} with every required contact, spread {:.2} N",
                 summary.join(", "),
                 c.offset,
                 if c.tracks { "tracks, " } else { "" },
                 if c.on { "on pattern, " } else { "" },
                 c.support,
+                if c.palmar { "" } else { ", not on its palmar surfaces" },
                 1e3 * c.displacement,
                 c.demos_held,
                 c.demos_complete,
@@ -266,7 +281,7 @@ mod tests {
     use super::*;
 
     fn c(tracks: bool, on: bool, support: usize, displacement: f64) -> Candidate {
-        Candidate { offset: [0.0; 3], tracks, on, support, missing: 0, displacement, demos_held: 0, demos_complete: 0, spread_n: f64::INFINITY }
+        Candidate { offset: [0.0; 3], tracks, on, support, missing: 0, palmar: true, displacement, demos_held: 0, demos_complete: 0, spread_n: f64::INFINITY }
     }
 
     fn d(demos_held: u64, spread_n: f64, support: usize) -> Candidate {
@@ -274,7 +289,7 @@ mod tests {
     }
 
     #[test]
-    fn candidates_rank_tracking_then_demonstrations_then_required_contacts_then_pattern_then_spread_then_the_single_trial() {
+    fn candidates_rank_tracking_then_demonstrations_then_palmar_surfaces_then_required_contacts_then_pattern_then_spread_then_the_single_trial() {
         // tracking beats a well-supported offset that does not track, even with more held demonstrations
         assert!(c(true, false, 0, 0.009).better_than(&Candidate { demos_held: 8, spread_n: 0.5, ..c(false, true, 6, 0.001) }));
         // then more held demonstrations, whatever the pattern and the lattice support, up to
@@ -283,6 +298,8 @@ mod tests {
         assert!(Candidate { demos_held: ENOUGH_HELD, ..c(true, true, 0, 0.009) }.better_than(&Candidate { demos_held: 8, ..c(true, false, 6, 0.001) }));
         assert!(d(ENOUGH_HELD, 1.0, 0).better_than(&d(8, 1.5, 6)));
         assert!(d(8, 1.0, 0).better_than(&d(ENOUGH_HELD, 1.5, 6)));
+        // then pressing with the palmar surfaces, before the required contacts
+        assert!(Candidate { demos_complete: 0, ..d(8, 2.0, 0) }.better_than(&Candidate { palmar: false, demos_complete: 8, ..d(8, 0.5, 6) }));
         // then more held demonstrations with every required contact, before the pattern and
         // the spread
         assert!(Candidate { demos_complete: 3, spread_n: 2.0, ..d(8, 2.0, 0) }.better_than(&Candidate { demos_complete: 2, ..d(8, 0.5, 6) }));
@@ -296,7 +313,8 @@ mod tests {
         assert!(c(true, false, 2, 0.009).better_than(&c(true, false, 1, 0.001)));
         assert!(c(true, true, 3, 0.009).better_than(&c(true, true, 2, 0.001)));
         // the single trial's order (which picks the candidates that get demonstrations): fewer
-        // missing contacts before the pattern and the support
+        // missing contacts before the pattern and the support, after the palmar surfaces
+        assert!(Candidate { missing: 2, ..c(true, false, 2, 0.009) }.trial_key() > Candidate { missing: 0, palmar: false, ..c(true, true, 6, 0.001) }.trial_key());
         assert!(Candidate { missing: 0, ..c(true, false, 2, 0.009) }.trial_key() > Candidate { missing: 1, ..c(true, true, 6, 0.001) }.trial_key());
         assert!(c(true, true, 3, 0.002).better_than(&c(true, true, 3, 0.004)));
         // a tie keeps the earlier candidate
