@@ -49,19 +49,19 @@ pub(super) fn posture(g: &GraspType) -> Posture {
     let over_closed = [-23.8, 3.2, 40.0, 70.0];
     let thumb_over = thumb([-0.5, -37.6, 40.0, -2.6], over_closed);
     // thumb pad against the index pad in a pinch
-    let thumb_pinch = thumb([-1.2, -39.7, 40.0, -20.0], [-5.6, 2.9, 40.0, 37.7]);
+    let thumb_pinch = thumb([-1.2, -39.6, 40.0, -20.0], [-5.6, 2.9, 40.0, 37.7]);
     // thumb tip against the index tip
     let thumb_tip = thumb([2.3, -26.8, 40.0, -20.0], [-15.3, 3.7, 40.0, -20.0]);
     let thumb_around = thumb([6.3, -30.7, 40.0, 1.8], [15.0, 12.7, 40.0, 42.6]);
-    let thumb_away = thumb([-9.4, -39.7, -15.4, 16.7], [-9.4, -39.7, -15.4, 16.7]);
+    let thumb_away = thumb([-9.4, -39.6, -15.4, 16.7], [-9.4, -39.6, -15.4, 16.7]);
     let (thumb, fingers): (DigitPosture, DigitPosture) = match g.family {
         // a large diameter: the thumb closes abducted out of the palm, round the cylinder's
         // wrist side opposite the fingers (its closed posture by inverse kinematics, step 4d),
         // from open in the palm plane (opened out of the palm it stands in the object)
-        Family::Wrap if g.name == "large_diameter" => (thumb([-9.4, -39.7, -15.4, 16.7], [35.1, -38.5, 40.0, 70.0]), finger((0.0, 90.0), (0.0, 100.0), (0.0, 80.0))),
+        Family::Wrap if g.name == "large_diameter" => (thumb([-9.4, -39.6, -15.4, 16.7], [35.1, -38.5, 40.0, 70.0]), finger((0.0, 90.0), (0.0, 100.0), (0.0, 80.0))),
         // a wrap's thumb opens in the palm plane, spread radially, and closes over the fingers
         // as `thumb_over` (opened as `thumb_over` it stands in the object and backs the palm off)
-        Family::Wrap => (thumb([-6.6, -39.7, -22.0, 20.8], over_closed), finger((0.0, 90.0), (0.0, 100.0), (0.0, 80.0))),
+        Family::Wrap => (thumb([-6.6, -39.6, -22.0, 20.8], over_closed), finger((0.0, 90.0), (0.0, 100.0), (0.0, 80.0))),
         // a hook: the knuckles stay nearly straight and the middle and distal joints curl round
         // the handle, placed in their crook (step 2); closed knuckles drive the fingertips
         // through the handle's gap onto the body
