@@ -423,7 +423,7 @@ fn coactivation_pulls_every_tendon_of_a_loaded_digit_and_tracks_the_can() {
 /// the rule-based place's (which puts the closed posture's pad meeting point at the target's
 /// centre; measured 0.52 on the marker's tripod, 0.0 to 0.63 on the others) on pinches and
 /// sphere grasps of objects of 1.8 to 7.6 cm, and a grasp type whose
-/// pre-shape puts no pad on a target keeps the rule-based place.
+/// pre-shape puts no pad on a target (the hook) keeps the rule-based place.
 #[test]
 fn the_pads_place_brings_the_pads_closer_to_their_targets() {
     let pairs = [
@@ -443,9 +443,9 @@ fn the_pads_place_brings_the_pads_closer_to_their_targets() {
         assert!(at_place < 0.8 * at_rule, "{object} {grasp}: cost {at_place:.2} at {place:?} against {at_rule:.2} at the rule-based place");
         assert!(place.iter().all(|v| v.abs() <= 0.04), "{place:?}");
     }
-    let w = world("marker");
-    assert_eq!(w.ik_place("small_diameter").unwrap(), [0.0; 3]);
-    assert_eq!(w.preshape_scored("small_diameter", [0.0; 3]).unwrap().1, 0.0);
+    let w = world("pitcher");
+    assert_eq!(w.ik_place("fixed_hook").unwrap(), [0.0; 3]);
+    assert_eq!(w.preshape_scored("fixed_hook", [0.0; 3]).unwrap().1, 0.0);
 }
 
 /// A wrap's pre-shape puts the palm on the part: the open hand is backed off from the rule-based
