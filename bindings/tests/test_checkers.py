@@ -38,7 +38,7 @@ def test_gymnasium_check_env(action_type):
     # the two explained ones are really the ones raised (so the filter above is not vacuous)
     assert len(record) == 2
     assert env.action_space == gymnasium.spaces.Box(-1, 1, (DIMS[action_type],), np.float32)
-    assert env.observation_space.shape == (118 + DIMS[action_type],)
+    assert env.observation_space.shape == (116 + DIMS[action_type],)
     assert env.observation_space.dtype == np.float32
 
 
@@ -107,6 +107,6 @@ def test_make_vec_via_gymnasium_is_the_native_vector_env():
     assert isinstance(venv, synergrasp.GraspVectorEnv)
     assert venv.metadata["autoreset_mode"] == gymnasium.vector.AutoresetMode.SAME_STEP
     obs, infos = venv.reset(seed=1)
-    assert obs.shape == (3, 126) and obs.dtype == np.float32
+    assert obs.shape == (3, 124) and obs.dtype == np.float32
     assert infos["_epsilon"].all() and infos["object"].shape == (3,)
     venv.close()

@@ -101,8 +101,8 @@ def test_writes_config_checkpoint_run_and_evaluation(trained):
 def test_export_runs_in_the_rust_rollout_with_the_python_outcome(trained, synergrasp_bin):
     out, _, _ = trained
     actor = MlpActor.load(out / "policy.safetensors")
-    # static, k = 4: 118 + 4 observations, 4 actions; the --net-arch default 64,64, tanh
-    assert actor.obs_dim == 122 and actor.action_dim == 4 and [w.shape[0] for w, _ in actor.layers] == [64, 64]
+    # static, k = 4: 116 + 4 observations, 4 actions; the --net-arch default 64,64, tanh
+    assert actor.obs_dim == 120 and actor.action_dim == 4 and [w.shape[0] for w, _ in actor.layers] == [64, 64]
     assert actor.activation == "tanh"
     r = run([synergrasp_bin, "rollout", "--policy", f"mlp:{out / 'policy.safetensors'}", "--config", out / "env_config.json",
              "--episodes", EVAL_EPISODES, "--seed", EVAL_SEED, "--json"])

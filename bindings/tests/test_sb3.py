@@ -19,16 +19,16 @@ def test_make_vec_is_an_sb3_vec_env(venv):
     assert isinstance(venv, VecEnv) and isinstance(venv, SynergraspVecEnv)
     assert synergrasp.SynergraspVecEnv is SynergraspVecEnv
     assert venv.num_envs == 3
-    assert venv.observation_space.shape == (126,) and venv.action_space.shape == (8,)
+    assert venv.observation_space.shape == (124,) and venv.action_space.shape == (8,)
     assert venv.render_mode is None
 
 
 def test_step_returns_sb3_types(venv):
     obs = venv.reset()
-    assert obs.shape == (3, 126) and obs.dtype == np.float32
+    assert obs.shape == (3, 124) and obs.dtype == np.float32
     assert all(info["step"] == 0 for info in venv.reset_infos)
     obs, rewards, dones, infos = venv.step(np.zeros((3, 8), np.float32))
-    assert obs.shape == (3, 126) and obs.dtype == np.float32
+    assert obs.shape == (3, 124) and obs.dtype == np.float32
     assert rewards.shape == (3,) and rewards.dtype == np.float32
     assert dones.shape == (3,) and dones.dtype == bool
     assert isinstance(infos, list) and len(infos) == 3
@@ -47,7 +47,7 @@ def test_auto_reset_with_terminal_observation_and_time_limit_flag(venv):
         assert infos[i]["step"] == 46
         assert infos[i]["TimeLimit.truncated"] is True
         final = infos[i]["terminal_observation"]
-        assert final.shape == (126,) and final[101] == np.float32(1.0)  # phase t/T of the last step
+        assert final.shape == (124,) and final[99] == np.float32(1.0)  # phase t/T of the last step
         assert obs[i][101] == 0.0  # the new episode's first observation
         assert venv.reset_infos[i]["step"] == 0
     obs, _, dones, infos = venv.step(np.zeros((3, 8), np.float32))

@@ -99,7 +99,7 @@ def test_train_writes_model_logs_episodes_and_evaluation(trained):
 def test_export_gives_the_actions_of_sb3_predict_on_the_rust_trajectory(trained, rust_rollout):
     out, _ = trained
     policy, summary, _, episodes = rust_rollout
-    assert summary["obs_dim"] == 126 and summary["action_dim"] == 8 and summary["hidden"] == [64, 64]
+    assert summary["obs_dim"] == 124 and summary["action_dim"] == 8 and summary["hidden"] == [64, 64]
     assert summary["activation"] == "tanh" and not summary["obs_rms"] and summary["max_abs_diff"] <= 1e-5
     torch.set_num_threads(1)
     model = PPO.load(out / "model.zip", device="cpu")

@@ -151,7 +151,7 @@ enum Phase {
 ///
 /// ## Observation space
 /// `Box(-inf, inf, (n,), float32)`, in the order of [`GraspEnv::observation_structure`]:
-/// `hand_qpos` (the hand's 26 joints: hinges in rad, palm pads in m), `hand_qvel`,
+/// `hand_qpos` (the hand's 25 joints: 21 hinges in rad, palm pads in m), `hand_qvel`,
 /// `measured_forces` and `target_forces` (18 each, / F_max), `object_pos` and `object_quat`
 /// (the object's centre of mass and orientation in the palm frame, m and w-x-y-z),
 /// `object_linvel` and `object_angvel` (palm frame), `phase` (t/T: control steps done / 46),

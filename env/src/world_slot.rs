@@ -10,7 +10,7 @@ use crate::randomise::{HandJoint, ObjectNominal};
 use crate::world::World;
 
 /// The hand's joints in the observation (`hand_qpos`, `hand_qvel`).
-pub(crate) const HAND_JOINTS: usize = 26;
+pub(crate) const HAND_JOINTS: usize = 25;
 
 /// One world of the environment with what its resets need: the nominal object, the hand's
 /// joints, the object's lowest point per keyframe and the grasp run of the episode.
