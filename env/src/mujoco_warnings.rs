@@ -19,16 +19,24 @@ use std::sync::Mutex;
 static SEEN: Mutex<BTreeMap<String, usize>> = Mutex::new(BTreeMap::new());
 
 /// The kind of a warning: its text without the simulation time, which differs every time.
-fn kind(text: &str) -> String {
-    text.split(" Time = ").next().unwrap_or_default().trim().to_string()
+fn kind(text: &str) -> &str {
+    text.split(" Time = ").next().unwrap_or_default().trim()
 }
 
 unsafe extern "C" fn on_warning(msg: *const c_char) {
     // nothing may unwind into MuJoCo's C code
     let _ = std::panic::catch_unwind(|| {
         // SAFETY: MuJoCo passes a NUL-terminated message (or null, handled)
-        let text = if msg.is_null() { String::new() } else { unsafe { CStr::from_ptr(msg) }.to_string_lossy().into_owned() };
-        *SEEN.lock().unwrap_or_else(|e| e.into_inner()).entry(kind(&text)).or_insert(0) += 1;
+        let text = if msg.is_null() { std::borrow::Cow::Borrowed("") } else { unsafe { CStr::from_ptr(msg) }.to_string_lossy() };
+        // a kind seen before is counted without allocating: a warning ends an episode inside
+        // `step`, which allocates nothing after reset
+        let mut seen = SEEN.lock().unwrap_or_else(|e| e.into_inner());
+        match seen.get_mut(kind(&text)) {
+            Some(n) => *n += 1,
+            None => {
+                seen.insert(kind(&text).to_string(), 1);
+            }
+        }
     });
 }
 
