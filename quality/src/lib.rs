@@ -39,6 +39,8 @@
 //!   strictly inside W, and 0 otherwise (also when W is not full-dimensional).
 //! * `epsilon_unit` is the same with every f_i > 0 set to 1.
 //! * `force_closure` is `epsilon_unit > 0`.
+//! * `epsilon_relative` is `epsilon / max_i f_i` (0 when epsilon is 0): scale-free, at most
+//!   `epsilon_unit`; the environment's reward (v1) is built on it.
 //! * `epsilon_cone` is the same distance for the convex hull of the exact Coulomb cones' rims
 //!   {f_i (n_i + mu t) : |t| = 1, t . n_i = 0} (no linearisation).
 //!
@@ -273,6 +275,18 @@ impl QualitySolver {
         self.linear(contacts, params, true)
     }
 
+    /// `epsilon_relative`: `epsilon` of the forces divided by the largest of them, i.e. the
+    /// epsilon of the same contacts once every force is scaled so that the most loaded contact
+    /// carries 1. It does not change when every force is scaled by one factor (epsilon is
+    /// homogeneous of degree 1 in the forces), so squeezing harder does not raise it; it is at
+    /// most `epsilon_unit`, with equality when every touching contact carries the same force, and
+    /// a contact that barely touches adds little (its wrenches are short), unlike in
+    /// `epsilon_unit`. 0 without force closure or without a touching contact.
+    pub fn epsilon_relative(&mut self, contacts: &[Contact], params: &QualityParams) -> Result<f64> {
+        let e = self.epsilon(contacts, params)?;
+        Ok(relative_to_peak(e, contacts))
+    }
+
     /// `epsilon_cone`: the exact Coulomb cones, to a certified relative gap of [`CONE_GAP`].
     ///
     /// On badly conditioned problems (torque arms far beyond the object, forces over several
@@ -326,6 +340,13 @@ impl QualitySolver {
         s.vertices = self.epa.vertex_count();
         s
     }
+}
+
+/// `epsilon / max_i f_i` for an `epsilon` of `contacts` (0 when either is 0): see
+/// [`QualitySolver::epsilon_relative`]. For callers that already have the epsilon.
+pub fn relative_to_peak(epsilon: f64, contacts: &[Contact]) -> f64 {
+    let peak = contacts.iter().fold(0.0_f64, |m, c| m.max(c.force));
+    if epsilon > 0.0 && peak > 0.0 { epsilon / peak } else { 0.0 }
 }
 
 /// `epsilon` with a fresh solver (allocates; use a [`QualitySolver`] in loops).
