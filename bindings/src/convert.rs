@@ -76,6 +76,7 @@ pub(crate) fn info_dict<'py>(py: Python<'py>, i: &StepInfo) -> PyResult<Bound<'p
     d.set_item(intern!(py, "step"), i.step)?;
     d.set_item(intern!(py, "epsilon"), i.epsilon)?;
     d.set_item(intern!(py, "epsilon_unit"), i.epsilon_unit)?;
+    d.set_item(intern!(py, "quality"), i.quality)?;
     d.set_item(intern!(py, "force_closure"), i.force_closure)?;
     d.set_item(intern!(py, "is_success"), i.is_success)?;
     d.set_item(intern!(py, "dropped"), i.dropped)?;
@@ -84,6 +85,7 @@ pub(crate) fn info_dict<'py>(py: Python<'py>, i: &StepInfo) -> PyResult<Bound<'p
     d.set_item(intern!(py, "displacement_m"), i.displacement_m)?;
     d.set_item(intern!(py, "measured_forces"), PyArray1::from_slice(py, &i.measured_forces))?;
     d.set_item(intern!(py, "target_forces"), PyArray1::from_slice(py, &i.target_forces))?;
+    d.set_item(intern!(py, "reward_quality"), i.reward_quality)?;
     d.set_item(intern!(py, "reward_epsilon"), i.reward_epsilon)?;
     d.set_item(intern!(py, "reward_hold"), i.reward_hold)?;
     d.set_item(intern!(py, "reward_effort"), i.reward_effort)?;

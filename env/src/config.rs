@@ -1,5 +1,5 @@
 //! The environment's configuration: one serde struct, every field with its default. The Python
-//! keywords of `gymnasium.make("synergrasp/Grasp-v0", ...)` carry the same names.
+//! keywords of `gymnasium.make("synergrasp/Grasp-v1", ...)` carry the same names.
 
 use std::fmt;
 use std::path::PathBuf;
@@ -38,6 +38,21 @@ pub enum ActionMode {
     Residual,
 }
 
+/// Which reward the environment pays (see [`crate::GraspEnv`]'s "Rewards" for the formulas).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum RewardVersion {
+    /// The first release's reward (Gymnasium id `synergrasp/Grasp-v0`): epsilon of the contact
+    /// forces / F_max, which grows with squeeze, plus 1 per lifting step held. Kept so that
+    /// results made with it can be reproduced; weights `epsilon_weight` and `hold_weight`.
+    V0,
+    /// The default (`synergrasp/Grasp-v1`): the scale-free quality `epsilon_relative`, a success
+    /// bonus at the last step when the grasp held, the effort cost and the drop penalty;
+    /// weights `quality_weight` and `success_weight` (docs/decisions/reward.md).
+    #[default]
+    V1,
+}
+
 macro_rules! named_enum {
     ($t:ident, $field:literal, $($v:ident => $n:literal),*) => {
         impl $t {
@@ -67,6 +82,7 @@ macro_rules! named_enum {
 }
 named_enum!(ActionType, "action_type", Dynamic => "dynamic", Static => "static", Raw => "raw");
 named_enum!(ActionMode, "action_mode", Absolute => "absolute", Residual => "residual");
+named_enum!(RewardVersion, "reward", V0 => "v0", V1 => "v1");
 
 /// Configuration of a [`crate::GraspEnv`]. Unknown fields are an error (serde
 /// `deny_unknown_fields`); every field has the default shown.
@@ -98,13 +114,22 @@ pub struct EnvConfig {
     /// Physics steps (2 ms) per control step (default 20; the episode of 46 control steps then
     /// lasts 1.84 s, as the demonstrations).
     pub frame_skip: usize,
-    /// Weight w_eps of the grasp-quality term (default 10.0).
+    /// The reward: `v1` (default) or `v0` (the first release's, for reproducing its results).
+    /// Each version reads its own weights; setting a weight of the other version away from its
+    /// default is an error.
+    pub reward: RewardVersion,
+    /// Reward v1: weight w_q of the scale-free grasp-quality term (default 20.0).
+    pub quality_weight: f64,
+    /// Reward v1: the success bonus w_success, paid once at the last step when the grasp held
+    /// (default 5.0).
+    pub success_weight: f64,
+    /// Reward v0: weight w_eps of the epsilon term (default 10.0).
     pub epsilon_weight: f64,
-    /// Weight w_hold of the holding term (default 1.0).
+    /// Reward v0: weight w_hold of the per-step holding term (default 1.0).
     pub hold_weight: f64,
-    /// Weight w_effort of the force-effort cost (default 0.5).
+    /// Weight w_effort of the force-effort cost, both versions (default 0.5).
     pub effort_weight: f64,
-    /// Weight w_drop of the drop penalty (default 10.0).
+    /// Weight w_drop of the drop penalty, both versions (default 10.0).
     pub drop_weight: f64,
     /// The object counts as dropped, and the episode terminates, when after the lift's start it
     /// moved more than this from its place in the palm (m, default 0.03).
@@ -140,8 +165,11 @@ impl Default for EnvConfig {
             object: None,
             grasp_type: None,
             frame_skip: 20,
-            epsilon_weight: 10.0,
-            hold_weight: 1.0,
+            reward: RewardVersion::V1,
+            quality_weight: DEFAULT_QUALITY_WEIGHT,
+            success_weight: DEFAULT_SUCCESS_WEIGHT,
+            epsilon_weight: DEFAULT_EPSILON_WEIGHT,
+            hold_weight: DEFAULT_HOLD_WEIGHT,
             effort_weight: 0.5,
             drop_weight: 10.0,
             drop_distance_m: 0.03,
@@ -156,13 +184,24 @@ impl Default for EnvConfig {
     }
 }
 
+/// Reward v1's quality weight: with it the quality term is the larger part of the return of a
+/// grasp that holds well (docs/decisions/reward.md).
+pub const DEFAULT_QUALITY_WEIGHT: f64 = 20.0;
+/// Reward v1's success bonus: larger than the effort cost of a whole episode of the human prior
+/// (0.5 x 46 x mean(target) / F_max), so that holding pays more than not touching.
+pub const DEFAULT_SUCCESS_WEIGHT: f64 = 5.0;
+/// Reward v0's epsilon weight (the first release's).
+pub const DEFAULT_EPSILON_WEIGHT: f64 = 10.0;
+/// Reward v0's per-step holding weight (the first release's).
+pub const DEFAULT_HOLD_WEIGHT: f64 = 1.0;
+
 fn invalid(field: &str, message: impl Into<String>) -> EnvError {
     EnvError::InvalidValue { field: field.into(), message: message.into() }
 }
 
 impl EnvConfig {
     /// The names of the fields, in declaration order.
-    pub const FIELDS: [&'static str; 21] = [
+    pub const FIELDS: [&'static str; 24] = [
         "action_type",
         "synergies",
         "action_mode",
@@ -172,6 +211,9 @@ impl EnvConfig {
         "object",
         "grasp_type",
         "frame_skip",
+        "reward",
+        "quality_weight",
+        "success_weight",
         "epsilon_weight",
         "hold_weight",
         "effort_weight",
@@ -218,6 +260,8 @@ impl EnvConfig {
         }
         for (name, v) in [
             ("residual_scale", self.residual_scale),
+            ("quality_weight", self.quality_weight),
+            ("success_weight", self.success_weight),
             ("epsilon_weight", self.epsilon_weight),
             ("hold_weight", self.hold_weight),
             ("effort_weight", self.effort_weight),
@@ -227,6 +271,14 @@ impl EnvConfig {
             if !v.is_finite() || v < 0.0 {
                 return Err(invalid(name, format!("{v} must be a finite number >= 0")));
             }
+        }
+        // a weight the chosen reward does not read would be ignored in silence: say so instead
+        let (unread, other): (&[(&str, f64, f64)], RewardVersion) = match self.reward {
+            RewardVersion::V1 => (&[("epsilon_weight", self.epsilon_weight, DEFAULT_EPSILON_WEIGHT), ("hold_weight", self.hold_weight, DEFAULT_HOLD_WEIGHT)], RewardVersion::V0),
+            RewardVersion::V0 => (&[("quality_weight", self.quality_weight, DEFAULT_QUALITY_WEIGHT), ("success_weight", self.success_weight, DEFAULT_SUCCESS_WEIGHT)], RewardVersion::V1),
+        };
+        if let Some((name, v, _)) = unread.iter().find(|(_, v, d)| v != d) {
+            return Err(invalid(name, format!("{v} is set, but {name} is a weight of reward {other}, and this configuration's reward is {}; set reward = \"{other}\" or leave {name} at its default", self.reward)));
         }
         if !(self.drop_distance_m.is_finite() && self.drop_distance_m > 0.0) {
             return Err(invalid("drop_distance_m", format!("{} must be a finite number > 0", self.drop_distance_m)));

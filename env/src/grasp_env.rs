@@ -7,7 +7,7 @@ use rand_chacha::ChaCha8Rng;
 use synergrasp_synergies::{GRASP_TYPES, NUM_CHANNELS, NUM_GRASP_TYPES, taxonomy};
 
 use crate::actions::ActionMap;
-use crate::config::EnvConfig;
+use crate::config::{EnvConfig, RewardVersion};
 use crate::episode::Protocol;
 use crate::error::{EnvError, Result};
 use crate::hand::HandSpec;
@@ -42,6 +42,10 @@ pub struct StepInfo {
     pub epsilon: f64,
     /// The same with every touching contact at unit force.
     pub epsilon_unit: f64,
+    /// `epsilon / max_i f_i`: the epsilon of the measured contacts scaled so that the most
+    /// loaded one carries 1 (scale-free: squeezing harder does not raise it; at most
+    /// `epsilon_unit`); the quality of reward v1 ([`synergrasp_quality::QualitySolver::epsilon_relative`]).
+    pub quality: f64,
     /// Whether the contacts can resist any wrench (epsilon > 0).
     pub force_closure: bool,
     /// Whether the object is held: after the lift's start it stayed within 1 cm of its place
@@ -61,14 +65,17 @@ pub struct StepInfo {
     pub measured_forces: [f64; NUM_CHANNELS],
     /// The 18 target forces (N).
     pub target_forces: [f64; NUM_CHANNELS],
-    /// Reward terms, with their sign; `reward = reward_epsilon + reward_hold + reward_effort +
-    /// reward_drop`, summed in that order.
+    /// Reward terms, with their sign; `reward = reward_quality + reward_epsilon + reward_hold +
+    /// reward_effort + reward_drop`, summed in that order. The terms of the other reward version
+    /// are 0 (v1: `reward_epsilon`; v0: `reward_quality`).
+    pub reward_quality: f64,
+    /// See `reward_quality`.
     pub reward_epsilon: f64,
-    /// See `reward_epsilon`.
+    /// See `reward_quality`.
     pub reward_hold: f64,
-    /// See `reward_epsilon`.
+    /// See `reward_quality`.
     pub reward_effort: f64,
-    /// See `reward_epsilon`.
+    /// See `reward_quality`.
     pub reward_drop: f64,
     /// Mass, size and friction scale of the object in this episode.
     pub object_scales: [f64; 3],
@@ -82,6 +89,7 @@ impl StepInfo {
             step: 0,
             epsilon: 0.0,
             epsilon_unit: 0.0,
+            quality: 0.0,
             force_closure: false,
             is_success: false,
             dropped: false,
@@ -90,6 +98,7 @@ impl StepInfo {
             displacement_m: 0.0,
             measured_forces: [0.0; NUM_CHANNELS],
             target_forces: [0.0; NUM_CHANNELS],
+            reward_quality: 0.0,
             reward_epsilon: 0.0,
             reward_hold: 0.0,
             reward_effort: 0.0,
@@ -100,7 +109,7 @@ impl StepInfo {
 
     /// The reward: the terms summed in their documented order.
     pub fn reward(&self) -> f64 {
-        self.reward_epsilon + self.reward_hold + self.reward_effort + self.reward_drop
+        self.reward_quality + self.reward_epsilon + self.reward_hold + self.reward_effort + self.reward_drop
     }
 }
 
@@ -158,15 +167,44 @@ enum Phase {
 /// Never NaN: a non-finite state ends the episode and is reported as zeros.
 ///
 /// ## Rewards
-/// After control step i (t = i / 46), with epsilon the Ferrari-Canny epsilon of the measured
-/// contact forces normalised by F_max (torques about the object's centre, scaled by 1 / its
-/// radius; 8-edge friction cones):
+/// `reward` chooses the version (`EnvConfig::reward`, default `v1`). After control step i
+/// (t = i / 46), with epsilon the Ferrari-Canny epsilon of the measured contact forces (torques
+/// about the object's centre, scaled by 1 / its radius; 8-edge friction cones) and f_j the
+/// contacts' normal forces:
 ///
-/// `reward = w_eps * t * epsilon + w_hold * held_i - w_effort * mean(target) / F_max - w_drop * dropped`
+/// **v1** (default, `synergrasp/Grasp-v1`):
 ///
-/// with `held_i` = 1 while lifting and the object stays within 1 cm of its place in the palm,
-/// weights `epsilon_weight` = 10, `hold_weight` = 1, `effort_weight` = 0.5, `drop_weight` = 10.
-/// The terms are in `info` as `reward_epsilon`, `reward_hold`, `reward_effort`, `reward_drop`.
+/// `reward = w_q * t * q_i * counts_i + w_success * success_end - w_effort * mean(target) / F_max - w_drop * dropped`
+///
+/// - `q_i = epsilon / max_j f_j` (`info.quality`): the epsilon of the contacts once their forces
+///   are scaled so that the most loaded carries 1. It is scale-free: multiplying every contact
+///   force by one factor leaves it unchanged, so squeezing harder earns nothing, while a grasp
+///   whose contacts surround the object and share the load earns more. `counts_i` = 1 before
+///   the lift, and while lifting only while the object stays within 1 cm of its place in the
+///   palm: only a holding grasp's quality is paid. The factor t weights the formed grasp over
+///   the first touches.
+/// - `success_end` = 1 at the last step when the grasp held (`info.is_success`): holding is the
+///   task's success condition, paid once as a terminal bonus, so that it does not outweigh the
+///   quality as the per-step hold of v0 did (most of a good grasp's return there).
+/// - dropping (moving more than `drop_distance_m` in the palm while lifting) ends the episode
+///   with `-w_drop`; effort, the mean force target, is a cost at every step.
+///
+/// Weights `quality_weight` = 20, `success_weight` = 5, `effort_weight` = 0.5, `drop_weight` = 10,
+/// chosen so that the quality term is the larger part of the return of the human prior's
+/// grasps that hold well and holding still pays more than a whole episode's effort (the figures
+/// and their commands: `docs/decisions/reward.md`).
+///
+/// **v0** (the first release, `synergrasp/Grasp-v0`, kept to reproduce its results):
+///
+/// `reward = w_eps * t * epsilon' + w_hold * held_i - w_effort * mean(target) / F_max - w_drop * dropped`
+///
+/// with epsilon' the epsilon of the contact forces / F_max (it grows with squeeze) and `held_i`
+/// = 1 while lifting and the object stays within 1 cm of its place in the palm; weights
+/// `epsilon_weight` = 10, `hold_weight` = 1, `effort_weight` = 0.5, `drop_weight` = 10.
+///
+/// The terms are in `info` as `reward_quality`, `reward_epsilon`, `reward_hold` (v1: the success
+/// bonus; v0: the per-step hold), `reward_effort`, `reward_drop`, with their sign; they sum, in
+/// that order, to the reward, and the other version's term is 0. Every term of a reset is 0.
 ///
 /// ## Starting state
 /// A scenario (object, grasp type) is drawn uniformly from the configuration's; the object's
@@ -183,7 +221,9 @@ enum Phase {
 /// [`EnvConfig`], every field documented with its default.
 ///
 /// ## Version history
-/// - v0: first release.
+/// - v1: reward v1 (the scale-free quality, a success bonus instead of the per-step hold); the
+///   dynamics, spaces and observation are v0's.
+/// - v0: first release (`reward = "v0"`).
 pub struct GraspEnv {
     config: EnvConfig,
     scenarios: Vec<Scenario>,
@@ -454,7 +494,7 @@ impl GraspEnv {
         let slot = &self.worlds[s.world];
         let w = &slot.world;
         let f_max = self.actions.max_force_n();
-        let (mut epsilon, mut epsilon_unit) = (0.0, 0.0);
+        let (mut epsilon, mut epsilon_unit, mut quality) = (0.0, 0.0, 0.0);
         self.hand_contacts.clear();
         if !unstable {
             object_contacts(&w.data, w.ids.object_body, &w.ids.hand_bodies, &mut self.hand_contacts);
@@ -472,6 +512,7 @@ impl GraspEnv {
             if epsilon > 0.0 {
                 epsilon_unit = self.solver.epsilon_unit(&self.contacts, &params).unwrap_or(0.0);
             }
+            quality = synergrasp_quality::relative_to_peak(epsilon, &self.contacts);
         }
         let run = &slot.run;
         let step = run.step_index();
@@ -484,6 +525,7 @@ impl GraspEnv {
         info.step = step;
         info.epsilon = epsilon;
         info.epsilon_unit = epsilon_unit;
+        info.quality = quality;
         info.force_closure = epsilon > 0.0;
         info.is_success = !unstable && !dropped && run.held(w);
         info.dropped = dropped;
@@ -494,14 +536,25 @@ impl GraspEnv {
         info.measured_forces = w.touch().map(|v| if v.is_finite() { v } else { 0.0 });
         info.target_forces = *targets;
         info.object_scales = self.object_scales;
-        if step == 0 {
-            info.reward_epsilon = 0.0;
-            info.reward_hold = 0.0;
-            info.reward_effort = 0.0;
-            info.reward_drop = 0.0;
-        } else {
-            info.reward_epsilon = c.epsilon_weight * t * epsilon;
-            info.reward_hold = if held_now { c.hold_weight } else { 0.0 };
+        info.reward_quality = 0.0;
+        info.reward_epsilon = 0.0;
+        info.reward_hold = 0.0;
+        info.reward_effort = 0.0;
+        info.reward_drop = 0.0;
+        if step > 0 {
+            // the formulas and their reasons: the type's "Rewards" section
+            match c.reward {
+                RewardVersion::V1 => {
+                    // while lifting, only a grasp that holds has its quality paid
+                    let counts = !run.lifting() || held_now;
+                    info.reward_quality = if counts { c.quality_weight * t * quality } else { 0.0 };
+                    info.reward_hold = if info.is_success && run.is_done() { c.success_weight } else { 0.0 };
+                }
+                RewardVersion::V0 => {
+                    info.reward_epsilon = c.epsilon_weight * t * epsilon;
+                    info.reward_hold = if held_now { c.hold_weight } else { 0.0 };
+                }
+            }
             info.reward_effort = -c.effort_weight * targets.iter().sum::<f64>() / (NUM_CHANNELS as f64 * f_max);
             info.reward_drop = if dropped { -c.drop_weight } else { 0.0 };
         }

@@ -53,7 +53,7 @@ pub mod vec_env;
 pub mod world;
 mod world_slot;
 
-pub use config::{ActionMode, ActionType, EnvConfig};
+pub use config::{ActionMode, ActionType, EnvConfig, RewardVersion};
 pub use error::{EnvError, Result};
 pub use grasp_env::{GraspEnv, ObsSlice, Step, StepInfo};
 pub use models::SynergyModels;

@@ -93,15 +93,17 @@ fn reward_terms_sum_and_observation_slices_match_the_structure() {
     let slice = |name: &str| st.iter().find(|s| s.name == name).map(|s| s.start..s.start + s.len).unwrap();
     let f_max = env.action_map().max_force_n();
     let mut rng = ChaCha8Rng::seed_from_u64(11);
-    let mut nonzero = [0usize; 4];
+    let mut nonzero = [0usize; 5];
     for e in 0..6 {
         env.reset(Some(e)).unwrap();
         loop {
             let a = random_action(&mut rng, 18);
             let s = env.step(&a).unwrap();
             let (i, o) = (*env.info(), env.observation().to_vec());
-            assert_eq!(s.reward, i.reward_epsilon + i.reward_hold + i.reward_effort + i.reward_drop);
-            for (k, v) in [i.reward_epsilon, i.reward_hold, -i.reward_effort, -i.reward_drop].iter().enumerate() {
+            assert_eq!(s.reward, i.reward_quality + i.reward_epsilon + i.reward_hold + i.reward_effort + i.reward_drop);
+            // reward v1 (the default): v0's epsilon term is 0
+            assert_eq!(i.reward_epsilon, 0.0);
+            for (k, v) in [i.reward_quality, i.reward_epsilon, i.reward_hold, -i.reward_effort, -i.reward_drop].iter().enumerate() {
                 assert!(*v >= 0.0, "term {k} has the wrong sign: {v}");
                 nonzero[k] += (*v != 0.0) as usize;
             }
@@ -124,7 +126,7 @@ fn reward_terms_sum_and_observation_slices_match_the_structure() {
             }
         }
     }
-    assert!(nonzero[0] > 0 && nonzero[2] > 0, "the epsilon and effort terms never counted: {nonzero:?}");
+    assert!(nonzero[0] > 0 && nonzero[3] > 0, "the quality and effort terms never counted: {nonzero:?}");
 }
 
 #[test]
