@@ -50,7 +50,7 @@ from machine import cpu_model  # noqa: E402
 
 #: (suite, gymnasium id, make keywords): the environments timed, in table order.
 ENVS = [
-    ("synergrasp", "synergrasp/Grasp-v0", {"mass_scale_range": [1.0, 1.0], "friction_scale_range": [1.0, 1.0]}),
+    ("synergrasp", "synergrasp/Grasp-v1", {"mass_scale_range": [1.0, 1.0], "friction_scale_range": [1.0, 1.0]}),
     ("MyoSuite", "myoHandObjHoldRandom-v0", {}),
     ("MyoSuite", "myoHandReorient8-v0", {}),
     ("Gymnasium-Robotics (Adroit)", "AdroitHandRelocate-v1", {}),
@@ -240,7 +240,7 @@ def main() -> int:
     import gymnasium_robotics
     import myosuite  # noqa: F401  (registers the myo* environments)
 
-    import synergrasp  # noqa: F401  (registers synergrasp/Grasp-v0)
+    import synergrasp  # noqa: F401  (registers synergrasp/Grasp-v1)
 
     gym.register_envs(gymnasium_robotics)
     shadow_hand_shim()

@@ -30,7 +30,7 @@ def unexplained(record):
 
 @pytest.mark.parametrize("action_type", ["dynamic", "static", "raw"])
 def test_gymnasium_check_env(action_type):
-    env = gymnasium.make("synergrasp/Grasp-v0", action_type=action_type)
+    env = gymnasium.make("synergrasp/Grasp-v1", action_type=action_type)
     with warnings.catch_warnings(record=True) as record:
         warnings.simplefilter("always")
         gym_check_env(env.unwrapped)
@@ -44,7 +44,7 @@ def test_gymnasium_check_env(action_type):
 
 @pytest.mark.parametrize("action_type", ["dynamic", "static", "raw"])
 def test_sb3_check_env(action_type):
-    env = gymnasium.make("synergrasp/Grasp-v0", action_type=action_type)
+    env = gymnasium.make("synergrasp/Grasp-v1", action_type=action_type)
     with warnings.catch_warnings(record=True) as record:
         warnings.simplefilter("always")
         sb3_check_env(env, warn=True)
@@ -52,7 +52,7 @@ def test_sb3_check_env(action_type):
 
 
 def test_gymnasium_check_env_with_rendering():
-    env = gymnasium.make("synergrasp/Grasp-v0", action_type="static", render_mode="rgb_array", width=96, height=64)
+    env = gymnasium.make("synergrasp/Grasp-v1", action_type="static", render_mode="rgb_array", width=96, height=64)
     with warnings.catch_warnings(record=True) as record:
         warnings.simplefilter("always")
         gym_check_env(env.unwrapped)
@@ -61,10 +61,10 @@ def test_gymnasium_check_env_with_rendering():
 
 
 def test_make_registers_the_class_and_its_attributes():
-    env = gymnasium.make("synergrasp/Grasp-v0", action_type="static", synergies=5, frame_skip=10)
+    env = gymnasium.make("synergrasp/Grasp-v1", action_type="static", synergies=5, frame_skip=10)
     u = env.unwrapped
     assert isinstance(u, synergrasp.GraspEnv)
-    assert env.spec.id == "synergrasp/Grasp-v0"
+    assert env.spec.id == "synergrasp/Grasp-v1"
     assert env.spec.max_episode_steps is None  # the environment truncates itself
     assert u.frame_skip == 10
     assert u.dt == pytest.approx(0.02)
@@ -80,7 +80,7 @@ def test_make_registers_the_class_and_its_attributes():
 
 
 def test_episode_types_and_truncation_at_46_steps():
-    env = gymnasium.make("synergrasp/Grasp-v0", action_type="static", object="can", grasp_type="prismatic_3_finger")
+    env = gymnasium.make("synergrasp/Grasp-v1", action_type="static", object="can", grasp_type="prismatic_3_finger")
     obs, info = env.reset(seed=0)
     assert obs.dtype == np.float32 and obs.shape == env.observation_space.shape
     assert info["step"] == 0 and info["object"] == "can"
@@ -94,7 +94,7 @@ def test_episode_types_and_truncation_at_46_steps():
         assert info["measured_forces"].dtype == np.float64 and info["measured_forces"].shape == (18,)
         assert info["object_scales"].shape == (3,)
         # the reward terms sum to the reward, in their documented order
-        assert reward == info["reward_epsilon"] + info["reward_hold"] + info["reward_effort"] + info["reward_drop"]
+        assert reward == info["reward_quality"] + info["reward_epsilon"] + info["reward_hold"] + info["reward_effort"] + info["reward_drop"]
         assert obs[env.unwrapped.observation_structure["phase"]][0] == np.float32(steps / 46)
         if terminated or truncated:
             break
@@ -103,7 +103,7 @@ def test_episode_types_and_truncation_at_46_steps():
 
 
 def test_make_vec_via_gymnasium_is_the_native_vector_env():
-    venv = gymnasium.make_vec("synergrasp/Grasp-v0", num_envs=3, action_type="static")
+    venv = gymnasium.make_vec("synergrasp/Grasp-v1", num_envs=3, action_type="static")
     assert isinstance(venv, synergrasp.GraspVectorEnv)
     assert venv.metadata["autoreset_mode"] == gymnasium.vector.AutoresetMode.SAME_STEP
     obs, infos = venv.reset(seed=1)

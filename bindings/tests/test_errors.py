@@ -92,7 +92,7 @@ def test_unknown_keyword_is_type_error_naming_the_valid_ones():
     with pytest.raises(TypeError, match=r"unexpected keyword argument 'frameskip'.*frame_skip"):
         synergrasp.GraspEnv(frameskip=10)
     with pytest.raises(TypeError, match="unexpected keyword argument 'frameskip'"):
-        gymnasium.make("synergrasp/Grasp-v0", frameskip=10)
+        gymnasium.make("synergrasp/Grasp-v1", frameskip=10)
     with pytest.raises(TypeError, match="make_vec"):
         synergrasp.make_vec(2, frameskip=10)
 
@@ -138,7 +138,7 @@ def test_step_before_reset_and_after_the_end():
     env.reset()
     env.step(np.zeros(8))
     # through gymnasium.make, Gymnasium's OrderEnforcing answers the first case itself
-    wrapped = gymnasium.make("synergrasp/Grasp-v0", action_type="static")
+    wrapped = gymnasium.make("synergrasp/Grasp-v1", action_type="static")
     with pytest.raises(gymnasium.error.ResetNeeded):
         wrapped.step(np.zeros(8))
 

@@ -44,7 +44,7 @@ def test_a_pickled_env_is_the_same_env_new(clone):
 
 
 def test_a_gymnasium_made_env_pickles_with_its_wrappers():
-    env = gym.make("synergrasp/Grasp-v0", **CONFIG)
+    env = gym.make("synergrasp/Grasp-v1", **CONFIG)
     twin = pickle.loads(pickle.dumps(env))
     assert twin.unwrapped.config == env.unwrapped.config
     assert same(episode(twin, 3), episode(env, 3))

@@ -28,7 +28,7 @@ def run_py(code: str, mujoco_gl: str | None) -> dict:
 
 FRAME = """
 import gymnasium as gym, numpy as np, synergrasp
-env = gym.make("synergrasp/Grasp-v0", action_type="static", object="can", render_mode="rgb_array", width=64, height=48)
+env = gym.make("synergrasp/Grasp-v1", action_type="static", object="can", render_mode="rgb_array", width=64, height=48)
 env.reset(seed=0)
 frame = env.render()
 backend = env.unwrapped._renderer.backend
@@ -94,7 +94,7 @@ def test_a_backend_that_fails_raises_render_error_every_time():
     import json, gymnasium as gym, synergrasp
     errors = []
     for i in range(3):
-        env = gym.make("synergrasp/Grasp-v0", render_mode="rgb_array"); env.reset(seed=0)
+        env = gym.make("synergrasp/Grasp-v1", render_mode="rgb_array"); env.reset(seed=0)
         try:
             env.render()
         except synergrasp.RenderError as e:
@@ -114,7 +114,7 @@ def test_check_env_on_the_registered_id_for_each_action_type():
     from gymnasium.utils.env_checker import check_env
     checked = []
     for action_type in ("dynamic", "static", "raw"):
-        env = gym.make("synergrasp/Grasp-v0", action_type=action_type, render_mode="rgb_array", width=48, height=48)
+        env = gym.make("synergrasp/Grasp-v1", action_type=action_type, render_mode="rgb_array", width=48, height=48)
         check_env(env.unwrapped)
         checked.append(action_type)
         env.close()

@@ -2,7 +2,7 @@
 use std::process::ExitCode;
 
 use indicatif::{ProgressBar, ProgressStyle};
-use synergrasp_env::{ActionMode, ActionType, EnvConfig, GraspEnv};
+use synergrasp_env::{ActionMode, ActionType, EnvConfig, GraspEnv, RewardVersion};
 use synergrasp_policies::rollout::record_episodes;
 use synergrasp_policies::{Demonstrator, HumanPrior, Mlp, Policy, Random, Replay};
 use synergrasp_synergies::Dataset;
@@ -25,6 +25,11 @@ pub struct RolloutArgs {
     /// Number of static synergies k (overrides `--config`).
     #[arg(long)]
     pub synergies: Option<usize>,
+    /// The reward: v1 (the default: the scale-free grasp quality, a success bonus at the last
+    /// step, effort and drop) or v0 (the first release's, for reproducing its results; overrides
+    /// `--config`).
+    #[arg(long)]
+    pub reward: Option<RewardVersion>,
     /// Only this object (overrides `--config`).
     #[arg(long)]
     pub object: Option<String>,
@@ -114,7 +119,10 @@ pub fn run(args: &RolloutArgs) -> ExitCode {
 }
 
 fn execute(args: &RolloutArgs) -> Result<(), String> {
-    let cfg = env_config(args.config.as_deref(), args.action_type, args.action_mode, args.synergies, &args.object, &args.grasp_type)?;
+    let mut cfg = env_config(args.config.as_deref(), args.action_type, args.action_mode, args.synergies, &args.object, &args.grasp_type)?;
+    if let Some(r) = args.reward {
+        cfg.reward = r;
+    }
     let mut env = GraspEnv::new(cfg).map_err(|e| e.to_string())?;
     let mut policy = make_policy(&args.policy, args.seed, &args.data)?;
     crate::output::Policy::new(args.force).maybe_file("--save-trajectory", args.save_trajectory.as_ref())?;

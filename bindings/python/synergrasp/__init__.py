@@ -1,12 +1,14 @@
 """synergrasp: grasping with a human-like hand in a force-synergy action space (MuJoCo, Rust core).
 
-- :class:`GraspEnv`: the Gymnasium environment, registered as ``synergrasp/Grasp-v0`` on import
-  (``gymnasium.make("synergrasp/Grasp-v0", action_type="static", object="mug")``).
+- :class:`GraspEnv`: the Gymnasium environment, registered as ``synergrasp/Grasp-v1`` on import
+  (``gymnasium.make("synergrasp/Grasp-v1", action_type="static", object="mug")``);
+  ``synergrasp/Grasp-v0`` is the same environment with the first release's reward
+  (``reward="v0"``), registered so that results made with it can be reproduced.
 - :func:`make_vec`: a stable-baselines3 ``VecEnv`` (:class:`SynergraspVecEnv`) that steps all its
   environments in one call into Rust. Importing it imports stable-baselines3 (and torch), so it
   is loaded on first use; ``import synergrasp`` alone needs neither.
 - :class:`GraspVectorEnv`: the same batch as a Gymnasium ``VectorEnv`` (SAME_STEP autoreset);
-  ``gymnasium.make_vec("synergrasp/Grasp-v0", n)`` builds it.
+  ``gymnasium.make_vec("synergrasp/Grasp-v1", n)`` builds it.
 - The exceptions of :mod:`synergrasp.errors`, all subclasses of :class:`SynergraspError`.
 - :mod:`synergrasp.quality`: grasp quality of contact sets given as arrays (Ferrari-Canny
   epsilon, exact cones, force closure, Simox's epsilon), the Rust library the environment uses.
@@ -74,11 +76,14 @@ def mujoco_warnings() -> list[tuple[str, int]]:
     return [(k, int(n)) for k, n in _native.mujoco_warnings()]
 
 
-#: The Gymnasium id of :class:`GraspEnv`.
-ENV_ID = "synergrasp/Grasp-v0"
+#: The Gymnasium id of :class:`GraspEnv` (reward v1, the default).
+ENV_ID = "synergrasp/Grasp-v1"
+#: The id of the first release's reward (``reward="v0"``), kept to reproduce its results.
+ENV_ID_V0 = "synergrasp/Grasp-v0"
 
 __all__ = [
     "ENV_ID",
+    "ENV_ID_V0",
     "CONFIG_KEYWORDS",
     "DEFAULTS",
     "GraspEnv",
@@ -128,9 +133,11 @@ def __getattr__(name: str) -> Any:
 
 
 def _register() -> None:
-    if ENV_ID not in gymnasium.registry:
-        # no max_episode_steps: the environment truncates itself after its 46 control steps
-        gymnasium.register(id=ENV_ID, entry_point="synergrasp.env:GraspEnv", vector_entry_point="synergrasp.vector:GraspVectorEnv")
+    # no max_episode_steps: the environment truncates itself after its 46 control steps. v0 is
+    # v1 with the first release's reward: the reward is all that changed between the versions.
+    for env_id, kwargs in ((ENV_ID, {}), (ENV_ID_V0, {"reward": "v0"})):
+        if env_id not in gymnasium.registry:
+            gymnasium.register(id=env_id, entry_point="synergrasp.env:GraspEnv", vector_entry_point="synergrasp.vector:GraspVectorEnv", kwargs=kwargs)
 
 
 _register()

@@ -1,4 +1,4 @@
-"""The Gymnasium environment ``synergrasp/Grasp-v0``: :class:`GraspEnv`."""
+"""The Gymnasium environment ``synergrasp/Grasp-v1``: :class:`GraspEnv`."""
 
 from __future__ import annotations
 
@@ -63,16 +63,46 @@ class GraspEnv(gymnasium.Env[np.ndarray, np.ndarray]):
     Never NaN: a non-finite state ends the episode and is reported as zeros.
 
     ## Rewards
-    After control step i (t = i / 46), with epsilon the Ferrari-Canny epsilon of the measured
-    contact forces normalised by F_max (torques about the object's centre, scaled by 1 / its
-    radius; 8-edge friction cones):
+    ``reward`` chooses the version (default ``"v1"``; ``synergrasp/Grasp-v0`` registers
+    ``"v0"``). After control step i (t = i / 46), with epsilon the Ferrari-Canny epsilon of the
+    measured contact forces (torques about the object's centre, scaled by 1 / its radius; 8-edge
+    friction cones) and f_j the contacts' normal forces:
 
-    ``reward = w_eps * t * epsilon + w_hold * held_i - w_effort * mean(target) / F_max - w_drop * dropped``
+    **v1** (``synergrasp/Grasp-v1``):
 
-    with ``held_i`` = 1 while lifting and the object stays within 1 cm of its place in the palm;
+    ``reward = w_q * t * q_i * counts_i + w_success * success_end - w_effort * mean(target) / F_max - w_drop * dropped``
+
+    - ``q_i = epsilon / max_j f_j`` (``info["quality"]``): the epsilon of the contacts once their
+      forces are scaled so that the most loaded carries 1. Scale-free: multiplying every contact
+      force by one factor leaves it unchanged, so squeezing harder earns nothing, while contacts
+      that surround the object and share the load earn more. ``counts_i`` is 1 before the lift
+      and, while lifting, only while the object stays within 1 cm of its place in the palm: only
+      a holding grasp's quality is paid. The factor t weights the formed grasp over the first
+      touches.
+    - ``success_end`` is 1 at the last step when the grasp held (``info["is_success"]``): holding
+      is the success condition, paid once as a terminal bonus so that it does not outweigh the
+      quality (v0's per-step hold made up most of a good grasp's return).
+    - A drop (moving more than ``drop_distance_m`` in the palm while lifting) ends the episode
+      with ``-w_drop``; the effort, the mean force target, is a cost at every step.
+
+    Weights ``quality_weight`` = 20, ``success_weight`` = 5, ``effort_weight`` = 0.5,
+    ``drop_weight`` = 10: the quality term is the larger part of the return of a grasp that holds
+    well, and holding pays more than a whole episode's effort (the figures, and the commands that
+    measure them, are in the repository's ``docs/decisions/reward.md``).
+
+    **v0** (the first release, ``synergrasp/Grasp-v0``, kept to reproduce its results):
+
+    ``reward = w_eps * t * epsilon' + w_hold * held_i - w_effort * mean(target) / F_max - w_drop * dropped``
+
+    with epsilon' the epsilon of the contact forces / F_max (it grows with squeeze) and
+    ``held_i`` = 1 while lifting and the object stays within 1 cm of its place in the palm;
     weights ``epsilon_weight`` = 10, ``hold_weight`` = 1, ``effort_weight`` = 0.5,
-    ``drop_weight`` = 10. The terms are in ``info`` as ``reward_epsilon``, ``reward_hold``,
-    ``reward_effort``, ``reward_drop``, with their sign, and sum (in that order) to the reward.
+    ``drop_weight`` = 10.
+
+    The terms are in ``info`` as ``reward_quality``, ``reward_epsilon``, ``reward_hold`` (v1: the
+    success bonus; v0: the per-step hold), ``reward_effort``, ``reward_drop``, with their sign;
+    they sum, in that order, to the reward, and the other version's term is 0. Setting a weight
+    of the other version away from its default raises :class:`synergrasp.InvalidValueError`.
     The reward at ``reset`` is not given; every term of the reset's info is 0.
 
     ## Starting State
@@ -95,16 +125,17 @@ class GraspEnv(gymnasium.Env[np.ndarray, np.ndarray]):
 
     ## Info
     ``object``, ``grasp_type`` (str), ``step`` (control steps done), ``epsilon``,
-    ``epsilon_unit`` (the same with unit contact forces), ``force_closure`` (epsilon > 0),
+    ``epsilon_unit`` (the same with unit contact forces), ``quality`` (epsilon / the largest
+    contact force, reward v1's quality), ``force_closure`` (epsilon > 0),
     ``is_success`` (held: after the lift's start within 1 cm of its place, risen at least half
     the lift so far, and the touch sensors reading at least the object's weight; at the last
     step: the grasp held), ``dropped``, ``sim_unstable``,
     ``num_contacts``, ``displacement_m``, ``measured_forces`` and ``target_forces`` (N, numpy
-    float64, shape (18,)), ``reward_epsilon``, ``reward_hold``, ``reward_effort``,
+    float64, shape (18,)), ``reward_quality``, ``reward_epsilon``, ``reward_hold``, ``reward_effort``,
     ``reward_drop``, ``object_scales`` (mass, size, friction; numpy float64, shape (3,)).
 
     ## Arguments
-    ``gymnasium.make("synergrasp/Grasp-v0", **kwargs)`` or ``synergrasp.GraspEnv(**kwargs)``; the
+    ``gymnasium.make("synergrasp/Grasp-v1", **kwargs)`` or ``synergrasp.GraspEnv(**kwargs)``; the
     configuration keywords are the fields of the Rust ``EnvConfig``, with the same names and
     defaults (an unknown keyword is a ``TypeError``; a bad value a
     :class:`synergrasp.InvalidValueError`, :class:`synergrasp.UnknownObjectError`, ...):
@@ -120,8 +151,11 @@ class GraspEnv(gymnasium.Env[np.ndarray, np.ndarray]):
     | `object`               | None           | shorthand for `objects=[object]`                     |
     | `grasp_type`           | None           | shorthand for `grasp_types=[grasp_type]`             |
     | `frame_skip`           | 20             | physics steps (2 ms) per control step                |
-    | `epsilon_weight`       | 10.0           | w_eps                                                |
-    | `hold_weight`          | 1.0            | w_hold                                               |
+    | `reward`               | `"v1"`         | the reward: `"v1"` or `"v0"` (the first release's)   |
+    | `quality_weight`       | 20.0           | v1: w_q                                              |
+    | `success_weight`       | 5.0            | v1: w_success                                        |
+    | `epsilon_weight`       | 10.0           | v0: w_eps                                            |
+    | `hold_weight`          | 1.0            | v0: w_hold                                           |
     | `effort_weight`        | 0.5            | w_effort                                             |
     | `drop_weight`          | 10.0           | w_drop                                               |
     | `drop_distance_m`      | 0.03           | displacement that counts as a drop (m)               |
@@ -149,7 +183,9 @@ class GraspEnv(gymnasium.Env[np.ndarray, np.ndarray]):
     the Rust world's state).
 
     ## Version History
-    - v0: first release.
+    - v1: reward v1 (the scale-free quality, a success bonus instead of the per-step hold); the
+      dynamics, spaces and observation are v0's.
+    - v0: first release (``reward="v0"``).
     """
 
     metadata = {"render_modes": ["rgb_array"], "render_fps": 25}

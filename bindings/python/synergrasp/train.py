@@ -88,6 +88,7 @@ def add_env_arguments(p: argparse.ArgumentParser) -> argparse._ArgumentGroup:
     env.add_argument("--action-type", choices=("dynamic", "static", "raw"), default="dynamic", help="the action space: dynamic synergies (LSTM decoder), static synergies (PCA), or the 18 raw forces")
     env.add_argument("--action-mode", choices=("absolute", "residual"), default=None, help="absolute synergy coordinates, or offsets around the grasp type's human-like mean E_g(t) (unset: the environment's default, absolute)")
     env.add_argument("--synergies", type=int, default=None, help="number of static synergies k (action_type static; unset: 8)")
+    env.add_argument("--reward", choices=("v1", "v0"), default=None, help="the reward: v1, the scale-free grasp quality with a success bonus, or v0, the first release's (unset: the environment's default, v1)")
     env.add_argument("--grasp-type", default=None, help="train on this grasp type only (e.g. tripod, palmar_pinch; unset: all analysed types)")
     env.add_argument("--object", default=None, help="train on this object only (unset: the objects of the grasp types)")
     env.add_argument(
@@ -170,7 +171,7 @@ def env_kwargs(args: argparse.Namespace) -> dict[str, Any]:
             raise SystemExit(f"--env-config must be a JSON object; got {type(extra).__name__}")
         kwargs.update(extra)
     kwargs["action_type"] = args.action_type
-    for key in ("action_mode", "synergies", "grasp_type", "object"):
+    for key in ("action_mode", "synergies", "reward", "grasp_type", "object"):
         value = getattr(args, key)
         if value is not None:
             kwargs[key] = value

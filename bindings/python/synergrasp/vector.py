@@ -15,7 +15,7 @@ __all__ = ["GraspVectorEnv"]
 
 class GraspVectorEnv(VectorEnv):
     """``num_envs`` synergrasp environments stepped by one call into Rust, for Gymnasium-native
-    code; ``gymnasium.make_vec("synergrasp/Grasp-v0", num_envs)`` builds one (its
+    code; ``gymnasium.make_vec("synergrasp/Grasp-v1", num_envs)`` builds one (its
     ``vector_entry_point``; ``vectorization_mode="sync"`` gives Gymnasium's ``SyncVectorEnv``
     over :class:`synergrasp.GraspEnv` instead).
 

@@ -58,7 +58,7 @@ from .._outputs import OutputError, check_folder
 __all__ = ["actor_from_rl_module", "build_config", "build_parser", "main", "make_env", "run"]
 
 #: The name under which the env is registered with RLlib (gymnasium's id of the same env).
-ENV_NAME = "synergrasp/Grasp-v0"
+ENV_NAME = "synergrasp/Grasp-v1"
 #: Largest difference between the exported file's actions and the RLModule's that is accepted.
 TOLERANCE = 1e-5
 
