@@ -77,3 +77,21 @@ def test_the_training_command_line_passes_the_reward():
     args = build_parser().parse_args(["--out", "x", "--reward", "v0"])
     assert env_kwargs(args)["reward"] == "v0"
     assert "reward" not in env_kwargs(build_parser().parse_args(["--out", "x"]))
+
+
+def test_epsilon_relative_does_not_grow_with_squeeze():
+    from synergrasp import quality
+
+    rng = np.random.default_rng(0)
+    d = rng.normal(size=(8, 3))
+    d /= np.linalg.norm(d, axis=1, keepdims=True)
+    positions, normals, forces = 0.04 * d, -d, rng.uniform(0.5, 5.0, 8)
+    kw = dict(friction=0.5, torque_scale=25.0)
+    q = quality.epsilon_relative(positions, normals, forces, np.zeros(3), **kw)
+    assert q > 0.0
+    for factor in (0.1, 3.0, 100.0):
+        # relative 1e-9: the exact search agrees with itself to some 1e-11 on scaled points
+        assert abs(quality.epsilon_relative(positions, normals, factor * forces, np.zeros(3), **kw) - q) <= 1e-9 * q
+        assert abs(quality.epsilon(positions, normals, factor * forces, np.zeros(3), **kw) - factor * q * forces.max()) <= 1e-9 * factor * q * forces.max()
+    assert q <= quality.epsilon_unit(positions, normals, forces, np.zeros(3), **kw) * (1 + 1e-9)
+    assert quality.epsilon_relative(np.zeros((0, 3)), np.zeros((0, 3)), np.zeros(0), np.zeros(3)) == 0.0

@@ -55,6 +55,7 @@ __all__ = [
     "SimoxQuality",
     "epsilon",
     "epsilon_cone",
+    "epsilon_relative",
     "epsilon_unit",
     "evaluate",
     "force_closure",
@@ -152,6 +153,39 @@ def epsilon_unit(
             parameter out of range; the message names the array and the index.
     """
     return _native.quality_epsilon_unit(*_args(positions, normals, forces, center), friction, cone_edges, torque_scale)
+
+
+def epsilon_relative(
+    positions: ArrayLike,
+    normals: ArrayLike,
+    forces: ArrayLike,
+    center: ArrayLike,
+    *,
+    friction: float = DEFAULT_FRICTION,
+    cone_edges: int = DEFAULT_CONE_EDGES,
+    torque_scale: float = DEFAULT_TORQUE_SCALE,
+) -> float:
+    """:func:`epsilon` divided by the largest force: the quality of the environment's reward v1.
+
+    The epsilon of the contacts once their forces are scaled so that the most loaded carries 1:
+    scaling every force by one factor leaves it unchanged (epsilon is homogeneous of degree 1
+    in the forces); at most :func:`epsilon_unit`, equal to it when all forces are equal. The
+    Rust ``QualitySolver::epsilon_relative``, with the same arithmetic.
+
+    Args:
+        positions, normals, forces, center, friction, cone_edges, torque_scale: as for
+            :func:`epsilon`.
+
+    Returns:
+        ``epsilon / max(forces)`` (dimensionless), 0.0 when either is 0.
+
+    Raises:
+        synergrasp.errors.InvalidValueError: as :func:`epsilon`.
+    """
+    e = epsilon(positions, normals, forces, center, friction=friction, cone_edges=cone_edges, torque_scale=torque_scale)
+    f = _f64(forces)
+    peak = float(f.max()) if f.size else 0.0
+    return e / peak if e > 0.0 and peak > 0.0 else 0.0
 
 
 def epsilon_cone(
