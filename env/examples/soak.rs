@@ -168,7 +168,7 @@ fn check_step(env: &GraspEnv, t: &mut Tally, f_max: f64, reward: f64, what: &str
     }
     let info = env.info();
     let finite = reward.is_finite()
-        && [info.epsilon, info.epsilon_unit, info.displacement_m, info.reward_epsilon, info.reward_hold, info.reward_effort, info.reward_drop].iter().all(|v| v.is_finite())
+        && [info.epsilon, info.epsilon_unit, info.quality, info.displacement_m, info.reward_quality, info.reward_epsilon, info.reward_hold, info.reward_effort, info.reward_drop].iter().all(|v| v.is_finite())
         && info.measured_forces.iter().all(|v| v.is_finite());
     if !finite {
         t.non_finite += 1;

@@ -97,6 +97,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--first-seed", type=int, default=0, help="the first seed")
     p.add_argument("--spaces", type=_spaces, default=DEFAULT_SPACES, help="comma-separated action spaces: raw (18 forces), static-K (K static synergies), dynamic (8 dynamic synergies)")
     p.add_argument("--action-mode", choices=("absolute", "residual"), default=None, help="absolute synergy coordinates or offsets around the grasp type's human-like mean (unset: the environment's default, absolute)")
+    p.add_argument("--reward", choices=("v1", "v0"), default=None, help="the environment's reward: v1 (scale-free grasp quality, success bonus) or v0, the first release's, to reproduce its runs (unset: the default, v1)")
     p.add_argument("--grasp-type", default=None, help="train and evaluate on this grasp type only (e.g. tripod; unset: all analysed types)")
     p.add_argument("--num-envs", type=int, default=4, help="environments per run, stepped together in one call into Rust")
     p.add_argument("--eval-episodes", type=int, default=50, help="deterministic evaluation episodes after each run (the same episodes, seeds eval-seed + e, in every run)")
@@ -140,6 +141,8 @@ def space_args(args: argparse.Namespace, space: str, seed: int) -> argparse.Name
         argv += ["--action-mode", args.action_mode]
     if args.grasp_type is not None:
         argv += ["--grasp-type", args.grasp_type]
+    if getattr(args, "reward", None) is not None:
+        argv += ["--reward", args.reward]
     if args.no_progress:
         argv.append("--no-progress")
     targs = train_mod.build_parser().parse_args(argv)
@@ -283,7 +286,8 @@ def markdown(summary: dict[str, Any], figure_link: str) -> str:
         "",
         f"Command: `{summary['command']}`. PPO (stable-baselines3, MlpPolicy 64x64, torch threads 1), "
         f"{summary['timesteps']:,} timesteps per run on {summary['num_envs']} environments, seeds {summary['seed_list']} in every space; "
-        f"grasp type: {summary['grasp_type'] or 'all analysed types'}; action mode: {summary['action_mode'] or 'absolute (default)'}. "
+        f"grasp type: {summary['grasp_type'] or 'all analysed types'}; action mode: {summary['action_mode'] or 'absolute (default)'}; "
+        f"reward: {summary.get('reward') or 'v1 (default)'}. "
         f"Final evaluation: {summary['eval_episodes']} deterministic episodes (seeds {summary['eval_seed']} + e, the same in every run); "
         f"± is the 95 % half-width over seeds (1.96 standard errors{', only indicative with 2 seeds' if k == 2 else ''}).",
         "",
@@ -369,6 +373,7 @@ def run_ablation(args: argparse.Namespace) -> dict[str, Any]:
         "num_envs": args.num_envs,
         "grasp_type": args.grasp_type,
         "action_mode": args.action_mode,
+        "reward": getattr(args, "reward", None),
         "eval_episodes": args.eval_episodes,
         "eval_seed": args.eval_seed,
         "n_steps": args.n_steps,
