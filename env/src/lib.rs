@@ -54,7 +54,7 @@ pub mod world;
 mod world_slot;
 pub mod stage_timing;
 
-pub use config::{ActionMode, ActionType, EnvConfig};
+pub use config::{ActionMode, ActionType, EnvConfig, RewardVersion};
 pub use error::{EnvError, Result};
 pub use grasp_env::{GraspEnv, ObsSlice, Step, StepInfo};
 pub use models::SynergyModels;
