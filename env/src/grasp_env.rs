@@ -237,7 +237,6 @@ pub struct GraspEnv {
     solver: QualitySolver,
     hand_contacts: Vec<HandContact>,
     contacts: Vec<Contact>,
-    unit_contacts: Vec<Contact>,
     obs: Vec<f32>,
     structure: Vec<ObsSlice>,
     prev_action: Vec<f32>,
@@ -329,7 +328,6 @@ impl GraspEnv {
             solver: QualitySolver::new(),
             hand_contacts: Vec::with_capacity(256),
             contacts: Vec::with_capacity(256),
-            unit_contacts: Vec::with_capacity(256),
             obs: vec![0.0; start],
             structure,
             prev_action: vec![0.0; dim],
@@ -458,7 +456,10 @@ impl GraspEnv {
         self.prev_action.iter_mut().for_each(|v| *v = 0.0);
         self.phase = Phase::Running;
         let targets = [0.0; NUM_CHANNELS];
+        // the stage times are a step's: the reset's measurement is left out of them
+        let timing = self.timing.take();
         self.measure(&targets, false, false);
+        self.timing = timing;
         self.write_observation(&targets);
         Ok(&self.obs)
     }
@@ -517,7 +518,6 @@ impl GraspEnv {
                     contacts.push(Contact { force: c.force / f_max, ..c });
                 }
             });
-            self.unit_contacts.clear();
             let mut params = w.quality_params();
             params.friction *= self.object_scales[2];
             params.torque_scale /= self.object_scales[1];

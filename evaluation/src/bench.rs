@@ -132,7 +132,6 @@ struct Tally {
     policy: Box<dyn Policy>,
     action: Vec<f32>,
     env_time: f64,
-    env_steps: usize,
     contacts: usize,
 }
 
@@ -141,7 +140,7 @@ impl Tally {
         let mut env = GraspEnv::new(cfg.clone())?;
         env.set_stage_timing(true);
         let action = vec![0.0f32; env.action_dim()];
-        Ok(Tally { env, policy, action, env_time: 0.0, env_steps: 0, contacts: 0 })
+        Ok(Tally { env, policy, action, env_time: 0.0, contacts: 0 })
     }
 
     /// Runs one episode; returns the reset time (s) and, for a held grasp, its final contacts.
@@ -157,7 +156,6 @@ impl Tally {
             let t = Instant::now();
             let s = self.env.step(&self.action)?;
             self.env_time += t.elapsed().as_secs_f64();
-            self.env_steps += 1;
             self.contacts += self.env.info().num_contacts;
             if s.terminated || s.truncated {
                 let w = self.env.world();
@@ -169,18 +167,19 @@ impl Tally {
 
     fn workload(&self, frame_skip: usize, timestep: f64) -> Workload {
         let st = self.env.stage_times();
-        let n = st.control_steps.max(1) as f64;
+        let env_steps = st.control_steps as usize;
+        let n = env_steps.max(1) as f64;
         let us = |d: std::time::Duration| d.as_secs_f64() * 1e6 / n;
         let staged = st.decode + st.control + st.physics + st.contacts + st.epsilon + st.observation;
-        let env_steps_per_s = self.env_steps as f64 / self.env_time;
+        let env_steps_per_s = env_steps as f64 / self.env_time;
         let physics_steps_per_s = st.physics_steps as f64 / st.physics.as_secs_f64();
         Workload {
             physics_steps_per_s,
             env_steps_per_s,
             efficiency: env_steps_per_s * frame_skip as f64 / physics_steps_per_s,
             sim_seconds_per_s: env_steps_per_s * frame_skip as f64 * timestep,
-            contacts_per_step: self.contacts as f64 / self.env_steps.max(1) as f64,
-            env_steps: self.env_steps,
+            contacts_per_step: self.contacts as f64 / n,
+            env_steps,
             stages_us: StagesUs {
                 decode: us(st.decode),
                 control: us(st.control),
