@@ -75,7 +75,7 @@ def test_make_registers_the_class_and_its_attributes():
     slices = u.observation_structure
     assert list(slices) == ["hand_qpos", "hand_qvel", "measured_forces", "target_forces", "object_pos", "object_quat",
                             "object_linvel", "object_angvel", "phase", "grasp_type", "previous_action"]
-    assert slices["previous_action"] == slice(118, 123)
+    assert slices["previous_action"] == slice(116, 121)
     assert slices["previous_action"].stop == u.observation_space.shape[0]
 
 

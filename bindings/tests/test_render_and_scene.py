@@ -27,7 +27,7 @@ def test_scene_xml_is_the_current_scene_with_its_preshape_as_keyframe_0():
 
 
 def test_rgb_array_frames_show_the_lift():
-    env = synergrasp.GraspEnv(action_type="static", object="marker", grasp_type="small_diameter", render_mode="rgb_array", width=120, height=90)
+    env = synergrasp.GraspEnv(action_type="static", object="hammer", grasp_type="small_diameter", render_mode="rgb_array", width=120, height=90)
     env.reset(seed=0)
     first = env.render()
     assert first.shape == (90, 120, 3) and first.dtype == np.uint8
@@ -37,11 +37,11 @@ def test_rgb_array_frames_show_the_lift():
         if term or trunc:
             break
     # the zero action (the static space's centre, the shipped data set's mean pattern) holds the
-    # marker in a small-diameter wrap (it depends on the shipped models: which pairs it holds is
+    # hammer in a small-diameter wrap (it depends on the shipped models: which pairs it holds is
     # printed by checking each with np.zeros(8) as here)
     assert info["is_success"]
     last = env.render()
-    assert np.abs(first.astype(int) - last).mean() > 1  # hand and marker rose 10 cm
+    assert np.abs(first.astype(int) - last).mean() > 1  # hand and hammer rose 10 cm
     env.close()
     env.close()  # twice is fine
 

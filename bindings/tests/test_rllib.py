@@ -3,7 +3,7 @@
 One short run through the command line (2 env runners, 2 iterations of 184 steps, 92 per runner:
 at least two episodes each, an episode being at most 46 steps) is shared by the tests: its files,
 that episodes came from both runners with finite returns, that its export runs in `synergrasp
-rollout --policy mlp:FILE` with the outcome of the Python evaluation, and that the local Ray
+rollout --policy mlp:FILE` with the Python reading's actions and outcome distribution, and that the local Ray
 instance is gone when the command has ended. A second run with the same seed collects the same
 episodes and learns the same policy.
 """
@@ -98,20 +98,42 @@ def test_writes_config_checkpoint_run_and_evaluation(trained):
     assert ev["seeds"] == list(range(EVAL_SEED, EVAL_SEED + EVAL_EPISODES)) and math.isfinite(ev["mean_return"])
 
 
-def test_export_runs_in_the_rust_rollout_with_the_python_outcome(trained, synergrasp_bin):
+def test_export_runs_in_the_rust_rollout_with_the_python_outcome(trained, synergrasp_bin, tmp_path):
     out, _, _ = trained
     actor = MlpActor.load(out / "policy.safetensors")
     # static, k = 4: 116 + 4 observations, 4 actions; the --net-arch default 64,64, tanh
     assert actor.obs_dim == 120 and actor.action_dim == 4 and [w.shape[0] for w, _ in actor.layers] == [64, 64]
     assert actor.activation == "tanh"
     r = run([synergrasp_bin, "rollout", "--policy", f"mlp:{out / 'policy.safetensors'}", "--config", out / "env_config.json",
-             "--episodes", EVAL_EPISODES, "--seed", EVAL_SEED, "--json"])
+             "--episodes", EVAL_EPISODES, "--seed", EVAL_SEED, "--json", "--save-trajectory", tmp_path / "traj.json"])
     assert r.returncode == 0, r.stderr
     report = json.loads(r.stdout)
+    episodes = json.loads((tmp_path / "traj.json").read_text())
     ev = json.loads((out / "eval.json").read_text())
-    # the same actor on the same seeds: Rust's rollout and the Python evaluation agree
-    assert report["success_rate"] == pytest.approx(ev["success_rate"])
-    assert np.isclose(report["mean_return"], ev["mean_return"], rtol=1e-4, atol=1e-4), (report["mean_return"], ev["mean_return"])
+    assert [e["seed"] for e in episodes] == ev["seeds"]
+    # the same file, read by Rust and by Python: the actions agree to 1e-5 on Rust's trajectory
+    for e in episodes:
+        # the action of step k was chosen from the observation before it
+        obs = np.array([e["reset_observation"]] + [s["observation"] for s in e["steps"][:-1]], np.float32)
+        rust = np.array([s["action"] for s in e["steps"]], np.float32)
+        assert np.abs(actor.predict(obs) - rust).max() <= 1e-5
+    rust_ok = [e["steps"][-1]["is_success"] for e in episodes]
+    assert report["success_rate"] == np.mean(rust_ok)
+    # The Python evaluation's numpy products round differently from the Rust Mlp's, and contact
+    # physics carries such differences on, so single episodes may end otherwise (a return 1e-3
+    # apart, say). What the two must share is the outcome distribution: the paired episodes that
+    # differ in success (McNemar's exact test) or in return (a sign test) may not lean to one
+    # side beyond chance (two-sided p >= 0.01), as in test_train_export.
+    from scipy.stats import binomtest
+
+    rust_only = sum(r and not p for r, p in zip(rust_ok, ev["successes"]))
+    python_only = sum(p and not r for r, p in zip(rust_ok, ev["successes"]))
+    if rust_only + python_only:
+        assert binomtest(rust_only, rust_only + python_only).pvalue >= 0.01, (rust_only, python_only)
+    diff = np.array([sum(s["reward"] for s in e["steps"]) for e in episodes]) - np.array(ev["returns"])
+    higher, lower = int((diff > 1e-6).sum()), int((diff < -1e-6).sum())
+    if higher + lower:
+        assert binomtest(higher, higher + lower).pvalue >= 0.01, (higher, lower, diff)
 
 
 def test_the_local_ray_instance_is_gone_after_the_command(trained):

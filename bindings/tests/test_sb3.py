@@ -12,7 +12,7 @@ from synergrasp.sb3 import SynergraspVecEnv
 
 @pytest.fixture(scope="module")
 def venv():
-    return synergrasp.make_vec(3, seed=4, action_type="static", object="marker", grasp_type="small_diameter")
+    return synergrasp.make_vec(3, seed=4, action_type="static", object="hammer", grasp_type="small_diameter")
 
 
 def test_make_vec_is_an_sb3_vec_env(venv):
@@ -42,13 +42,13 @@ def test_auto_reset_with_terminal_observation_and_time_limit_flag(venv):
         obs, rewards, dones, infos = venv.step(np.zeros((3, 8), np.float32))
         if dones.any():
             break
-    assert dones.all() and t == 45  # the zero action holds the marker: every episode runs its 46 steps
+    assert dones.all() and t == 45  # the zero action holds the hammer: every episode runs its 46 steps
     for i in range(3):
         assert infos[i]["step"] == 46
         assert infos[i]["TimeLimit.truncated"] is True
         final = infos[i]["terminal_observation"]
         assert final.shape == (124,) and final[99] == np.float32(1.0)  # phase t/T of the last step
-        assert obs[i][101] == 0.0  # the new episode's first observation
+        assert obs[i][99] == 0.0  # the new episode's first observation
         assert venv.reset_infos[i]["step"] == 0
     obs, _, dones, infos = venv.step(np.zeros((3, 8), np.float32))
     assert not dones.any() and all("terminal_observation" not in i for i in infos)
@@ -61,7 +61,7 @@ def test_seed_and_reset(venv):
     b = venv.reset()
     c = venv.reset()  # unseeded: the generators go on
     assert np.array_equal(a, b) and not np.array_equal(a, c)
-    single = synergrasp.GraspEnv(action_type="static", object="marker", grasp_type="small_diameter")
+    single = synergrasp.GraspEnv(action_type="static", object="hammer", grasp_type="small_diameter")
     assert np.array_equal(a[2], single.reset(seed=102)[0])
 
 
@@ -69,8 +69,8 @@ def test_get_attr_set_attr_env_method(venv):
     venv.reset()
     assert venv.get_attr("frame_skip") == [20, 20, 20]
     assert venv.get_attr("render_mode", indices=[1]) == [None]
-    assert venv.get_attr("observation_structure")[0]["phase"] == slice(101, 102)
-    assert venv.get_attr("config", indices=0)[0]["object"] == "marker"
+    assert venv.get_attr("observation_structure")[0]["phase"] == slice(99, 100)
+    assert venv.get_attr("config", indices=0)[0]["object"] == "hammer"
     assert venv.has_attr("max_episode_steps") and not venv.has_attr("no_such_attribute")
     venv.set_attr("note", "x", indices=[0, 2])
     assert venv.get_attr("note", indices=[0, 2]) == ["x", "x"]

@@ -229,7 +229,7 @@ def test_rust_refuses_corrupt_and_mismatched_exports(trained, rust_rollout, syne
     cases.append((variant("bias.safetensors", t={**tensors, "action.bias": tensors["action.bias"][:5]}), "`action.bias` has 5 values"))
     rms = {**tensors, "obs_rms.mean": np.zeros(100, np.float32), "obs_rms.var": np.ones(100, np.float32)}
     cases.append((variant("rms.safetensors", t=rms, m={**meta, "obs_clip": "10.0", "obs_epsilon": "1e-8"}), "obs_rms has 100 / 100 values"))
-    cases.append((variant("rms_meta.safetensors", t={**rms, "obs_rms.mean": np.zeros(126, np.float32), "obs_rms.var": np.ones(126, np.float32)}), "metadata `obs_clip`"))
+    cases.append((variant("rms_meta.safetensors", t={**rms, "obs_rms.mean": np.zeros(124, np.float32), "obs_rms.var": np.ones(124, np.float32)}), "metadata `obs_clip`"))
     nan = bytearray(variant("nan.safetensors").read_bytes())
     nan[-4:] = np.array([np.nan], "<f4").tobytes()  # the last value of the last tensor
     (tmp_path / "nan.safetensors").write_bytes(bytes(nan))
@@ -240,7 +240,7 @@ def test_rust_refuses_corrupt_and_mismatched_exports(trained, rust_rollout, syne
         assert str(path) in err  # the error names the file
     # a valid file for another action space: the network's sizes against the environment's
     err = _rust_error(synergrasp_bin, policy, "--action-type", "raw")
-    assert "126 -> 8" in err and "another action_type" in err
+    assert "124 -> 8" in err and "another action_type" in err
 
 
 def test_export_refuses_what_the_format_cannot_express(tmp_path):
