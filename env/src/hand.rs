@@ -91,6 +91,8 @@ const THUMB_RADIUS: f64 = 0.052;
 const PALM_LENGTH: f64 = 1.0 - 0.266 - 0.170 - 0.108;
 const PALM_HALF_WIDTH: f64 = 0.22;
 const PALM_HALF_THICKNESS: f64 = 0.065;
+/// Height of the finger MCPs over the palm's mid-plane, a fraction of its half thickness.
+const MCP_HEIGHT: f64 = -0.25;
 
 /// Moment arms of the flexor tendons at the knuckle (MCP/CMC), middle (PIP/MCP) and distal
 /// (DIP/IP) joint, as fractions of hand length (about 10, 8 and 6 mm for a 1.75 m body).
@@ -101,6 +103,31 @@ const ARM_DISTAL: f64 = 0.032;
 /// Travel of the palm pads along the palm normal (m, fraction of hand length): they rest
 /// mid-travel, so they can yield to and press on an object.
 const PAD_TRAVEL: f64 = 0.03;
+
+/// How far a touch zone reaches beyond its segment's surface (m): MuJoCo's contact point lies
+/// midway between the surfaces, inside a soft contact's penetration.
+const ZONE_MARGIN: f64 = 0.003;
+
+/// The touch zones besides each channel's own, as (zone, channel): the radial side of the
+/// index's phalanges, which the thumb presses in the lateral grasp; the thumb metacarpal's
+/// palmar side (the thenar eminence), which a glove's thenar sensor covers with the palm's;
+/// and the palm's own palmar face round the pads, edges included, in the quarters of the four
+/// palm channels (a glove's palm sensors cover the whole palm; the pads stand for the palm's
+/// soft tissue, and the wraps and hooks press the palm's ulnar edge beside them).
+pub const EXTRA_TOUCH_ZONES: [(&str, &str); 8] = [
+    ("index_pp_radial", "index_pp"),
+    ("index_mp_radial", "index_mp"),
+    ("index_dp_radial", "index_dp"),
+    ("thumb_mc", "palm_thenar"),
+    ("palm_radial_proximal", "palm_thenar"),
+    ("palm_radial_distal", "palm_distal_radial"),
+    ("palm_ulnar_proximal", "palm_hypothenar"),
+    ("palm_ulnar_distal", "palm_distal_ulnar"),
+];
+
+/// Where the palm's proximal and distal quarters meet, as a fraction of the palm length:
+/// between the proximal pads (0.1 to 0.5) and the distal ones (0.58 to 0.98).
+const PALM_ZONE_SPLIT: f64 = 0.54;
 
 /// Joint passive stiffness (N m / rad) and damping (N m s / rad) that open the hand, per
 /// degree of hand length^3 scaling kept simple: values for the default hand.
@@ -173,6 +200,7 @@ impl HandSpec {
             f(pl / 2.0), f(hw / 2.0), f(pl / 2.0), f(hw / 2.0), f(ht)).unwrap();
         writeln!(w, r#"      <site name="rh_palm_center" pos="{} 0 {}" size="0.004" rgba="1 1 0 1"/>"#,
             f(pl / 2.0), f(-ht)).unwrap();
+        palm_zones(w, "      ", "palm_radial", 1.0, pl, hw, ht);
         palm_pad(w, "palm_thenar", 0.30 * pl, 0.5 * hw, pl, hw, ht, l);
         palm_pad(w, "palm_distal_radial", 0.78 * pl, 0.5 * hw, pl, hw, ht, l);
         thumb(w, l, pl, hw, ht);
@@ -184,6 +212,7 @@ impl HandSpec {
         writeln!(w, r#"        <joint name="rh_palm_arch" axis="1 0 0" range="0 20"/>"#).unwrap();
         writeln!(w, r#"        <geom name="rh_palm_ulnar" type="box" pos="{} {} 0" size="{} {} {}"/>"#,
             f(0.97 * pl / 2.0), f(-hw / 2.0), f(0.97 * pl / 2.0), f(hw / 2.0), f(ht)).unwrap();
+        palm_zones(w, "        ", "palm_ulnar", -1.0, pl, hw, ht);
         palm_pad(w, "palm_hypothenar", 0.30 * pl, -0.5 * hw, pl, hw, ht, l);
         palm_pad(w, "palm_distal_ulnar", 0.76 * pl, -0.5 * hw, pl, hw, ht, l);
         for fg in FINGERS.iter().filter(|fg| fg.ulnar) {
@@ -235,8 +264,8 @@ impl HandSpec {
         }
         writeln!(w, "  </actuator>").unwrap();
         writeln!(w, "  <sensor>").unwrap();
-        for c in CHANNELS.iter() {
-            writeln!(w, r#"    <touch name="{}" site="{}"/>"#, names::touch_sensor(c.name), names::touch_site(c.name)).unwrap();
+        for zone in CHANNELS.iter().map(|c| c.name).chain(EXTRA_TOUCH_ZONES.iter().map(|(z, _)| *z)) {
+            writeln!(w, r#"    <touch name="{}" site="{}"/>"#, names::touch_sensor(zone), names::touch_zone(zone)).unwrap();
         }
         writeln!(w, "  </sensor>").unwrap();
         HandMjcf { default, body, rest }
@@ -246,7 +275,7 @@ impl HandSpec {
 /// The posture servos outside the force channels, with their stiffness (N m / rad).
 pub const POSTURE_SERVOS: [(&str, f64); 7] = [
     ("thumb_cmc_abd", 8.0),
-    ("thumb_cmc_rot", 4.0),
+    ("thumb_cmc_flex", 8.0),
     ("index_mcp_abd", 1.0),
     ("middle_mcp_abd", 1.0),
     ("ring_mcp_abd", 1.0),
@@ -306,6 +335,16 @@ pub(crate) fn f(x: f64) -> String {
     if s == "-0" { "0".into() } else { s.to_string() }
 }
 
+/// The proximal and distal zones `<half>_proximal`, `<half>_distal` of one half of the palm
+/// (`side` +1 radial, -1 ulnar): its palmar half, out past its outer edge.
+fn palm_zones(w: &mut String, ind: &str, half: &str, side: f64, pl: f64, hw: f64, ht: f64) {
+    let m = ZONE_MARGIN;
+    let y = if side > 0.0 { [-m, hw + m] } else { [-hw - m, m] };
+    let split = PALM_ZONE_SPLIT * pl;
+    zone_box(w, ind, &format!("{half}_proximal"), [-m, split], y, [-ht - m, 0.0]);
+    zone_box(w, ind, &format!("{half}_distal"), [split, pl + m], y, [-ht - m, 0.0]);
+}
+
 #[allow(clippy::too_many_arguments)]
 fn palm_pad(w: &mut String, ch: &str, x: f64, y: f64, pl: f64, hw: f64, ht: f64, l: f64) {
     let (sx, sy, sz) = (0.2 * pl, 0.42 * hw, 0.015 * l);
@@ -313,7 +352,10 @@ fn palm_pad(w: &mut String, ch: &str, x: f64, y: f64, pl: f64, hw: f64, ht: f64,
     writeln!(w, r#"      <body name="rh_{ch}" pos="{} {} {}" childclass="rh_pad">"#, f(x), f(y), f(-ht)).unwrap();
     writeln!(w, r#"        <joint name="rh_{ch}_slide" range="{} {}"/>"#, f(-travel / 2.0), f(travel / 2.0)).unwrap();
     writeln!(w, r#"        <geom name="rh_{ch}" size="{} {} {}" pos="0 0 {}"/>"#, f(sx), f(sy), f(sz), f(-sz)).unwrap();
-    writeln!(w, r#"        <site name="{}" size="{} {} {}" pos="0 0 {}"/>"#, names::touch_site(ch),
+    writeln!(w, r#"        <site name="{}" size="{} {} {}" pos="0 0 {}"/>"#, names::channel_site(ch),
+        f(sx + 0.002), f(sy + 0.002), f(sz + 0.003), f(-sz)).unwrap();
+    // the pad's zone: all of it (its back lies against the palm)
+    writeln!(w, r#"        <site name="{}" size="{} {} {}" pos="0 0 {}"/>"#, names::touch_zone(ch),
         f(sx + 0.002), f(sy + 0.002), f(sz + 0.003), f(-sz)).unwrap();
     writeln!(w, "      </body>").unwrap();
 }
@@ -328,19 +370,32 @@ fn phalanx(w: &mut String, ind: &str, name: &str, len: f64, r: f64, channel: Opt
             f(0.55 * reach), f(-0.35 * r), f(0.5 * len), f(0.8 * r), f(0.7 * r)).unwrap();
     }
     if let Some(ch) = channel {
-        // the site encloses the capsule with its rounded ends (the knuckles) and the pad: a
-        // touch sensor counts only the contacts of its own body's geoms, so no contact is
-        // counted by two channels, and none on a knuckle is lost (sites that stopped short of
-        // the joints missed 3.9 N on the index's PIP knuckle in the card's lateral grasp and
-        // 3.4 N on the ring's in the bowl's precision disk). A distal site still starts 12 %
-        // in, so that its centre, the pad's reference point in the pre-shapes, stays; its
-        // radius is larger by as much, so that its rounded end still reaches 3 mm round the
-        // joint's end (with the 3 mm margin alone, a contact on the back of the thumb tip's
-        // knuckle cap, 0.28 N in the wood block's tip pinch, was counted by no channel)
+        // the reference site: the pad's centre, where inverse kinematics puts it. A distal
+        // site starts 12 % in, so that its centre lies over the pad.
         let a = if tip { 0.12 * len } else { 0.0 };
-        writeln!(w, r#"{ind}<site name="{}" fromto="{} 0 0 {} 0 0" size="{}"/>"#, names::touch_site(ch),
+        writeln!(w, r#"{ind}<site name="{}" fromto="{} 0 0 {} 0 0" size="{}"/>"#, names::channel_site(ch),
             f(a), f(reach), f(r + 0.003 + a)).unwrap();
+        // the touch zone, as a glove's sensor: the palmar half (-z) of the segment from one
+        // end cap to the other, the knuckles' palmar side included (the can's large diameter
+        // loads the middle's PIP knuckle); the index's phalanges also sense their radial side
+        let (x0, x1) = (-r - ZONE_MARGIN, reach + r + ZONE_MARGIN);
+        let (side, deep) = (r + ZONE_MARGIN, PAD_DEPTH * r + ZONE_MARGIN);
+        zone_box(w, ind, ch, [x0, x1], [-side, side], [-deep, 0.0]);
+        if EXTRA_TOUCH_ZONES.iter().any(|(z, _)| *z == format!("{ch}_radial")) {
+            zone_box(w, ind, &format!("{ch}_radial"), [x0, x1], [0.0, side], [0.0, side]);
+        }
     }
+}
+
+/// How far below a phalanx's axis its palmar surface reaches, in radii: the distal pad's
+/// ellipsoid (centred 0.35 r below the axis, 0.7 r deep) reaches 1.05 r.
+const PAD_DEPTH: f64 = 1.05;
+
+/// A box touch zone `rh_<zone>_zone` spanning [lo, hi] on each axis of its body's frame.
+fn zone_box(w: &mut String, ind: &str, zone: &str, x: [f64; 2], y: [f64; 2], z: [f64; 2]) {
+    let c = |a: [f64; 2]| f((a[0] + a[1]) / 2.0);
+    let h = |a: [f64; 2]| f((a[1] - a[0]) / 2.0);
+    writeln!(w, r#"{ind}<site name="{}" type="box" pos="{} {} {}" size="{} {} {}"/>"#, names::touch_zone(zone), c(x), c(y), c(z), h(x), h(y), h(z)).unwrap();
 }
 
 #[allow(clippy::too_many_arguments)]
@@ -351,7 +406,7 @@ fn finger(w: &mut String, fg: &FingerGeom, l: f64, pl: f64, hw: f64, ht: f64, in
     let i2 = format!("{ind}  ");
     let i3 = format!("{ind}    ");
     let i4 = format!("{ind}      ");
-    writeln!(w, r#"{ind}<body name="rh_{n}_pp" pos="{} {} {}">"#, f(fg.mcp_x * pl), f(fg.mcp_y * hw), f(-0.25 * ht)).unwrap();
+    writeln!(w, r#"{ind}<body name="rh_{n}_pp" pos="{} {} {}">"#, f(fg.mcp_x * pl), f(fg.mcp_y * hw), f(MCP_HEIGHT * ht)).unwrap();
     writeln!(w, r#"{i2}<joint name="rh_{n}_mcp_abd" axis="0 0 1" range="-20 20"/>"#).unwrap();
     writeln!(w, r#"{i2}<joint name="rh_{n}_mcp" range="-10 90"/>"#).unwrap();
     phalanx(w, &i2, &format!("{n}_pp"), lpp, r, Some(&format!("{n}_pp")), false);
@@ -375,49 +430,85 @@ fn finger(w: &mut String, fg: &FingerGeom, l: f64, pl: f64, hw: f64, ht: f64, in
     writeln!(w, "{ind}</body>").unwrap();
 }
 
+/// The thumb's geometry from the MyoHand model (myosuite 3.0.0,
+/// `envs/myo/assets/hand/assets/myohand_body.xml`, Apache-2.0; derived from the ARMS /
+/// Holzbaur upper-limb models), in its hand frame: x radial, y proximal, z dorsal, origin at
+/// the lunate, in m. Joint axes as MyoHand gives them; their ranges in degrees.
+mod myohand {
+    /// The CMC: the `firstmc` body's origin (lunate + capitate + trapezium + firstmc offsets).
+    pub const CMC: [f64; 3] = [0.026485, -0.025023, -0.010481];
+    /// The middle finger's MCP (`proxph3`'s origin): with the lunate it fixes the palm's axis.
+    pub const MIDDLE_MCP: [f64; 3] = [0.004709, -0.080583, 0.011482];
+    /// Metacarpal, proximal and distal phalanx at rest (`proximal_thumb`, `distal_thumb`, `THtip`).
+    pub const SEGMENTS: [[f64; 3]; 3] = [[0.0165, -0.0292, -0.0127], [0.014, -0.0259, -0.0101], [0.010, -0.020, -0.008]];
+    /// `cmc_abduction`, `cmc_flexion`, `mp_flexion`, `ip_flexion`, and their ranges.
+    pub const CMC_ABDUCTION: ([f64; 3], [f64; 2]) = ([-0.042399, -0.665286, 0.745384], [-28.65, 44.69]);
+    pub const CMC_FLEXION: ([f64; 3], [f64; 2]) = ([0.495557, 0.731736, 0.467959], [-44.69, 40.11]);
+    pub const MP_FLEXION: ([f64; 3], [f64; 2]) = ([-0.084295, -0.203488, 0.975442], [-45.0, 40.0]);
+    pub const IP_FLEXION: ([f64; 3], [f64; 2]) = ([-0.050102, -0.479623, 0.876043], [-75.0, 25.0]);
+}
+
+/// A MyoHand vector in the palm frame: x distal (-y there), y radial (x there), z dorsal, turned
+/// about y so that the wrist-to-middle-MCP axis is the palm's x axis (MyoHand's metacarpals rise
+/// 8 degrees dorsally from its forearm frame; ours lie along the palm).
+fn from_myohand(v: [f64; 3]) -> nalgebra::Vector3<f64> {
+    use nalgebra::{Rotation3, Vector3};
+    let ours = |v: [f64; 3]| Vector3::new(-v[1], v[0], v[2]);
+    let mcp = ours(myohand::MIDDLE_MCP);
+    let tilt = Rotation3::rotation_between(&mcp, &Vector3::new(mcp.norm(), 0.0, 0.0)).expect("not opposite");
+    tilt * ours(v)
+}
+
 fn thumb(w: &mut String, l: f64, pl: f64, hw: f64, ht: f64) {
-    use nalgebra::{UnitQuaternion, Vector3};
+    use nalgebra::{Rotation3, UnitQuaternion, Vector3};
     let r = THUMB_RADIUS * l;
-    let (lmc, lpp, ldp) = (THUMB_MC * l, THUMB_PP * l, THUMB_DP * l);
-    // The thumb base frame: x along the metacarpal at rest (in the palm plane, 35 degrees
-    // radial of the palm's long axis), turned 38 degrees about that axis. With every thumb joint
-    // at 0 the pad (the distal phalanx's -z) faces (-0.35, 0.50, -0.79) in the palm frame,
-    // palmar and radial. The MCP and IP flex about local y, towards the pad.
-    let q = UnitQuaternion::from_axis_angle(&Vector3::z_axis(), 35f64.to_radians())
-        * UnitQuaternion::from_axis_angle(&Vector3::x_axis(), 38f64.to_radians());
-    writeln!(w, r#"      <body name="rh_thumb_mc" pos="{} {} {}" quat="{} {} {} {}">"#,
-        f(0.25 * pl), f(0.80 * hw), f(-0.45 * ht), f(q.w), f(q.i), f(q.j), f(q.k)).unwrap();
-    // CMC, a saddle joint modelled as two axes across the metacarpal and its axial rotation, in
-    // this order (axes given in the palm frame at rest, written in the thumb's):
-    // - palmar abduction about the palm-plane axis square to the metacarpal: at 90 degrees the
-    //   metacarpal points straight out of the palm, (0, 0, -1);
-    // - flexion (opposition across the palm) about the palm normal, turned with the abduction,
-    //   so that it always swings the metacarpal square to itself;
-    // - axial rotation (pronation) about the metacarpal, turning the pad towards the finger pads:
-    //   (0.10, -0.90, -0.44) at 45 degrees of abduction and 90 of rotation.
-    // The abduction used to turn about the palm's long axis, 35 degrees off the metacarpal, so
-    // it mostly rolled the metacarpal, which could leave the palm plane by 35 degrees at most:
-    // no thumb posture reached the far side of a 6.6 to 12 cm cylinder from the palm (of 20 000
-    // random postures on the can's wrap, those touching it within 30 degrees of the wrist side
-    // all stood beyond its end), and no large-diameter grasp held. Every posture of the old
-    // axes has an exact equivalent on these (the same metacarpal orientation; the rotation then
-    // needs up to 111 degrees, hence its range); the pre-shapes' fixed thumb postures were
-    // converted so (see `preshape`).
-    let local = |v: Vector3<f64>| q.inverse() * v;
-    let (s, c) = 35f64.to_radians().sin_cos();
-    let abd = local(Vector3::new(-s, c, 0.0));
-    let flex = local(-Vector3::z());
-    writeln!(w, r#"        <joint name="rh_thumb_cmc_abd" axis="{} {} {}" range="0 90"/>"#, f(abd.x), f(abd.y), f(abd.z)).unwrap();
-    writeln!(w, r#"        <joint name="rh_thumb_cmc_flex" axis="{} {} {}" range="-20 50"/>"#, f(flex.x), f(flex.y), f(flex.z)).unwrap();
-    writeln!(w, r#"        <joint name="rh_thumb_cmc_rot" axis="-1 0 0" range="-45 120"/>"#).unwrap();
-    writeln!(w, r#"        <geom name="rh_thumb_mc" fromto="0 0 0 {} 0 0" size="{}"/>"#, f(lmc), f(1.1 * r)).unwrap();
-    writeln!(w, r#"        <body name="rh_thumb_pp" pos="{} 0 0">"#, f(lmc)).unwrap();
-    writeln!(w, r#"          <joint name="rh_thumb_mcp" range="-10 60"/>"#).unwrap();
-    phalanx(w, "          ", "thumb_pp", lpp, r, Some("thumb_pp"), false);
-    writeln!(w, r#"          <body name="rh_thumb_dp" pos="{} 0 0">"#, f(lpp)).unwrap();
-    writeln!(w, r#"            <joint name="rh_thumb_ip" range="-15 85"/>"#).unwrap();
-    phalanx(w, "            ", "thumb_dp", ldp, 0.95 * r, Some("thumb_dp"), true);
-    writeln!(w, r#"            <site name="rh_thumb_tip" pos="{} 0 0" size="0.002" type="sphere"/>"#, f(ldp)).unwrap();
+    let lengths = [THUMB_MC * l, THUMB_PP * l, THUMB_DP * l];
+    // the CMC where MyoHand has it relative to the middle finger's MCP, scaled by the palms'
+    // lengths; the segments' rest directions and the joint axes are MyoHand's, the lengths MMM's
+    let middle = &FINGERS[1];
+    let mcp = Vector3::new(middle.mcp_x * pl, middle.mcp_y * hw, MCP_HEIGHT * ht);
+    let scale = pl / from_myohand(myohand::MIDDLE_MCP).norm();
+    let cmc = mcp + scale * (from_myohand(myohand::CMC) - from_myohand(myohand::MIDDLE_MCP));
+    let dirs = myohand::SEGMENTS.map(|s| from_myohand(s).normalize());
+    // MyoHand flexes the MP and IP by negative angles and moves the metacarpal across the palm
+    // by negative `cmc_abduction`: our axes are signed so that flexion (towards the pad, and the
+    // metacarpal across the palm) is positive; `cmc_flexion` moves the metacarpal out of the
+    // palm plane, our palmar abduction `cmc_abd`
+    let axis = |(a, range): ([f64; 3], [f64; 2]), sign: f64| (sign * from_myohand(a).normalize(), if sign > 0.0 { range } else { [-range[1], -range[0]] });
+    let cmc_abd = axis(myohand::CMC_FLEXION, 1.0);
+    let cmc_flex = axis(myohand::CMC_ABDUCTION, -1.0);
+    let mp = axis(myohand::MP_FLEXION, -1.0);
+    let ip = axis(myohand::IP_FLEXION, -1.0);
+    // each segment's frame: x along it, the pad (-z) where its distal joint's flexion moves it
+    // (the metacarpal's palmar side faces as the proximal phalanx's pad)
+    let frame = |x: Vector3<f64>, flex: Vector3<f64>| {
+        let z = -flex.cross(&x);
+        let z = (z - x * x.dot(&z)).normalize();
+        Rotation3::from_basis_unchecked(&[x, z.cross(&x), z])
+    };
+    let frames = [frame(dirs[0], mp.0), frame(dirs[1], mp.0), frame(dirs[2], ip.0)];
+    let quat = |parent: &Rotation3<f64>, child: &Rotation3<f64>| {
+        let q = UnitQuaternion::from_rotation_matrix(&(parent.inverse() * child));
+        format!("{} {} {} {}", f(q.w), f(q.i), f(q.j), f(q.k))
+    };
+    let joint = |w: &mut String, ind: &str, name: &str, frame: &Rotation3<f64>, (a, range): (Vector3<f64>, [f64; 2])| {
+        let a = frame.inverse() * a;
+        writeln!(w, r#"{ind}<joint name="rh_thumb_{name}" axis="{} {} {}" range="{} {}"/>"#, f(a.x), f(a.y), f(a.z), f(range[0]), f(range[1])).unwrap();
+    };
+    let id = Rotation3::identity();
+    writeln!(w, r#"      <body name="rh_thumb_mc" pos="{} {} {}" quat="{}">"#, f(cmc.x), f(cmc.y), f(cmc.z), quat(&id, &frames[0])).unwrap();
+    joint(w, "        ", "cmc_abd", &frames[0], cmc_abd);
+    joint(w, "        ", "cmc_flex", &frames[0], cmc_flex);
+    writeln!(w, r#"        <geom name="rh_thumb_mc" fromto="0 0 0 {} 0 0" size="{}"/>"#, f(lengths[0]), f(1.1 * r)).unwrap();
+    let (mc_r, m) = (1.1 * r, ZONE_MARGIN);
+    zone_box(w, "        ", "thumb_mc", [-mc_r - m, lengths[0] + mc_r + m], [-mc_r - m, mc_r + m], [-mc_r - m, 0.0]);
+    writeln!(w, r#"        <body name="rh_thumb_pp" pos="{} 0 0" quat="{}">"#, f(lengths[0]), quat(&frames[0], &frames[1])).unwrap();
+    joint(w, "          ", "mcp", &frames[1], mp);
+    phalanx(w, "          ", "thumb_pp", lengths[1], r, Some("thumb_pp"), false);
+    writeln!(w, r#"          <body name="rh_thumb_dp" pos="{} 0 0" quat="{}">"#, f(lengths[1]), quat(&frames[1], &frames[2])).unwrap();
+    joint(w, "            ", "ip", &frames[2], ip);
+    phalanx(w, "            ", "thumb_dp", lengths[2], 0.95 * r, Some("thumb_dp"), true);
+    writeln!(w, r#"            <site name="rh_thumb_tip" pos="{} 0 0" size="0.002" type="sphere"/>"#, f(lengths[2])).unwrap();
     writeln!(w, "          </body>").unwrap();
     writeln!(w, "        </body>").unwrap();
     writeln!(w, "      </body>").unwrap();

@@ -50,6 +50,10 @@ pub const LATERAL_TILT_DEG: f64 = 15.0;
 /// from open instead would move its pad off the target (`docs/decisions/preshape-postures.md`).
 pub const IK_PENETRATION_M: f64 = 0.003;
 
+/// How far (degrees) every thumb posture of a pre-shape stays inside the thumb joints' ranges,
+/// tabulated or found by inverse kinematics: a human grasp does not start at the end of a range.
+pub const THUMB_LIMIT_MARGIN_DEG: f64 = 5.0;
+
 /// A large diameter's thumb goal: turned this far (degrees) from the cylinder's wrist side away
 /// from the palm, the smallest inverse-kinematics miss among the goals that hold.
 pub const THUMB_WRAP_TURN_DEG: f64 = 20.0;
@@ -103,7 +107,7 @@ pub fn compute(
         }
     }
     if let GraspTarget::Wrap { center, axis, radius, .. } = *target
-        && g.name == "large_diameter"
+        && g.family == Family::Wrap
     {
         s.wrap_thumb(r, center, axis, radius);
     }
@@ -260,17 +264,17 @@ impl<'m> Shaper<'m> {
                 let t = LATERAL_TILT_DEG.to_radians();
                 let side = radial * t.cos() + outward * t.sin();
                 let r = frame(side, Vector3::x(), up, v3(approach));
-                let index_mp = self.site(&names::touch_site("index_mp"));
+                let index_mp = self.site(&names::channel_site("index_mp"));
                 let radius = 0.95 * 0.047 * dims.hand_length;
                 (r, index_mp + side * radius, v3(center) + rest - up * (width / 2.0 + GAP))
             }
             GraspTarget::Pinch { center, opposition, width: _, approach } => {
-                let thumb = self.site(&names::touch_site("thumb_dp"));
+                let thumb = self.site(&names::channel_site("thumb_dp"));
                 let fingers: Vec<Vector3<f64>> = (1..5)
                     .filter(|&d| digit_loaded(g, d))
                     .map(|d| {
                         let part = if g.family == Family::Lateral { "mp" } else { "dp" };
-                        self.site(&names::touch_site(&format!("{}_{part}", DIGITS[d])))
+                        self.site(&names::channel_site(&format!("{}_{part}", DIGITS[d])))
                     })
                     .collect();
                 let fmean = fingers.iter().sum::<Vector3<f64>>() / fingers.len() as f64;
@@ -362,7 +366,7 @@ impl<'m> Shaper<'m> {
             }
         }
         self.data.forward_kinematics();
-        let pads = (1..5).filter(|&d| self.p.digits[d] != tucked()).map(|d| (d, self.site(&names::touch_site(&format!("{}_dp", DIGITS[d]))))).collect();
+        let pads = (1..5).filter(|&d| self.p.digits[d] != tucked()).map(|d| (d, self.site(&names::channel_site(&format!("{}_dp", DIGITS[d]))))).collect();
         self.data.qpos_mut().copy_from_slice(&saved);
         self.data.forward_kinematics();
         pads
@@ -401,11 +405,12 @@ impl<'m> Shaper<'m> {
         self.place_pad(0, goal, normal, true);
     }
 
-    /// Step 4d, a large diameter: the thumb pad onto the cylinder's wrist side, turned
-    /// [`THUMB_WRAP_TURN_DEG`] from it away from the palm, level with the fingers' closed pads.
+    /// Step 4d, a wrap: the thumb pad onto the cylinder's wrist side, turned
+    /// [`THUMB_WRAP_TURN_DEG`] from it away from the palm, level with the index's closed pad:
+    /// thumb and index encircle the cylinder side by side, as in the taxonomy's wraps.
     fn wrap_thumb(&mut self, r: Matrix3<f64>, center: [f64; 3], axis: [f64; 3], radius: f64) {
         let ax = Vector3::from(axis).normalize();
-        let fmean = self.closed_finger_mean();
+        let fmean = self.closed_finger_pads().into_iter().find(|(d, _)| *d == 1).map_or_else(|| self.closed_finger_mean(), |(_, s)| s);
         let on_axis = Vector3::from(center) + self.rest;
         let c = on_axis + ax * ax.dot(&(fmean - on_axis));
         let turn = (-THUMB_WRAP_TURN_DEG).to_radians();
