@@ -21,6 +21,7 @@ import pytest
 pytest.importorskip("ray.rllib", reason="ray[rllib] is in scripts/requirements.txt; run scripts/setup")
 
 from synergrasp._mlp_format import MlpActor  # noqa: E402
+from paired_outcomes import assert_same_outcome_distribution  # noqa: E402
 
 PY = sys.executable
 EVAL_EPISODES = 6
@@ -119,21 +120,9 @@ def test_export_runs_in_the_rust_rollout_with_the_python_outcome(trained, synerg
         assert np.abs(actor.predict(obs) - rust).max() <= 1e-5
     rust_ok = [e["steps"][-1]["is_success"] for e in episodes]
     assert report["success_rate"] == np.mean(rust_ok)
-    # The Python evaluation's numpy products round differently from the Rust Mlp's, and contact
-    # physics carries such differences on, so single episodes may end otherwise (a return 1e-3
-    # apart, say). What the two must share is the outcome distribution: the paired episodes that
-    # differ in success (McNemar's exact test) or in return (a sign test) may not lean to one
-    # side beyond chance (two-sided p >= 0.01), as in test_train_export.
-    from scipy.stats import binomtest
-
-    rust_only = sum(r and not p for r, p in zip(rust_ok, ev["successes"]))
-    python_only = sum(p and not r for r, p in zip(rust_ok, ev["successes"]))
-    if rust_only + python_only:
-        assert binomtest(rust_only, rust_only + python_only).pvalue >= 0.01, (rust_only, python_only)
-    diff = np.array([sum(s["reward"] for s in e["steps"]) for e in episodes]) - np.array(ev["returns"])
-    higher, lower = int((diff > 1e-6).sum()), int((diff < -1e-6).sum())
-    if higher + lower:
-        assert binomtest(higher, higher + lower).pvalue >= 0.01, (higher, lower, diff)
+    # the Python evaluation's numpy products round otherwise than the Rust Mlp's
+    rust = [sum(s["reward"] for s in e["steps"]) for e in episodes]
+    assert_same_outcome_distribution(rust_ok, rust, ev["successes"], ev["returns"])
 
 
 def test_the_local_ray_instance_is_gone_after_the_command(trained):

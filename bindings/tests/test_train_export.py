@@ -21,6 +21,7 @@ import synergrasp
 from synergrasp import export as export_mod
 from synergrasp import train as train_mod
 from synergrasp._mlp_format import FORMAT, MlpActor, read_safetensors, write_safetensors
+from paired_outcomes import assert_same_outcome_distribution
 
 PY = sys.executable
 EVAL_EPISODES = 12
@@ -143,23 +144,9 @@ def test_rust_rollout_replays_bitwise_in_python_and_agrees_in_outcome(trained, r
     venv.close()
     rust_ok = [e["steps"][-1]["is_success"] for e in episodes]
     assert report["success_rate"] == np.mean(rust_ok)
-    # The Python evaluation ran the same policy through torch, whose matrix products round
-    # differently from the Rust Mlp's (the actions agree to 1e-5, the test above) and differently
-    # on each CPU; contact physics carries such differences on, so single episodes may end
-    # otherwise. What the two must share is the outcome distribution: the paired episodes that
-    # differ in success (McNemar's exact test) or in return (a sign test) may not lean to one
-    # side beyond chance (two-sided p >= 0.01). A Rust Mlp that acted otherwise would lean.
-    from scipy.stats import binomtest
-
-    rust_only = sum(r and not p for r, p in zip(rust_ok, ev["successes"]))
-    python_only = sum(p and not r for r, p in zip(rust_ok, ev["successes"]))
-    if rust_only + python_only:
-        assert binomtest(rust_only, rust_only + python_only).pvalue >= 0.01, (rust_only, python_only)
-    rust = np.array([sum(s["reward"] for s in e["steps"]) for e in episodes])
-    diff = rust - np.array(ev["returns"])
-    higher, lower = int((diff > 1e-6).sum()), int((diff < -1e-6).sum())
-    if higher + lower:
-        assert binomtest(higher, higher + lower).pvalue >= 0.01, (higher, lower, diff)
+    # the Python evaluation ran the same policy through torch, whose products round otherwise
+    rust = [sum(s["reward"] for s in e["steps"]) for e in episodes]
+    assert_same_outcome_distribution(rust_ok, rust, ev["successes"], ev["returns"])
 
 
 def test_normalised_policy_exports_its_observation_statistics(synergrasp_bin, tmp_path):
