@@ -615,8 +615,9 @@ fn object_scaling_keeps_it_on_its_support_and_pose_noise_stays_in_bounds() {
 }
 
 /// `set_preshape` replaces one grasp's pre-shape: `reset_to` then starts from the new keyframe
-/// (joint positions, mount target, controls), the other grasps' pre-shapes stay, and putting the
-/// old keyframe back restores the old start exactly.
+/// (joint positions, mount target, controls), the other grasps' pre-shapes stay, a world of the
+/// same scene built afterwards is not changed, and putting the old keyframe back restores the old
+/// start exactly.
 #[test]
 fn set_preshape_moves_the_start_of_one_grasp_only() {
     let mut w = world("can");
@@ -637,6 +638,9 @@ fn set_preshape_moves_the_start_of_one_grasp_only() {
     assert_eq!(after.2, shifted.ctrl);
     assert_eq!(w.keyframes[w.keyframe_of(grasp).unwrap()].qpos, shifted.qpos);
     assert_eq!(state(&mut w, other), other_before, "the other grasp's pre-shape is unchanged");
+    // worlds of one scene share what was built once, not their models
+    let mut fresh = world("can");
+    assert_eq!(state(&mut fresh, grasp), before, "a world built after the change starts from the original pre-shape");
     w.set_preshape(grasp, &original).unwrap();
     assert_eq!(state(&mut w, grasp), before);
     let err = w.set_preshape("lateral", &shifted).unwrap_err().to_string();
