@@ -33,7 +33,7 @@ import numpy as np
 from ._mlp_format import FORMAT, MlpActor
 from ._outputs import OutputError, check_file
 
-__all__ = ["ExportError", "actor_from_policy", "export", "load_policy", "main"]
+__all__ = ["ExportError", "actor_from_policy", "export", "load_policy", "main", "paired_outcomes"]
 
 #: Largest difference between the file's actions and the policy's that the self-check accepts.
 TOLERANCE = 1e-5
@@ -41,6 +41,45 @@ TOLERANCE = 1e-5
 
 class ExportError(Exception):
     """The model cannot be written in the ``synergrasp-mlp-v1`` format (the message says why)."""
+
+
+#: Two-sided p-value below which :func:`paired_outcomes` says the two runs disagree.
+AGREEMENT_P = 0.01
+
+
+def paired_outcomes(rust_successes: Any, rust_returns: Any, python_successes: Any, python_returns: Any) -> dict[str, Any]:
+    """Whether paired episodes of one policy, run in Rust and in Python, share their outcomes.
+
+    The Rust ``Mlp`` and torch round their matrix products differently, and contact physics
+    carries such differences on, so single episodes may end otherwise; what the two must share is
+    the outcome distribution. The paired episodes that differ in success (McNemar's exact test)
+    and those that differ in return by more than 1e-6 (a sign test) may not lean to one side
+    beyond chance: ``agree`` is both two-sided p-values >= :data:`AGREEMENT_P`. A Rust policy
+    that acted otherwise would lean.
+
+    Returns:
+        ``rust_only`` and ``python_only`` (episodes only one side held), ``rust_higher`` and
+        ``python_higher`` (episodes whose return was higher on that side), ``p_success``,
+        ``p_return`` (1.0 when no pair differs) and ``agree``.
+    """
+    from scipy.stats import binomtest
+
+    pairs = list(zip(rust_successes, python_successes, strict=True))
+    rust_only = sum(bool(r) and not p for r, p in pairs)
+    python_only = sum(bool(p) and not r for r, p in pairs)
+    diff = [r - p for r, p in zip(rust_returns, python_returns, strict=True)]
+    higher, lower = sum(d > 1e-6 for d in diff), sum(d < -1e-6 for d in diff)
+    p_success = binomtest(rust_only, rust_only + python_only).pvalue if rust_only + python_only else 1.0
+    p_return = binomtest(higher, higher + lower).pvalue if higher + lower else 1.0
+    return {
+        "rust_only": rust_only,
+        "python_only": python_only,
+        "rust_higher": higher,
+        "python_higher": lower,
+        "p_success": float(p_success),
+        "p_return": float(p_return),
+        "agree": bool(p_success >= AGREEMENT_P and p_return >= AGREEMENT_P),
+    }
 
 
 def load_policy(model_path: str | Path) -> tuple[Any, dict[str, Any]]:
