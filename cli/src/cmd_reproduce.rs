@@ -39,6 +39,65 @@ pub struct ReproduceArgs {
     /// file is kept; a file without the markers is refused.
     #[arg(long)]
     pub update_readme: Option<PathBuf>,
+    /// The RL ablation's budget: `default` fits the main job on a 2-core machine (18 PPO runs of
+    /// 10,240 timesteps: raw, static-8 and dynamic, absolute and residual, 3 seeds; about 17
+    /// minutes), `full` runs 100,000 timesteps in raw, static-4, static-8 and dynamic (24 runs,
+    /// about 3 hours there), `none` skips the stage. With --quick the default is 2,048 timesteps.
+    #[arg(long, value_enum, default_value_t = RlBudget::Default)]
+    pub rl_budget: RlBudget,
+    /// The Python that runs the RL ablation (it needs the `synergrasp` package, stable-baselines3
+    /// and torch, as `scripts/setup` installs them into .venv) [default: .venv/bin/python when it
+    /// exists, else python3].
+    #[arg(long)]
+    pub python: Option<PathBuf>,
+}
+
+/// The RL ablation's budget (`synergrasp reproduce --rl-budget`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum RlBudget {
+    /// Fits the main job's time.
+    Default,
+    /// Long enough for the learning curves to be read (hours).
+    Full,
+    /// No RL stage.
+    None,
+}
+
+/// The RL ablation's command line for `budget` (None for `RlBudget::None`): the arguments of
+/// `python -m synergrasp.experiments.ablate` after the module, without `--out`.
+pub fn rl_arguments(budget: RlBudget, quick: bool) -> Option<Vec<String>> {
+    let (timesteps, seeds, spaces, episodes) = match (budget, quick) {
+        (RlBudget::None, _) => return None,
+        (RlBudget::Default, true) => (2_048, 3, "raw,static-8,dynamic", 20),
+        (RlBudget::Default, false) => (10_240, 3, "raw,static-8,dynamic", 50),
+        (RlBudget::Full, _) => (100_000, 3, "raw,static-4,static-8,dynamic", 50),
+    };
+    let args = [
+        "--timesteps", &timesteps.to_string(), "--seeds", &seeds.to_string(), "--spaces", spaces,
+        "--action-modes", "absolute,residual", "--prior", "--eval-episodes", &episodes.to_string(), "--no-progress",
+    ];
+    Some(args.iter().map(|a| a.to_string()).collect())
+}
+
+/// `--python`, or .venv/bin/python when it exists, else python3.
+fn python(args: &ReproduceArgs) -> PathBuf {
+    args.python.clone().unwrap_or_else(|| {
+        let venv = PathBuf::from(".venv/bin/python");
+        if venv.is_file() { venv } else { PathBuf::from("python3") }
+    })
+}
+
+/// Runs `python -m synergrasp.experiments.ablate` with `args`, its progress on stderr; an error
+/// says how to get the package or skip the stage.
+fn run_rl(python: &std::path::Path, args: &[std::ffi::OsString]) -> Result<(), String> {
+    let probe = std::process::Command::new(python).args(["-c", "import synergrasp.experiments.ablate, stable_baselines3"]).output();
+    match probe {
+        Ok(o) if o.status.success() => {}
+        Ok(o) => return Err(format!("the RL stage needs the synergrasp package and stable-baselines3 in {} ({}): run scripts/setup, pass --python, or --rl-budget none", python.display(), String::from_utf8_lossy(&o.stderr).trim().lines().last().unwrap_or(""))),
+        Err(e) => return Err(format!("the RL stage cannot start {}: {e}; run scripts/setup, pass --python, or --rl-budget none", python.display())),
+    }
+    let status = std::process::Command::new(python).arg("-m").arg("synergrasp.experiments.ablate").args(args).status().map_err(|e| format!("cannot start {}: {e}", python.display()))?;
+    if status.success() { Ok(()) } else { Err(format!("python -m synergrasp.experiments.ablate failed ({status})")) }
 }
 
 /// Runs the subcommand.
@@ -52,6 +111,14 @@ pub fn run(args: &ReproduceArgs) -> ExitCode {
     }
 }
 
+/// A stage of a `synergrasp` subcommand (`command` without the program's name).
+fn synergrasp_stage<'a>(name: &'static str, command: &[&dyn AsRef<std::ffi::OsStr>], inputs: Vec<PathBuf>, outputs: Vec<PathBuf>, run: impl FnMut() -> Result<(), String> + 'a) -> Stage<'a> {
+    let mut full: Vec<&dyn AsRef<std::ffi::OsStr>> = vec![&"synergrasp"];
+    full.extend_from_slice(command);
+    stage(name, &full, inputs, outputs, run)
+}
+
+/// A stage of any program (`command` starts with it).
 fn stage<'a>(name: &'static str, command: &[&dyn AsRef<std::ffi::OsStr>], inputs: Vec<PathBuf>, outputs: Vec<PathBuf>, run: impl FnMut() -> Result<(), String> + 'a) -> Stage<'a> {
     let command = command.iter().map(|a| a.as_ref().to_string_lossy().into_owned()).collect();
     Stage { name, command, inputs, outputs, run: Box::new(run) }
@@ -88,42 +155,66 @@ fn reproduce(args: &ReproduceArgs) -> Result<(), String> {
     let evaluate = cmd_evaluate::EvaluateArgs { data: demos.clone(), out: p("evaluate.json"), save_plots: Some(p("plots")), save_static_model: Some(stat.clone()), force: true, k: DEFAULT_K, seed: 0, dynamic: Some(dynamic.clone()), dynamic_temporal: Some(temporal.clone()) };
     let ablate = cmd_ablate::AblateArgs { config: Some(p("ablation.toml")), out: p("ablation"), episodes: None, data: None, force: true };
     let bench = BenchConfig { episodes: bench_episodes, ..BenchConfig::default() };
+    // the RL ablation trains on the models just made, cross-checking its exports with this program
+    let rl_env = p("rl_env.json");
+    let rl_config = serde_json::json!({ "static_model": stat, "dynamic_model": dynamic, "dynamic_temporal": temporal });
+    let rl_text = serde_json::to_string_pretty(&rl_config).expect("plain values") + "\n";
+    if std::fs::read_to_string(&rl_env).ok().as_deref() != Some(rl_text.as_str()) {
+        std::fs::write(&rl_env, &rl_text).map_err(|e| format!("cannot write {}: {e}", rl_env.display()))?;
+    }
+    let exe = std::env::current_exe().map_err(|e| format!("cannot find this program's path: {e}"))?;
+    let rl_args: Option<Vec<std::ffi::OsString>> = rl_arguments(args.rl_budget, args.quick).map(|a| {
+        let mut v: Vec<std::ffi::OsString> = a.into_iter().map(Into::into).collect();
+        v.extend(["--env-config".into(), rl_env.clone().into(), "--rust-bin".into(), exe.clone().into(), "--out".into(), p("rl").into()]);
+        v
+    });
+    let py = python(args);
     let e = epochs.to_string();
     let mut stages = vec![
-        stage("world check", &[&"check", &"--save-json", &p("world_check.json")], vec![], vec![p("world_check.json")], || cmd_check::execute(&check, &mut std::io::stderr())),
-        stage("demonstrations", &[&"demos", &"--out", &demos, &"--save-summary", &p("demos_summary.json")], vec![], vec![demos.clone(), p("demos_summary.json")], || {
+        synergrasp_stage("world check", &[&"check", &"--save-json", &p("world_check.json")], vec![], vec![p("world_check.json")], || cmd_check::execute(&check, &mut std::io::stderr())),
+        synergrasp_stage("demonstrations", &[&"demos", &"--out", &demos, &"--save-summary", &p("demos_summary.json")], vec![], vec![demos.clone(), p("demos_summary.json")], || {
             cmd_demos::execute(&demos_args, &mut std::io::stderr())
         }),
-        stage(
+        synergrasp_stage(
             "dynamic synergies",
             &[&"train-dynamic", &"--data", &demos, &"--out", &dynamic, &"--save-temporal", &temporal, &"--epochs-pretrain", &e, &"--epochs-full", &e, &"--save-json", &p("dynamic.json")],
             vec![demos.clone()],
             vec![dynamic.clone(), temporal.clone(), p("dynamic.json")],
             || cmd_train_dynamic::execute(&train, &mut std::io::stderr()),
         ),
-        stage(
+        synergrasp_stage(
             "evaluation",
             &[&"evaluate", &"--data", &demos, &"--out", &p("evaluate.json"), &"--save-plots", &p("plots"), &"--save-static-model", &stat, &"--dynamic", &dynamic, &"--dynamic-temporal", &temporal],
             vec![demos.clone(), dynamic.clone(), temporal.clone()],
             vec![p("evaluate.json"), stat.clone()],
             || cmd_evaluate::execute(&evaluate, &mut std::io::stderr()),
         ),
-        stage(
+        synergrasp_stage(
             "ablation",
             &[&"ablate", &"--config", &p("ablation.toml"), &"--out", &p("ablation")],
             vec![p("ablation.toml"), demos.clone(), stat.clone(), dynamic.clone(), temporal.clone()],
             vec![p("ablation/ablation.json")],
             || cmd_ablate::execute(&ablate, &mut std::io::stderr()),
         ),
-        stage("speed", &[&"bench", &"--json", &"--episodes", &bench_episodes.to_string()], vec![], vec![p("bench.json")], || {
+        synergrasp_stage("speed", &[&"bench", &"--json", &"--episodes", &bench_episodes.to_string()], vec![], vec![p("bench.json")], || {
             let r = measure(&bench).map_err(|e| e.to_string())?;
             let path = p("bench.json");
             std::fs::write(&path, serde_json::to_string_pretty(&r).expect("plain values") + "\n").map_err(|e| format!("cannot write {}: {e}", path.display()))
         }),
     ];
+    if let Some(rl) = &rl_args {
+        let mut command: Vec<&dyn AsRef<std::ffi::OsStr>> = vec![&py, &"-m", &"synergrasp.experiments.ablate"];
+        command.extend(rl.iter().map(|a| a as &dyn AsRef<std::ffi::OsStr>));
+        stages.push(stage(
+            "reinforcement learning",
+            &command,
+            vec![rl_env.clone(), stat.clone(), dynamic.clone(), temporal.clone()],
+            vec![p("rl/summary.md"), p("rl/summary.json")],
+            || run_rl(&py, rl),
+        ));
+    }
     let total = Instant::now();
-    let exe = std::env::current_exe().ok();
-    let timings = run_stages(out, &mut stages, args.force, env!("CARGO_PKG_VERSION"), exe.as_deref(), err)?;
+    let timings = run_stages(out, &mut stages, args.force, env!("CARGO_PKG_VERSION"), Some(exe.as_path()), err)?;
     drop(stages);
     let report = report::write(out, args.quick, &timings, total.elapsed().as_secs_f64())?;
     if let Some(readme) = &args.update_readme {
@@ -132,4 +223,33 @@ fn reproduce(args: &ReproduceArgs) -> Result<(), String> {
     }
     println!("{}", report.display());
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_rl_budgets_train_every_space_in_both_modes_with_three_seeds_against_the_prior() {
+        assert_eq!(rl_arguments(RlBudget::None, false), None);
+        let value = |a: &[String], key: &str| a.iter().position(|x| x == key).map(|i| a[i + 1].clone());
+        for (budget, quick, timesteps, spaces) in [
+            (RlBudget::Default, false, "10240", "raw,static-8,dynamic"),
+            (RlBudget::Default, true, "2048", "raw,static-8,dynamic"),
+            (RlBudget::Full, false, "100000", "raw,static-4,static-8,dynamic"),
+        ] {
+            let a = rl_arguments(budget, quick).unwrap();
+            assert_eq!(value(&a, "--timesteps").as_deref(), Some(timesteps), "{a:?}");
+            assert_eq!(value(&a, "--spaces").as_deref(), Some(spaces));
+            assert_eq!(value(&a, "--seeds").as_deref(), Some("3"));
+            assert_eq!(value(&a, "--action-modes").as_deref(), Some("absolute,residual"));
+            assert!(a.contains(&"--prior".to_string()));
+        }
+    }
+
+    #[test]
+    fn a_python_without_the_package_is_an_error_that_says_what_to_do() {
+        let e = run_rl(std::path::Path::new("/nonexistent/python"), &[]).unwrap_err();
+        assert!(e.contains("--rl-budget none") && e.contains("scripts/setup"), "{e}");
+    }
 }

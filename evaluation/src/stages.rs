@@ -14,7 +14,7 @@ use crate::report::StageTiming;
 pub struct Stage<'a> {
     /// Its name (the key in `stages.json`, the report's timing table).
     pub name: &'static str,
-    /// The `synergrasp` command line that does the same (printed, and part of the key).
+    /// The command line that does the same, program first (printed, and part of the key).
     pub command: Vec<String>,
     /// The files it reads (their contents are part of the key).
     pub inputs: Vec<PathBuf>,
@@ -63,7 +63,7 @@ pub fn run_stages(out: &Path, stages: &mut [Stage<'_>], force: bool, version: &s
             timings.push(StageTiming { name: st.name.into(), seconds: 0.0, skipped: true });
             continue;
         }
-        writeln!(log, "[{}/{n}] {}: synergrasp {}", i + 1, st.name, st.command.join(" ")).ok();
+        writeln!(log, "[{}/{n}] {}: {}", i + 1, st.name, st.command.join(" ")).ok();
         let t = Instant::now();
         (st.run)().map_err(|e| format!("stage '{}' failed: {e}", st.name))?;
         manifest.insert(st.name.into(), stage_key(st, version, program)?);

@@ -253,7 +253,7 @@ pub fn render(inputs: &ReportInputs, out: &Path, quick: bool, timings: &[StageTi
     writeln!(w, "\n## 6. Reinforcement learning (Python)\n").unwrap();
     match &inputs.rl_summary {
         Some(t) => writeln!(w, "{t}").unwrap(),
-        None => writeln!(w, "Not run here: `python -m synergrasp.experiments.ablate --timesteps N --seeds K --out {}/rl` trains PPO in each action space and writes `rl/summary.md`, which this report then includes.", out.display()).unwrap(),
+        None => writeln!(w, "Not run (`synergrasp reproduce --rl-budget none`): without it, the reproduction trains PPO in each action space (`python -m synergrasp.experiments.ablate ... --out {}/rl`) and this section includes its `rl/summary.md`.", out.display()).unwrap(),
     }
     r
 }

@@ -8,7 +8,8 @@ Usage::
 Each (action mode, space, seed) run is one :func:`synergrasp.train.train` (PPO, torch threads 1)
 into ``OUT/runs/<mode>/<space>/seed<s>/`` (its ``episodes.csv``, ``eval.json``, ``model.zip``,
 ``policy.safetensors`` ...). A run whose ``run.json`` and ``eval.json`` already hold the same
-arguments is not trained again (``--force`` retrains). With ``--prior``, the human prior of each
+arguments and is newer than the model files it used is not trained again (``--force``
+retrains). With ``--prior``, the human prior of each
 space (the zero action in residual mode: the grasp type's GMR mean) is evaluated on the same
 evaluation episodes into ``OUT/prior/<space>.json``. With ``--rust-bin BIN``, each run's exported
 policy is run by ``BIN rollout --policy mlp:...`` on the same episodes, and its outcomes are
@@ -195,8 +196,24 @@ def _plain_args(targs: argparse.Namespace) -> dict[str, Any]:
     return json.loads(json.dumps({k: (str(v) if isinstance(v, Path) else v) for k, v in vars(targs).items()}))
 
 
+#: The EnvConfig fields that name model files: a run is stale once one of them is newer.
+_MODEL_FIELDS = ("static_model", "dynamic_model", "dynamic_temporal")
+
+
+def _newer_than_models(path: Path, kwargs: dict[str, Any]) -> bool:
+    """Whether ``path`` was written after every model file that ``kwargs`` names (a model made
+    again, e.g. by ``synergrasp reproduce``, under the same name makes the results stale)."""
+    written = path.stat().st_mtime
+    for key in _MODEL_FIELDS:
+        model = kwargs.get(key)
+        if model and Path(model).is_file() and Path(model).stat().st_mtime > written:
+            return False
+    return True
+
+
 def _done(folder: Path, targs: argparse.Namespace) -> dict[str, Any] | None:
-    """The run's ``eval.json`` when the folder holds a finished run with the same arguments."""
+    """The run's ``eval.json`` when the folder holds a finished run with the same arguments,
+    written after the model files it used."""
     try:
         run = json.loads((folder / "run.json").read_text())
         result = json.loads((folder / "eval.json").read_text())
@@ -205,6 +222,8 @@ def _done(folder: Path, targs: argparse.Namespace) -> dict[str, Any] | None:
     if not (folder / "episodes.csv").is_file():
         return None
     if _comparable(run.get("args", {})) != _comparable(_plain_args(targs)):
+        return None
+    if not _newer_than_models(folder / "eval.json", train_mod.env_kwargs(targs)):
         return None
     return result
 
@@ -232,7 +251,8 @@ def evaluate_prior(args: argparse.Namespace, space: str) -> dict[str, Any]:
     path = args.out / "prior" / f"{space}.json"
     try:
         cached = json.loads(path.read_text())
-        if cached.get("env_kwargs") == json.loads(json.dumps(kwargs)) and cached.get("episodes") == args.eval_episodes and cached.get("seed") == args.eval_seed and not args.force:
+        same = cached.get("env_kwargs") == json.loads(json.dumps(kwargs)) and cached.get("episodes") == args.eval_episodes and cached.get("seed") == args.eval_seed
+        if same and not args.force and _newer_than_models(path, kwargs):
             return cached
     except (OSError, ValueError):
         pass
