@@ -86,6 +86,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(afforded_pairs, m)?)?;
     quality::register(m)?;
     m.add_function(wrap_pyfunction!(evaluation::evaluate_json, m)?)?;
+    m.add_function(wrap_pyfunction!(evaluation::import_glove_json, m)?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     // the shipped assets this module embeds, in the checkout it was built from: no command writes there
     m.add("SHIPPED_ASSETS_DIR", concat!(env!("CARGO_MANIFEST_DIR"), "/../env/assets"))?;

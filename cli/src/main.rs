@@ -10,6 +10,7 @@ mod cmd_calibrate;
 mod cmd_check;
 mod cmd_demos;
 mod cmd_evaluate;
+mod cmd_import;
 mod cmd_list;
 mod cmd_quality;
 mod cmd_reproduce;
@@ -76,6 +77,11 @@ enum Cmd {
     /// Train the dynamic synergies (the paper's LSTM autoencoder) on a data set; progress bar,
     /// then the reconstruction RMSE per split and the grasp-type separation as JSON.
     TrainDynamic(cmd_train_dynamic::TrainDynamicArgs),
+    /// Import real (glove) recordings: CSV files and their manifest, cut from first contact to
+    /// stable grasp, resampled to 46 steps and normalised, into a data set (.npz).
+    Import(cmd_import::ImportArgs),
+    /// Write a data set's grasps as recordings in the format `synergrasp import` reads.
+    ExportCsv(cmd_import::ExportCsvArgs),
     /// Run a policy on the environment for a number of episodes; success rate, return,
     /// epsilon, force, length and speed, as a table or JSON.
     Rollout(cmd_rollout::RolloutArgs),
@@ -113,6 +119,8 @@ fn main() -> ExitCode {
         Cmd::Demos(args) => cmd_demos::run(&args),
         Cmd::Evaluate(args) => cmd_evaluate::run(&args),
         Cmd::TrainDynamic(args) => cmd_train_dynamic::run(&args),
+        Cmd::Import(args) => cmd_import::run_import(&args),
+        Cmd::ExportCsv(args) => cmd_import::run_export(&args),
         Cmd::Rollout(args) => cmd_rollout::run(&args),
         Cmd::Bench(args) => cmd_bench::run(&args),
         Cmd::Ablate(args) => cmd_ablate::run_cmd(&args),

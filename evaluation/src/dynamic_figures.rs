@@ -5,7 +5,7 @@ use std::path::Path;
 use synergrasp_synergies::dynamic::temporal::final_latents;
 use synergrasp_synergies::dynamic::{DynamicModel, DynamicTemporal, LATENT};
 use synergrasp_synergies::gmm::{GmmConfig, SampleConfig};
-use synergrasp_synergies::metrics::separation_accuracy;
+use synergrasp_synergies::metrics::{held_out_accuracy, separation_accuracy};
 use synergrasp_synergies::pca::pattern_rmse;
 use synergrasp_synergies::{Dataset, Pattern};
 
@@ -44,7 +44,10 @@ pub fn dynamic_report(ds: &Dataset, model: &DynamicModel) -> Result<DynamicRepor
     let test: Vec<f64> = model.split.test.iter().map(|&i| rmse[i]).collect();
     let test_patterns: Vec<Pattern> = model.split.test.iter().map(|&i| ds.forces[i]).collect();
     let (rmse_n_test, rmse_n_all) = (mean(&test), mean(&rmse));
-    let sep = separation_accuracy(&final_latents(model, &ds.forces), LATENT, &ds.grasp_type).map_err(|e| e.to_string())?;
+    let latents = final_latents(model, &ds.forces);
+    let sep = separation_accuracy(&latents, LATENT, &ds.grasp_type).map_err(|e| e.to_string())?;
+    let fit: Vec<usize> = model.split.train.iter().chain(&model.split.val).copied().collect();
+    let sep_test = held_out_accuracy(&latents, LATENT, &ds.grasp_type, &fit, &model.split.test).ok();
     Ok(DynamicReport {
         latent: LATENT,
         epochs_trained: model.epochs_trained,
@@ -58,6 +61,7 @@ pub fn dynamic_report(ds: &Dataset, model: &DynamicModel) -> Result<DynamicRepor
         num_grasps: ds.len(),
         max_force_n: ds.max_force_n,
         separation_accuracy: sep,
+        separation_accuracy_test: sep_test,
         dataset_hash: model.dataset_hash.clone(),
         tensors_sha256: model.tensors_sha256(),
         per_type: per_type(ds, &rmse),

@@ -3,7 +3,7 @@
 //! for the plots ([`Evaluation::save_plots`]).
 use std::path::{Path, PathBuf};
 
-use synergrasp_synergies::dynamic::{DynamicModel, DynamicTemporal};
+use synergrasp_synergies::dynamic::{DynamicConfig, DynamicModel, DynamicTemporal, Split};
 use synergrasp_synergies::{DEFAULT_K, Dataset, Pattern, StaticConfig, StaticModel};
 
 use crate::contacts::contacts_report;
@@ -55,7 +55,15 @@ pub fn evaluate(ds: &Dataset, data: &Path, cfg: &EvaluateConfig) -> Result<Evalu
         Some(p) => Some(load_dynamic(p, cfg.dynamic_temporal.as_deref(), ds, data, &model.dataset_hash)?),
         None => None,
     };
-    let static_ = static_report(ds, &model)?;
+    // the held-out figures use the dynamic model's test split, or the one it would be trained with
+    let split = match &dynamic {
+        Some((m, _)) => m.split.clone(),
+        None => {
+            let d = DynamicConfig::default();
+            Split::stratified(ds, d.train_fraction, d.val_fraction, d.split_seed).map_err(|e| e.to_string())?
+        }
+    };
+    let static_ = static_report(ds, &model, &split)?;
     let recording = recording_report(ds, &scfg)?;
     let pair_means = pair_means_report(ds, scfg.k)?;
     let dynamic_fig = match &dynamic {

@@ -46,7 +46,16 @@
 //!
 //! `separation_accuracy`: leave-one-out nearest-centroid accuracy of the grasp type from the
 //! final state ([`synergrasp_synergies::metrics::separation_accuracy`]): static, the final
-//! frame's k synergies; dynamic, the final latent mean.
+//! frame's k synergies; dynamic, the final latent mean. The dynamic model was trained with a
+//! contrastive loss on the type labels of its training grasps, so its leave-one-out figure scores
+//! mostly its own training data: the held-out figures are `dynamic.separation_accuracy_test`
+//! (its test split) against `static.separation_accuracy_test` (unsupervised synergies, the same
+//! test grasps) and `static.separation_accuracy_lda_test` (a supervised static baseline: LDA on
+//! the static synergies with the same labels; [`synergrasp_synergies::metrics::lda_accuracy`]).
+//!
+//! Also in `static`: `rmse_n_by_k` / `rmse_pct_by_k` (k = 1..=12) and `rmse_n_leave_object_out`
+//! / `rmse_pct_leave_object_out` (each grasp reproduced by a PCA fitted without its object: how
+//! the synergies carry over to an object they were not fitted on).
 use std::collections::BTreeMap;
 
 use serde::{Deserialize, Serialize};
@@ -108,6 +117,32 @@ pub struct StaticReport {
     /// Per (object, grasp type) pair, keyed `"<object>/<grasp type>"` (sorted; an object id
     /// outside `synergrasp list objects` is named `object_<id>`).
     pub per_pair: BTreeMap<String, PairError>,
+    /// Mean grasp RMSE (N) with k = 1..=12 synergies (index k - 1), the PCA fitted to all grasps.
+    #[serde(default)]
+    pub rmse_n_by_k: Vec<f64>,
+    /// 100 rmse_n_by_k / max_force_n.
+    #[serde(default)]
+    pub rmse_pct_by_k: Vec<f64>,
+    /// Mean grasp RMSE (N) with k synergies, each grasp reproduced by a PCA fitted without its
+    /// object's grasps (leave one object out); None with one object.
+    #[serde(default)]
+    pub rmse_n_leave_object_out: Option<f64>,
+    /// 100 rmse_n_leave_object_out / max_force_n.
+    #[serde(default)]
+    pub rmse_pct_leave_object_out: Option<f64>,
+    /// Test grasps of the held-out separation figures (the dynamic model's test split, or the
+    /// default stratified 80/10/10 split).
+    #[serde(default)]
+    pub separation_num_test: usize,
+    /// Nearest-centroid accuracy of the grasp type on the test grasps, from the final frame's k
+    /// synergies of a PCA fitted to the training and validation grasps, centroids from those
+    /// (unsupervised synergies; held out).
+    #[serde(default)]
+    pub separation_accuracy_test: Option<f64>,
+    /// The supervised static baseline: linear discriminant analysis of the same final-frame
+    /// synergies, trained on the training and validation grasps' types, scored on the test grasps.
+    #[serde(default)]
+    pub separation_accuracy_lda_test: Option<f64>,
 }
 
 /// The dynamic model's figures.
@@ -137,6 +172,11 @@ pub struct DynamicReport {
     pub max_force_n: f64,
     /// Leave-one-out nearest-centroid accuracy of the grasp type from the final latent mean.
     pub separation_accuracy: f64,
+    /// Nearest-centroid accuracy of the grasp type on the model's test grasps, centroids of the
+    /// final latent means of its training and validation grasps (held out; the model was trained
+    /// with the type labels on those).
+    #[serde(default)]
+    pub separation_accuracy_test: Option<f64>,
     /// [`synergrasp_synergies::Dataset::content_hash`] of the data set (the model's training data).
     pub dataset_hash: String,
     /// [`synergrasp_synergies::dynamic::DynamicModel::tensors_sha256`]: the weights evaluated.

@@ -2,7 +2,9 @@
 //! type and per (object, grasp type) pair, explained variance, grasp-type separation.
 use std::collections::BTreeMap;
 
-use synergrasp_synergies::metrics::separation_accuracy;
+use synergrasp_synergies::dynamic::Split;
+use synergrasp_synergies::metrics::{held_out_accuracy, lda_accuracy, separation_accuracy};
+use synergrasp_synergies::pca::{Pca, pattern_rmse};
 use synergrasp_synergies::taxonomy::grasp_by_feix_id;
 use synergrasp_synergies::{Dataset, NUM_STEPS, StaticModel};
 
@@ -52,8 +54,51 @@ pub fn per_pair(ds: &Dataset, rmse_n: &[f64]) -> BTreeMap<String, PairError> {
         .collect()
 }
 
-/// The static model's figures on `ds`.
-pub fn static_report(ds: &Dataset, model: &StaticModel) -> Result<StaticReport, String> {
+/// The largest k of `rmse_n_by_k`.
+pub const MAX_K_REPORTED: usize = 12;
+
+/// Mean grasp RMSE (N) of the grasps `score` reproduced through `pca`.
+fn mean_rmse_n(ds: &Dataset, pca: &Pca, score: &[usize]) -> f64 {
+    mean(&score.iter().map(|&i| pattern_rmse(&ds.forces[i], &pca.reconstruct(&ds.forces[i])) * ds.max_force_n).collect::<Vec<_>>())
+}
+
+/// A PCA with `k` synergies fitted to the frames of the grasps `fit`.
+fn fit_on(ds: &Dataset, fit: &[usize], k: usize) -> Result<Pca, String> {
+    Pca::fit(fit.iter().flat_map(|&i| ds.forces[i].iter()), k).map_err(|e| e.to_string())
+}
+
+/// The final frames' `k` synergy coordinates of every grasp, row-major `[N, k]`.
+fn final_synergies(ds: &Dataset, pca: &Pca) -> Vec<f64> {
+    let mut s = vec![0.0f32; pca.k()];
+    ds.forces
+        .iter()
+        .flat_map(|p| {
+            pca.encode_into(&p[NUM_STEPS - 1], &mut s);
+            s.iter().map(|&v| v as f64).collect::<Vec<_>>()
+        })
+        .collect()
+}
+
+/// Each grasp reproduced by a PCA with `k` synergies fitted without its object's grasps: the
+/// mean grasp RMSE (N), None with fewer than two objects.
+fn leave_object_out_rmse_n(ds: &Dataset, k: usize) -> Result<Option<f64>, String> {
+    let mut objects: Vec<usize> = ds.object_id.clone();
+    objects.sort_unstable();
+    objects.dedup();
+    if objects.len() < 2 {
+        return Ok(None);
+    }
+    let mut rmse = Vec::with_capacity(ds.len());
+    for o in objects {
+        let (held, rest): (Vec<usize>, Vec<usize>) = (0..ds.len()).partition(|&i| ds.object_id[i] == o);
+        let pca = fit_on(ds, &rest, k)?;
+        rmse.extend(held.iter().map(|&i| pattern_rmse(&ds.forces[i], &pca.reconstruct(&ds.forces[i])) * ds.max_force_n));
+    }
+    Ok(Some(mean(&rmse)))
+}
+
+/// The static model's figures on `ds`; the held-out separation figures on `split`'s test grasps.
+pub fn static_report(ds: &Dataset, model: &StaticModel, split: &Split) -> Result<StaticReport, String> {
     let rmse: Vec<f64> = ds.forces.iter().map(|p| model.reproduction_rmse_n(p)).collect();
     let k = model.k();
     let mut s = vec![0.0f32; k];
@@ -66,6 +111,18 @@ pub fn static_report(ds: &Dataset, model: &StaticModel) -> Result<StaticReport, 
         })
         .collect();
     let rmse_n = mean(&rmse);
+    let all: Vec<usize> = (0..ds.len()).collect();
+    let full = fit_on(ds, &all, MAX_K_REPORTED)?;
+    let rmse_n_by_k = (1..=MAX_K_REPORTED).map(|kk| full.with_k(kk).map(|p| mean_rmse_n(ds, &p, &all)).map_err(|e| e.to_string())).collect::<Result<Vec<_>, _>>()?;
+    let leave_object_out = leave_object_out_rmse_n(ds, k)?;
+    // held out: synergies and classifiers from the training and validation grasps only
+    let fit: Vec<usize> = split.train.iter().chain(&split.val).copied().collect();
+    let (sep_test, lda_test) = if split.test.is_empty() || fit.len() < 2 {
+        (None, None)
+    } else {
+        let feats = final_synergies(ds, &fit_on(ds, &fit, k)?);
+        (held_out_accuracy(&feats, k, &ds.grasp_type, &fit, &split.test).ok(), lda_accuracy(&feats, k, &ds.grasp_type, &fit, &split.test).ok())
+    };
     Ok(StaticReport {
         k,
         rmse_n,
@@ -79,5 +136,59 @@ pub fn static_report(ds: &Dataset, model: &StaticModel) -> Result<StaticReport, 
         dataset_hash: model.dataset_hash.clone(),
         per_type: per_type(ds, &rmse),
         per_pair: per_pair(ds, &rmse),
+        rmse_pct_by_k: rmse_n_by_k.iter().map(|r| 100.0 * r / ds.max_force_n).collect(),
+        rmse_n_by_k,
+        rmse_n_leave_object_out: leave_object_out,
+        rmse_pct_leave_object_out: leave_object_out.map(|r| 100.0 * r / ds.max_force_n),
+        separation_num_test: split.test.len(),
+        separation_accuracy_test: sep_test,
+        separation_accuracy_lda_test: lda_test,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use synergrasp_synergies::{NUM_CHANNELS, StaticConfig};
+
+    use super::*;
+
+    /// Grasps of two types on two objects: type 9 presses channels 0..6, type 2 channels 6..12,
+    /// object 0 at a level of 0.3 to 0.5, object 1 adds channels 12..18; rising over the window.
+    fn data() -> Dataset {
+        let mut ds = Dataset::new(30.0);
+        for i in 0..40 {
+            let (feix, object) = ([9u8, 2][i % 2], (i / 2) % 2);
+            let level = 0.3 + 0.2 * ((i * 7) % 10) as f32 / 10.0;
+            let mut p = [[0.0f32; NUM_CHANNELS]; NUM_STEPS];
+            for (t, fr) in p.iter_mut().enumerate() {
+                let rise = t as f32 / (NUM_STEPS - 1) as f32;
+                for (c, v) in fr.iter_mut().enumerate() {
+                    let on = if feix == 9 { c < 6 } else { (6..12).contains(&c) } || (object == 1 && c >= 12);
+                    *v = if on { level * rise * (1.0 + 0.05 * ((c + i) % 3) as f32) } else { 0.0 };
+                }
+            }
+            ds.forces.push(p);
+            ds.grasp_type.push(feix);
+            ds.object_id.push(object);
+        }
+        ds
+    }
+
+    #[test]
+    fn held_out_figures_fall_with_k_miss_a_left_out_subspace_and_separate_distinct_types() {
+        let ds = data();
+        let (model, _) = StaticModel::fit(&ds, &StaticConfig { k: 4, ..StaticConfig::default() }).unwrap();
+        let split = Split::stratified(&ds, 0.8, 0.1, 0).unwrap();
+        let r = static_report(&ds, &model, &split).unwrap();
+        assert_eq!(r.rmse_n_by_k.len(), MAX_K_REPORTED);
+        assert!(r.rmse_n_by_k.windows(2).all(|w| w[1] <= w[0] + 1e-9), "{:?}", r.rmse_n_by_k);
+        assert!((r.rmse_n_by_k[3] - r.rmse_n).abs() < 1e-6, "k = 4 from the 12-synergy fit is the model's: {} vs {}", r.rmse_n_by_k[3], r.rmse_n);
+        assert!((r.rmse_pct_by_k[0] - 100.0 * r.rmse_n_by_k[0] / 30.0).abs() < 1e-9);
+        // object 1's channels 12..18 vary in no grasp of object 0: left out, they are not reproduced
+        let out = r.rmse_n_leave_object_out.unwrap();
+        assert!(out > 2.0 * r.rmse_n, "leave-object-out {out} N vs in-sample {} N", r.rmse_n);
+        assert_eq!(r.separation_num_test, split.test.len());
+        assert_eq!(r.separation_accuracy_test, Some(1.0));
+        assert_eq!(r.separation_accuracy_lda_test, Some(1.0));
+    }
 }

@@ -17,15 +17,21 @@
 //! - the grasp [t0, t1] is resampled to 46 equally spaced times by linear interpolation of each
 //!   channel, and divided by the data set's `max_force_n` (given, or the largest resampled force of
 //!   all files imported together).
+//!
+//! **Folder.** A recording folder ([`import_folder`]) holds the CSV files and `manifest.csv`: a
+//! header row `file,grasp_type,object`, then one row per grasp: the CSV's name relative to the
+//! folder, the grasp type (a name of `synergrasp list grasps` or its Feix id) and the object (a
+//! name of `synergrasp list objects` or its index). [`write_folder`] writes a data set's grasps in
+//! this format (the sample in `docs/glove-sample/` was made so from simulated grasps).
 
 use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 
-use crate::channels::{NUM_CHANNELS, channel_index};
+use crate::channels::{CHANNELS, NUM_CHANNELS, channel_index};
 use crate::dataset::{Dataset, NUM_OBJECTS, NUM_STEPS};
 use crate::error::{Result, SynergiesError};
-use crate::taxonomy::grasp_by_feix_id;
+use crate::taxonomy::{grasp_by_feix_id, grasp_by_name};
 
 /// The rules for cutting a recording; see the module docs.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -247,4 +253,100 @@ pub fn import_files(files: &[RawGrasp], cfg: &ImportConfig, max_force_n: Option<
     }
     ds.duration_s = Some(durations);
     Ok(ds)
+}
+
+/// The name of a recording folder's manifest.
+pub const MANIFEST: &str = "manifest.csv";
+
+/// Reads `dir`'s manifest ([`MANIFEST`], see the module docs). `object_index` resolves an object
+/// name to its index (a number is taken as the index).
+pub fn read_manifest(dir: &Path, object_index: &dyn Fn(&str) -> Option<usize>) -> Result<Vec<RawGrasp>> {
+    let path = dir.join(MANIFEST);
+    let text = std::fs::read_to_string(&path).map_err(|e| SynergiesError::io(&path, e))?;
+    let mut grasps = Vec::new();
+    let mut header = true;
+    for (ln, line) in text.lines().enumerate() {
+        let (ln, line) = (ln + 1, line.trim());
+        if line.is_empty() || line.starts_with('#') {
+            continue;
+        }
+        let fields: Vec<&str> = line.split(',').map(str::trim).collect();
+        if header {
+            header = false;
+            if fields != ["file", "grasp_type", "object"] {
+                return Err(rec_err(&path, Some(ln), format!("header `{line}`; expected `file,grasp_type,object`")));
+            }
+            continue;
+        }
+        let [file, grasp, object] = fields[..] else {
+            return Err(rec_err(&path, Some(ln), format!("{} fields; expected file,grasp_type,object", fields.len())));
+        };
+        let feix_id = match grasp.parse::<u8>() {
+            Ok(id) => id,
+            Err(_) => grasp_by_name(grasp).map(|g| g.feix_id).ok_or_else(|| rec_err(&path, Some(ln), format!("unknown grasp type `{grasp}` (a name of `synergrasp list grasps` or a Feix id)")))?,
+        };
+        let object_id = match object.parse::<usize>() {
+            Ok(i) => i,
+            Err(_) => object_index(object).ok_or_else(|| rec_err(&path, Some(ln), format!("unknown object `{object}` (a name of `synergrasp list objects` or an index)")))?,
+        };
+        grasps.push(RawGrasp { path: dir.join(file), feix_id, object_id });
+    }
+    if grasps.is_empty() {
+        return Err(rec_err(&path, None, "no grasp listed".into()));
+    }
+    Ok(grasps)
+}
+
+/// Imports the grasps of a recording folder (its manifest, then [`import_files`]).
+pub fn import_folder(dir: &Path, cfg: &ImportConfig, max_force_n: Option<f64>, object_index: &dyn Fn(&str) -> Option<usize>) -> Result<Dataset> {
+    import_files(&read_manifest(dir, object_index)?, cfg, max_force_n)
+}
+
+/// Writes a recording as CSV in the importer's format: a header `time_s,<the 18 channel names>`,
+/// then one row per sample (times in s, forces in N; shortest round-trip decimals).
+pub fn write_csv(path: &Path, time_s: &[f64], forces_n: &[[f64; NUM_CHANNELS]]) -> Result<()> {
+    use std::fmt::Write as _;
+    let mut text = String::from("time_s");
+    for c in &CHANNELS {
+        text.push(',');
+        text.push_str(c.name);
+    }
+    text.push('\n');
+    for (t, f) in time_s.iter().zip(forces_n) {
+        write!(text, "{t}").expect("to a String");
+        for v in f {
+            write!(text, ",{v}").expect("to a String");
+        }
+        text.push('\n');
+    }
+    std::fs::write(path, text).map_err(|e| SynergiesError::io(path, e))
+}
+
+/// Forces written by [`write_folder`] are rounded to this (N): 0.1 mN, finer than a glove resolves.
+pub const WRITE_FORCE_RESOLUTION_N: f64 = 1e-4;
+/// Times written by [`write_folder`] are rounded to this (s).
+pub const WRITE_TIME_RESOLUTION_S: f64 = 1e-6;
+
+/// Writes grasps `indices` of `ds` as a recording folder into `dir` (created; files of the same
+/// names are replaced): `grasp_<i>.csv` with the grasp's 46 frames in newtons, sample k at
+/// k / 45 of its `duration_s` (1 s where the data set has none), rounded to
+/// [`WRITE_FORCE_RESOLUTION_N`] and [`WRITE_TIME_RESOLUTION_S`], and the manifest naming each
+/// object by `object_name`.
+pub fn write_folder(ds: &Dataset, indices: &[usize], dir: &Path, object_name: &dyn Fn(usize) -> String) -> Result<()> {
+    std::fs::create_dir_all(dir).map_err(|e| SynergiesError::io(dir, e))?;
+    let mut manifest = String::from("file,grasp_type,object\n");
+    for &i in indices {
+        let pattern = ds.forces.get(i).ok_or_else(|| SynergiesError::invalid("indices", format!("grasp {i} is out of range 0..{}", ds.len())))?;
+        let duration = ds.duration_s.as_ref().map_or(1.0, |d| d[i]);
+        // dividing by a power of ten gives the double nearest the decimal, which prints short
+        let round = |v: f64, step: f64| (v / step).round() / (1.0 / step).round();
+        let time_s: Vec<f64> = (0..NUM_STEPS).map(|k| round(duration * k as f64 / (NUM_STEPS - 1) as f64, WRITE_TIME_RESOLUTION_S)).collect();
+        let forces_n: Vec<[f64; NUM_CHANNELS]> = pattern.iter().map(|fr| fr.map(|v| round(v as f64 * ds.max_force_n, WRITE_FORCE_RESOLUTION_N))).collect();
+        let file = format!("grasp_{i}.csv");
+        write_csv(&dir.join(&file), &time_s, &forces_n)?;
+        let grasp = grasp_by_feix_id(ds.grasp_type[i]).map_or_else(|| ds.grasp_type[i].to_string(), |g| g.name.to_string());
+        manifest.push_str(&format!("{file},{grasp},{}\n", object_name(ds.object_id[i])));
+    }
+    let path = dir.join(MANIFEST);
+    std::fs::write(&path, manifest).map_err(|e| SynergiesError::io(&path, e))
 }

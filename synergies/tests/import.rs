@@ -7,7 +7,7 @@ mod common;
 use common::temp_path;
 use synergrasp_synergies::NUM_CHANNELS;
 use synergrasp_synergies::channels::channel_names;
-use synergrasp_synergies::import::{ImportConfig, RawGrasp, cut, import_files, parse_csv, read_csv};
+use synergrasp_synergies::import::{ImportConfig, MANIFEST, RawGrasp, cut, import_files, import_folder, parse_csv, read_csv, read_manifest, write_folder, WRITE_FORCE_RESOLUTION_N};
 
 /// Channel shares of the total force (sum 1).
 fn shares() -> [f64; NUM_CHANNELS] {
@@ -181,4 +181,67 @@ fn bad_recordings_are_errors_with_file_and_line() {
     assert!(e.contains(missing.to_str().unwrap()), "{e}");
     let e = import_files(&[RawGrasp { path: missing.clone(), feix_id: 99, object_id: 0 }], &cfg, None).unwrap_err().to_string();
     assert!(e.contains("99"), "{e}");
+}
+
+/// A data set written as a recording folder reads back to the written resolution (0.1 mN),
+/// and its manifest names each grasp's type and object.
+#[test]
+fn a_folder_written_from_a_data_set_reads_back_to_its_resolution_and_imports() {
+    let mut ds = synergrasp_synergies::Dataset::new(40.0);
+    for (g, feix) in [(0usize, 9u8), (1, 2)] {
+        let mut p = [[0.0f32; NUM_CHANNELS]; 46];
+        for (k, fr) in p.iter_mut().enumerate() {
+            for (c, v) in fr.iter_mut().enumerate() {
+                *v = (ramp(k as f64 / 45.0) * (1.0 + c as f64) / 60.0) as f32 * (1.0 + g as f32) / 4.0;
+            }
+        }
+        ds.forces.push(p);
+        ds.grasp_type.push(feix);
+        ds.object_id.push(3 + g);
+    }
+    ds.duration_s = Some(vec![0.9, 1.8]);
+    let dir = temp_path("folder");
+    let names = ["marker", "card", "can", "mug", "apple"];
+    write_folder(&ds, &[0, 1], &dir, &|i| names[i].to_string()).unwrap();
+    let manifest = std::fs::read_to_string(dir.join(MANIFEST)).unwrap();
+    assert_eq!(manifest, "file,grasp_type,object\ngrasp_0.csv,palmar_pinch,mug\ngrasp_1.csv,small_diameter,apple\n");
+    let rec = read_csv(dir.join("grasp_1.csv")).unwrap();
+    assert_eq!(rec.time_s.len(), 46);
+    assert_eq!(rec.time_s[45], 1.8);
+    for k in 0..46 {
+        for c in 0..NUM_CHANNELS {
+            let written = ds.forces[1][k][c] as f64 * 40.0;
+            assert!((rec.forces_n[k][c] - written).abs() <= WRITE_FORCE_RESOLUTION_N / 2.0 + 1e-12, "sample {k}, channel {c}: {} vs {written}", rec.forces_n[k][c]);
+        }
+    }
+    let index = |name: &str| names.iter().position(|n| *n == name);
+    let grasps = read_manifest(&dir, &index).unwrap();
+    assert_eq!(grasps.iter().map(|g| (g.feix_id, g.object_id)).collect::<Vec<_>>(), [(9, 3), (2, 4)]);
+    let imported = import_folder(&dir, &ImportConfig::default(), Some(40.0), &index).unwrap();
+    assert_eq!((imported.len(), imported.grasp_type.clone(), imported.object_id.clone()), (2, vec![9, 2], vec![3, 4]));
+}
+
+#[test]
+fn bad_manifests_are_errors_with_file_line_and_what_is_valid() {
+    let index = |name: &str| (name == "can").then_some(2);
+    let write = |text: &str| {
+        let dir = temp_path("manifest");
+        std::fs::create_dir_all(&dir).unwrap();
+        std::fs::write(dir.join(MANIFEST), text).unwrap();
+        dir
+    };
+    for (text, wanted) in [
+        ("file,type,object\n", "line 1: header"),
+        ("file,grasp_type,object\na.csv,tripod\n", "line 2: 2 fields"),
+        ("file,grasp_type,object\na.csv,tripodd,can\n", "unknown grasp type `tripodd`"),
+        ("file,grasp_type,object\na.csv,tripod,cann\n", "unknown object `cann`"),
+        ("file,grasp_type,object\n", "no grasp listed"),
+    ] {
+        let e = read_manifest(&write(text), &index).unwrap_err().to_string();
+        assert!(e.contains(MANIFEST) && e.contains(wanted), "{text:?}: {e}");
+    }
+    let ok = read_manifest(&write("# a comment\nfile,grasp_type,object\na.csv,14,can\nb.csv,tripod,2\n"), &index).unwrap();
+    assert_eq!(ok.iter().map(|g| (g.feix_id, g.object_id)).collect::<Vec<_>>(), [(14, 2), (14, 2)]);
+    let e = read_manifest(&temp_path("nowhere"), &index).unwrap_err().to_string();
+    assert!(e.contains("nowhere"), "{e}");
 }

@@ -14,6 +14,8 @@
   epsilon, exact cones, force closure, Simox's epsilon), the Rust library the environment uses.
 - :mod:`synergrasp.evaluation`: the evaluation of a demonstration data set (the paper's figures),
   as ``synergrasp evaluate`` computes it.
+- :func:`import_glove` (:mod:`synergrasp.glove`): real glove recordings (CSV files and their
+  manifest) to a data set, as ``synergrasp import`` does.
 - :func:`mujoco_warnings`: MuJoCo's warnings, which importing synergrasp collects instead of
   letting MuJoCo print each one and append it to ``MUJOCO_LOG.TXT`` in the working directory.
 
@@ -57,6 +59,7 @@ from .errors import (
 )
 from .vector import GraspVectorEnv
 from . import evaluation
+from .glove import import_glove
 
 if TYPE_CHECKING:
     from .sb3 import SynergraspVecEnv
@@ -90,6 +93,7 @@ __all__ = [
     "GraspVectorEnv",
     "SynergraspVecEnv",
     "make_vec",
+    "import_glove",
     "SynergraspError",
     "UnknownObjectError",
     "UnknownGraspError",

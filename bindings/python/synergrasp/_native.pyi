@@ -76,6 +76,18 @@ def evaluate_json(
     """``synergrasp evaluate --out`` JSON of a data set, GIL released; ValueError on bad inputs
     (see ``synergrasp.evaluation.evaluate``)."""
 
+def import_glove_json(
+    csv_dir: str,
+    out: str,
+    max_force_n: float | None,
+    contact_threshold_n: float,
+    stable_tolerance: float,
+    stable_window_s: float,
+    plateau_window_s: float,
+) -> str:
+    """Imports a recording folder into ``out``; the summary as JSON, GIL released; ValueError on
+    bad inputs (see ``synergrasp.glove.import_glove``)."""
+
 class Env:
     """One Rust ``GraspEnv``."""
 

@@ -116,18 +116,49 @@ pub fn render(inputs: &ReportInputs, out: &Path, quick: bool, timings: &[StageTi
     writeln!(w, "| dynamic reproduction RMSE, all grasps | 0.61 N (1.88 %) | {:.3} N ({:.2} %) |", dyf(|d| d.rmse_n_all), dyf(|d| d.rmse_pct_all)).unwrap();
     writeln!(w, "| PCA components for 95 % of the variance | 8 | {} |", st.components_95).unwrap();
     writeln!(w, "| grasp-type separation (leave-one-out nearest centroid), static / dynamic | dynamic separates better | {:.3} / {:.3} |", st.separation_accuracy, dyf(|d| d.separation_accuracy)).unwrap();
+    let opt = |v: Option<f64>| v.map_or("-".to_string(), |x| format!("{x:.3}"));
+    writeln!(
+        w,
+        "| separation on {} held-out test grasps: static nearest centroid / static LDA (supervised, same labels) / dynamic | - | {} / {} / {} |",
+        st.separation_num_test,
+        opt(st.separation_accuracy_test),
+        opt(st.separation_accuracy_lda_test),
+        opt(dy.and_then(|d| d.separation_accuracy_test))
+    )
+    .unwrap();
+    if let (Some(n), Some(p)) = (st.rmse_n_leave_object_out, st.rmse_pct_leave_object_out) {
+        writeln!(w, "| static RMSE, k = {}, each object left out of the PCA fit | - | {n:.3} N ({p:.2} %) |", st.k).unwrap();
+    }
+    if !st.rmse_n_by_k.is_empty() {
+        let cells = |v: &[f64], d: usize| v.iter().map(|x| format!("{x:.d$}")).collect::<Vec<_>>().join(" | ");
+        let ks = (1..=st.rmse_n_by_k.len()).map(|k| k.to_string()).collect::<Vec<_>>().join(" | ");
+        let rule = vec!["---"; st.rmse_n_by_k.len() + 1].join("|");
+        writeln!(w, "
+Static reproduction RMSE by the number of synergies k (all grasps):
+
+| k | {ks} |
+|{rule}|
+| N | {} |
+| % of F_max | {} |", cells(&st.rmse_n_by_k, 3), cells(&st.rmse_pct_by_k, 2)).unwrap();
+    }
     writeln!(w, "\nPer grasp type (the paper's Fig. 8), RMSE in % of F_max:\n\n| grasp type | grasps | static | dynamic |\n|---|---|---|---|").unwrap();
     for (g, v) in &st.per_type {
         let d = dy.and_then(|d| d.per_type.get(g)).map_or(f64::NAN, |x| x.rmse_pct);
         writeln!(w, "| {g} | {} | {:.2} | {d:.2} |", v.n, v.rmse_pct).unwrap();
     }
-    let (sep_s, sep_d) = (st.separation_accuracy, dyf(|d| d.separation_accuracy));
+    let separation = match (dy.and_then(|d| d.separation_accuracy_test), st.separation_accuracy_lda_test, st.separation_accuracy_test) {
+        (Some(d), Some(lda), Some(nc)) => format!(
+            "On held-out grasps the dynamic space, trained with the type labels, separates the grasp types {} the supervised static baseline (LDA, {d:.3} vs {lda:.3}) and {} the unsupervised static synergies ({nc:.3}); the leave-one-out figures score mostly training grasps",
+            if d > lda { "better than" } else { "no better than" },
+            if d > nc { "better than" } else { "no better than" }
+        ),
+        _ => "The held-out separation figures need a test split".to_string(),
+    };
     writeln!(
         w,
-        "\nPercentages are of this data set's F_max. The demonstrations are simulated (a scripted, human-like strategy on this hand, recorded from its touch sensors), not the paper's glove recordings, and {} of the paper's 16 grasp types hold in this world; the errors are therefore not expected to match the paper's to the digit. {} components explain 95 % of the variance (the paper: 8), and the dynamic space separates the grasp types {} the static one ({sep_d:.3} vs {sep_s:.3}){}.\n",
+        "\nPercentages are of this data set's F_max. The demonstrations are simulated (a scripted, human-like strategy on this hand, recorded from its touch sensors), not the paper's glove recordings, and {} of the paper's 16 grasp types hold in this world; the errors are therefore not expected to match the paper's to the digit. {} components explain 95 % of the variance (the paper: 8). {separation}{}.\n",
         st.per_type.len(),
         st.components_95,
-        if sep_d > sep_s { "better than" } else { "less well than" },
         if quick { "; in quick mode the dynamic model is far from trained" } else { "" }
     )
     .unwrap();
