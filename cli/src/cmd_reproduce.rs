@@ -40,16 +40,31 @@ pub struct ReproduceArgs {
     #[arg(long)]
     pub update_readme: Option<PathBuf>,
     /// The RL ablation's budget: `default` fits the main job on a 2-core machine (18 PPO runs of
-    /// 10,240 timesteps: raw, static-8 and dynamic, absolute and residual, 3 seeds; about 17
+    /// 10,240 timesteps: raw, static-8 and dynamic, absolute and residual, 3 seeds; about 25
     /// minutes), `full` runs 100,000 timesteps in raw, static-4, static-8 and dynamic (24 runs,
     /// about 3 hours there), `none` skips the stage. With --quick the default is 2,048 timesteps.
     #[arg(long, value_enum, default_value_t = RlBudget::Default)]
     pub rl_budget: RlBudget,
+    /// Run no stage: write REPORT.md (and --update-readme) again from the folder's results and
+    /// the last run's timings (after a change to the report's text; the figures stay the run's).
+    #[arg(long)]
+    pub report_only: bool,
     /// The Python that runs the RL ablation (it needs the `synergrasp` package, stable-baselines3
     /// and torch, as `scripts/setup` installs them into .venv) [default: .venv/bin/python when it
     /// exists, else python3].
     #[arg(long)]
     pub python: Option<PathBuf>,
+}
+
+/// The last run's stage timings, kept in the folder for `--report-only`.
+const TIMINGS: &str = "timings.json";
+
+/// What `timings.json` holds: the last run's mode, wall time and stages.
+#[derive(serde::Serialize, serde::Deserialize)]
+struct RunTimings {
+    quick: bool,
+    wall_s: f64,
+    stages: Vec<synergrasp_evaluation::report::StageTiming>,
 }
 
 /// The RL ablation's budget (`synergrasp reproduce --rl-budget`).
@@ -163,6 +178,8 @@ fn reproduce(args: &ReproduceArgs) -> Result<(), String> {
         std::fs::write(&rl_env, &rl_text).map_err(|e| format!("cannot write {}: {e}", rl_env.display()))?;
     }
     let exe = std::env::current_exe().map_err(|e| format!("cannot find this program's path: {e}"))?;
+    // relative to the working folder where it lies in it: the report's command lines stay portable
+    let exe = std::env::current_dir().ok().and_then(|d| exe.strip_prefix(&d).ok().map(PathBuf::from)).unwrap_or(exe);
     let rl_args: Option<Vec<std::ffi::OsString>> = rl_arguments(args.rl_budget, args.quick).map(|a| {
         let mut v: Vec<std::ffi::OsString> = a.into_iter().map(Into::into).collect();
         v.extend(["--env-config".into(), rl_env.clone().into(), "--rust-bin".into(), exe.clone().into(), "--out".into(), p("rl").into()]);
@@ -213,10 +230,19 @@ fn reproduce(args: &ReproduceArgs) -> Result<(), String> {
             || run_rl(&py, rl),
         ));
     }
-    let total = Instant::now();
-    let timings = run_stages(out, &mut stages, args.force, env!("CARGO_PKG_VERSION"), Some(exe.as_path()), err)?;
-    drop(stages);
-    let report = report::write(out, args.quick, &timings, total.elapsed().as_secs_f64())?;
+    let run = if args.report_only {
+        let path = p(TIMINGS);
+        let text = std::fs::read_to_string(&path).map_err(|e| format!("--report-only: cannot read {} ({e}); run `synergrasp reproduce --out {}` first", path.display(), out.display()))?;
+        serde_json::from_str::<RunTimings>(&text).map_err(|e| format!("--report-only: {}: {e}", path.display()))?
+    } else {
+        let total = Instant::now();
+        let stages = run_stages(out, &mut stages, args.force, env!("CARGO_PKG_VERSION"), Some(exe.as_path()), err)?;
+        let run = RunTimings { quick: args.quick, wall_s: total.elapsed().as_secs_f64(), stages };
+        let path = p(TIMINGS);
+        std::fs::write(&path, serde_json::to_string_pretty(&run).expect("plain values") + "\n").map_err(|e| format!("cannot write {}: {e}", path.display()))?;
+        run
+    };
+    let report = report::write(out, run.quick, &run.stages, run.wall_s)?;
     if let Some(readme) = &args.update_readme {
         report::update_readme(readme, &report)?;
         eprintln!("results written into {}", readme.display());

@@ -17,7 +17,7 @@ pub use inputs::{ReportInputs, WorldCheckPair, load_json};
 pub use readme::{README_BEGIN, README_END, readme_section, splice_readme, update_readme};
 
 /// One stage's line of the report's timing table.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct StageTiming {
     /// The stage's name.
     pub name: String,
@@ -146,11 +146,21 @@ Static reproduction RMSE by the number of synergies k (all grasps):
         let d = dy.and_then(|d| d.per_type.get(g)).map_or(f64::NAN, |x| x.rmse_pct);
         writeln!(w, "| {g} | {} | {:.2} | {d:.2} |", v.n, v.rmse_pct).unwrap();
     }
+    // two accuracies on n test grasps differ beyond chance when their gap exceeds the root sum of
+    // their binomial 95 % half-widths
+    let n_test = st.separation_num_test.max(1) as f64;
+    let half = |p: f64| 1.96 * (p * (1.0 - p) / n_test).sqrt();
+    let versus = |a: f64, b: f64| {
+        let spread = (half(a).powi(2) + half(b).powi(2)).sqrt();
+        if a - b > spread { "better than" } else if b - a > spread { "less well than" } else { "within chance of" }
+    };
     let separation = match (dy.and_then(|d| d.separation_accuracy_test), st.separation_accuracy_lda_test, st.separation_accuracy_test) {
         (Some(d), Some(lda), Some(nc)) => format!(
-            "On held-out grasps the dynamic space, trained with the type labels, separates the grasp types {} the supervised static baseline (LDA, {d:.3} vs {lda:.3}) and {} the unsupervised static synergies ({nc:.3}); the leave-one-out figures score mostly training grasps",
-            if d > lda { "better than" } else { "no better than" },
-            if d > nc { "better than" } else { "no better than" }
+            "On the {} held-out test grasps the dynamic space, trained with the type labels, separates the grasp types {} the supervised static baseline (LDA, {d:.3} vs {lda:.3}) and {} the unsupervised static synergies ({nc:.3}); \"within chance\": a gap below the root sum of the two binomial 95 % half-widths (about {:.2} here). The leave-one-out figures score mostly grasps the dynamic model was trained on",
+            st.separation_num_test,
+            versus(d, lda),
+            versus(d, nc),
+            (half(d).powi(2) + half(nc).powi(2)).sqrt()
         ),
         _ => "The held-out separation figures need a test split".to_string(),
     };
