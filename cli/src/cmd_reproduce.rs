@@ -140,6 +140,9 @@ fn stage<'a>(name: &'static str, command: &[&dyn AsRef<std::ffi::OsStr>], inputs
 }
 
 fn reproduce(args: &ReproduceArgs) -> Result<(), String> {
+    if args.report_only {
+        return report_only(args);
+    }
     let out = &args.out;
     // the folder is reproduce's own (its stages.json says so): it replaces its stages' outputs
     // there; any other non-empty folder is refused
@@ -230,25 +233,31 @@ fn reproduce(args: &ReproduceArgs) -> Result<(), String> {
             || run_rl(&py, rl),
         ));
     }
-    let run = if args.report_only {
-        let path = p(TIMINGS);
-        let text = std::fs::read_to_string(&path).map_err(|e| format!("--report-only: cannot read {} ({e}); run `synergrasp reproduce --out {}` first", path.display(), out.display()))?;
-        serde_json::from_str::<RunTimings>(&text).map_err(|e| format!("--report-only: {}: {e}", path.display()))?
-    } else {
-        let total = Instant::now();
-        let stages = run_stages(out, &mut stages, args.force, env!("CARGO_PKG_VERSION"), Some(exe.as_path()), err)?;
-        let run = RunTimings { quick: args.quick, wall_s: total.elapsed().as_secs_f64(), stages };
-        let path = p(TIMINGS);
-        std::fs::write(&path, serde_json::to_string_pretty(&run).expect("plain values") + "\n").map_err(|e| format!("cannot write {}: {e}", path.display()))?;
-        run
-    };
-    let report = report::write(out, run.quick, &run.stages, run.wall_s)?;
+    let total = Instant::now();
+    let stages = run_stages(out, &mut stages, args.force, env!("CARGO_PKG_VERSION"), Some(exe.as_path()), err)?;
+    let run = RunTimings { quick: args.quick, wall_s: total.elapsed().as_secs_f64(), stages };
+    let path = p(TIMINGS);
+    std::fs::write(&path, serde_json::to_string_pretty(&run).expect("plain values") + "\n").map_err(|e| format!("cannot write {}: {e}", path.display()))?;
+    write_report(args, &run)
+}
+
+/// REPORT.md (and `--update-readme`) from the folder's results and `run`'s timings.
+fn write_report(args: &ReproduceArgs, run: &RunTimings) -> Result<(), String> {
+    let report = report::write(&args.out, run.quick, &run.stages, run.wall_s)?;
     if let Some(readme) = &args.update_readme {
         report::update_readme(readme, &report)?;
         eprintln!("results written into {}", readme.display());
     }
     println!("{}", report.display());
     Ok(())
+}
+
+/// `--report-only`: the report from the last run's timings; nothing else is read or written.
+fn report_only(args: &ReproduceArgs) -> Result<(), String> {
+    let path = args.out.join(TIMINGS);
+    let text = std::fs::read_to_string(&path).map_err(|e| format!("--report-only: cannot read {} ({e}); run `synergrasp reproduce --out {}` first", path.display(), args.out.display()))?;
+    let run = serde_json::from_str::<RunTimings>(&text).map_err(|e| format!("--report-only: {}: {e}", path.display()))?;
+    write_report(args, &run)
 }
 
 #[cfg(test)]
@@ -271,6 +280,16 @@ mod tests {
             assert_eq!(value(&a, "--action-modes").as_deref(), Some("absolute,residual"));
             assert!(a.contains(&"--prior".to_string()));
         }
+    }
+
+    #[test]
+    fn report_only_without_a_run_is_an_error_that_writes_nothing() {
+        let out = std::env::temp_dir().join(format!("synergrasp-report-only-{}", std::process::id()));
+        std::fs::create_dir_all(&out).unwrap();
+        let args = ReproduceArgs { out: out.clone(), quick: false, force: false, update_readme: None, rl_budget: RlBudget::None, report_only: true, python: None };
+        let e = reproduce(&args).unwrap_err();
+        assert!(e.contains("timings.json") && e.contains("first"), "{e}");
+        assert_eq!(std::fs::read_dir(&out).unwrap().count(), 0, "nothing written");
     }
 
     #[test]
