@@ -67,8 +67,7 @@ struct Built {
 
 /// The scenes built so far in this process, one entry per (hand, object). Building a scene (two
 /// compilations and an IK solve per pre-shape) costs far more than copying its model, and a
-/// VecEnv builds every scene once per environment: `make_vec(16)` on all scenes took 13.1 s
-/// without the cache, 4.0 s with it (each scene built once), 0.03 s once they are built.
+/// VecEnv builds every scene once per environment (figures: `docs/decisions/scene-cache.md`).
 fn built(hand: &HandSpec, object: &ObjectSpec) -> Result<Arc<Built>> {
     type Cache = std::sync::Mutex<Vec<(HandSpec, &'static str, Arc<Built>)>>;
     static CACHE: std::sync::OnceLock<Cache> = std::sync::OnceLock::new();

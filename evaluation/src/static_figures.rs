@@ -57,9 +57,9 @@ pub fn per_pair(ds: &Dataset, rmse_n: &[f64]) -> BTreeMap<String, PairError> {
 /// The largest k of `rmse_n_by_k`.
 pub const MAX_K_REPORTED: usize = 12;
 
-/// Mean grasp RMSE (N) of the grasps `score` reproduced through `pca`.
-fn mean_rmse_n(ds: &Dataset, pca: &Pca, score: &[usize]) -> f64 {
-    mean(&score.iter().map(|&i| pattern_rmse(&ds.forces[i], &pca.reconstruct(&ds.forces[i])) * ds.max_force_n).collect::<Vec<_>>())
+/// RMSE (N) of grasp `i` reproduced through `pca`.
+fn grasp_rmse_n(ds: &Dataset, pca: &Pca, i: usize) -> f64 {
+    pattern_rmse(&ds.forces[i], &pca.reconstruct(&ds.forces[i])) * ds.max_force_n
 }
 
 /// A PCA with `k` synergies fitted to the frames of the grasps `fit`.
@@ -92,7 +92,7 @@ fn leave_object_out_rmse_n(ds: &Dataset, k: usize) -> Result<Option<f64>, String
     for o in objects {
         let (held, rest): (Vec<usize>, Vec<usize>) = (0..ds.len()).partition(|&i| ds.object_id[i] == o);
         let pca = fit_on(ds, &rest, k)?;
-        rmse.extend(held.iter().map(|&i| pattern_rmse(&ds.forces[i], &pca.reconstruct(&ds.forces[i])) * ds.max_force_n));
+        rmse.extend(held.iter().map(|&i| grasp_rmse_n(ds, &pca, i)));
     }
     Ok(Some(mean(&rmse)))
 }
@@ -101,19 +101,13 @@ fn leave_object_out_rmse_n(ds: &Dataset, k: usize) -> Result<Option<f64>, String
 pub fn static_report(ds: &Dataset, model: &StaticModel, split: &Split) -> Result<StaticReport, String> {
     let rmse: Vec<f64> = ds.forces.iter().map(|p| model.reproduction_rmse_n(p)).collect();
     let k = model.k();
-    let mut s = vec![0.0f32; k];
-    let finals: Vec<f64> = ds
-        .forces
-        .iter()
-        .flat_map(|p| {
-            model.pca.encode_into(&p[NUM_STEPS - 1], &mut s);
-            s.iter().map(|&v| v as f64).collect::<Vec<_>>()
-        })
-        .collect();
+    let finals = final_synergies(ds, &model.pca);
     let rmse_n = mean(&rmse);
     let all: Vec<usize> = (0..ds.len()).collect();
     let full = fit_on(ds, &all, MAX_K_REPORTED)?;
-    let rmse_n_by_k = (1..=MAX_K_REPORTED).map(|kk| full.with_k(kk).map(|p| mean_rmse_n(ds, &p, &all)).map_err(|e| e.to_string())).collect::<Result<Vec<_>, _>>()?;
+    let rmse_n_by_k = (1..=MAX_K_REPORTED)
+        .map(|kk| full.with_k(kk).map(|p| mean(&all.iter().map(|&i| grasp_rmse_n(ds, &p, i)).collect::<Vec<_>>())).map_err(|e| e.to_string()))
+        .collect::<Result<Vec<_>, _>>()?;
     let leave_object_out = leave_object_out_rmse_n(ds, k)?;
     // held out: synergies and classifiers from the training and validation grasps only
     let fit: Vec<usize> = split.train.iter().chain(&split.val).copied().collect();

@@ -133,13 +133,7 @@ pub fn render(inputs: &ReportInputs, out: &Path, quick: bool, timings: &[StageTi
         let cells = |v: &[f64], d: usize| v.iter().map(|x| format!("{x:.d$}")).collect::<Vec<_>>().join(" | ");
         let ks = (1..=st.rmse_n_by_k.len()).map(|k| k.to_string()).collect::<Vec<_>>().join(" | ");
         let rule = vec!["---"; st.rmse_n_by_k.len() + 1].join("|");
-        writeln!(w, "
-Static reproduction RMSE by the number of synergies k (all grasps):
-
-| k | {ks} |
-|{rule}|
-| N | {} |
-| % of F_max | {} |", cells(&st.rmse_n_by_k, 3), cells(&st.rmse_pct_by_k, 2)).unwrap();
+        writeln!(w, "\nStatic reproduction RMSE by the number of synergies k (all grasps):\n\n| k | {ks} |\n|{rule}|\n| N | {} |\n| % of F_max | {} |", cells(&st.rmse_n_by_k, 3), cells(&st.rmse_pct_by_k, 2)).unwrap();
     }
     writeln!(w, "\nPer grasp type (the paper's Fig. 8), RMSE in % of F_max:\n\n| grasp type | grasps | static | dynamic |\n|---|---|---|---|").unwrap();
     for (g, v) in &st.per_type {

@@ -341,14 +341,11 @@ def mean_ci(values: list[float]) -> tuple[float, float | None]:
 
 
 def wilson(successes: int, n: int) -> tuple[float, float]:
-    """The 95 % Wilson score interval of a rate of ``successes`` in ``n`` trials."""
-    if n == 0:
-        return float("nan"), float("nan")
-    z = 1.96
-    p = successes / n
-    centre = (p + z * z / (2 * n)) / (1 + z * z / n)
-    half = z * math.sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / (1 + z * z / n)
-    return centre - half, centre + half
+    """The 95 % Wilson score interval of a rate of ``successes`` in ``n`` trials (scipy's)."""
+    from scipy.stats import binomtest
+
+    ci = binomtest(successes, n).proportion_ci(confidence_level=0.95, method="wilson")
+    return float(ci.low), float(ci.high)
 
 
 def band(rows: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -546,10 +543,6 @@ def run_ablation(args: argparse.Namespace) -> dict[str, Any]:
         raise SystemExit("--seeds, --timesteps, --num-envs and --bins must be positive")
     if args.eval_episodes <= 0:
         raise SystemExit("--eval-episodes must be positive (the table reports the final evaluation)")
-    if isinstance(args.spaces, str):
-        args.spaces = _spaces(args.spaces)
-    if isinstance(args.action_modes, str):
-        args.action_modes = _modes(args.action_modes)
     if args.rust_bin is not None and not args.rust_bin.is_file():
         raise SystemExit(f"--rust-bin {args.rust_bin}: no such file (the synergrasp executable, e.g. target/release/synergrasp)")
     out: Path = args.out
@@ -603,9 +596,8 @@ def run_ablation(args: argparse.Namespace) -> dict[str, Any]:
                 secs.append(r["train_seconds"])
                 rates.append(r["timesteps_per_s"])
                 steps.append(r["timesteps"])
-                with warnings.catch_warnings():
-                    warnings.simplefilter("ignore", RuntimeWarning)
-                    speeds.append(float(np.nanmean(c["hold_rate"])) if np.isfinite(c["hold_rate"]).any() else 0.0)
+                finite = [h for h in c["hold_rate"] if math.isfinite(h)]
+                speeds.append(float(np.mean(finite)) if finite else 0.0)
             hm, hc = mean_ci(holds)
             rm, rc = mean_ci(rets)
             sm, sc = mean_ci(speeds)
