@@ -134,12 +134,18 @@ pub struct EnvConfig {
     /// The object counts as dropped, and the episode terminates, when after the lift's start it
     /// moved more than this from its place in the palm (m, default 0.03).
     pub drop_distance_m: f64,
-    /// Range [lo, hi] of the object's mass scale, drawn uniformly per episode (default [0.8, 1.2]).
+    /// Range [lo, hi] of the object's mass scale, drawn uniformly per episode (default
+    /// [0.5, 2.0]: an everyday object from half to twice its nominal load, as a container from
+    /// nearly empty to full; docs/decisions/task-randomisation.md). A size scale s multiplies
+    /// the mass again by s^3.
     pub mass_scale_range: [f64; 2],
-    /// Range of the object's size scale (default [1.0, 1.0]: off). The pre-shapes are calibrated
-    /// for the nominal size: beyond a few per cent the fingers start inside a larger object.
+    /// Range of the object's size scale, about its origin on the table (default [0.9, 1.1]).
+    /// The pre-shapes are calibrated for the nominal size; an enlarged object would start inside
+    /// the hand, so the reset opens the hand out of it ([`crate::World::open_out_of_object`]).
     pub size_scale_range: [f64; 2],
-    /// Range of the object's friction scale (default [0.9, 1.1]).
+    /// Range of the object's friction scale (default [0.5, 1.5]: the sliding friction from half
+    /// to one and a half times the nominal skin-object value, a factor of three, as between
+    /// slippery and rough surfaces in human precision-grip studies).
     pub friction_scale_range: [f64; 2],
     /// Half width of the uniform noise on the starting hand pose (default 0.01): each finger
     /// joint +-reset_noise_scale rad (pads +-reset_noise_scale x 0.1 m), the hand's position
@@ -173,9 +179,9 @@ impl Default for EnvConfig {
             effort_weight: 0.5,
             drop_weight: 10.0,
             drop_distance_m: 0.03,
-            mass_scale_range: [0.8, 1.2],
-            size_scale_range: [1.0, 1.0],
-            friction_scale_range: [0.9, 1.1],
+            mass_scale_range: DEFAULT_MASS_SCALE_RANGE,
+            size_scale_range: DEFAULT_SIZE_SCALE_RANGE,
+            friction_scale_range: DEFAULT_FRICTION_SCALE_RANGE,
             reset_noise_scale: 0.01,
             static_model: None,
             dynamic_model: None,
@@ -183,6 +189,13 @@ impl Default for EnvConfig {
         }
     }
 }
+
+/// The default task's object mass scale range (docs/decisions/task-randomisation.md).
+pub const DEFAULT_MASS_SCALE_RANGE: [f64; 2] = [0.5, 2.0];
+/// The default task's object size scale range.
+pub const DEFAULT_SIZE_SCALE_RANGE: [f64; 2] = [0.9, 1.1];
+/// The default task's object friction scale range.
+pub const DEFAULT_FRICTION_SCALE_RANGE: [f64; 2] = [0.5, 1.5];
 
 /// Reward v1's quality weight: with it the quality term is the larger part of the return of a
 /// grasp that holds well (docs/decisions/reward.md).

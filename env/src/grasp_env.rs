@@ -11,6 +11,7 @@ use crate::config::{EnvConfig, RewardVersion};
 use crate::episode::Protocol;
 use crate::error::{EnvError, Result};
 use crate::hand::HandSpec;
+use crate::preshape::IK_PENETRATION_M;
 use crate::models::SynergyModels;
 use crate::contacts::{HandContact, object_contacts};
 use crate::stage_timing::{StageTimes, timed};
@@ -450,6 +451,9 @@ impl GraspEnv {
         w.data.reset_keyframe(s.keyframe).expect("keyframe index checked at construction");
         w.keep_object_lowest(slot.lowest_z[s.keyframe], scales[1]);
         w.jitter_hand_pose(&slot.joints, noise, &mut self.rng);
+        if scales[1] > 1.0 {
+            w.open_out_of_object(&slot.joints, IK_PENETRATION_M, &mut slot.jac, &mut slot.step);
+        }
         w.data.forward();
         slot.run.restart(w, s.grasp);
         self.actions.reset();

@@ -5,6 +5,15 @@ use mujoco_rs::prelude::*;
 
 use crate::world::World;
 
+/// The most rounds [`World::open_out_of_object`] takes; each removes the linearised depth of
+/// every contact, so two or three suffice for the few millimetres a size scale adds.
+pub const OPEN_OUT_ITERATIONS: usize = 8;
+
+/// How [`World::open_out_of_object`] shares a step between the joints and the hand's
+/// translation: one radian of a joint counts as much as this translation (m), about a phalanx's
+/// length, so a fingertip inside the object opens its finger and a palm inside moves the hand.
+pub const OPEN_OUT_SHIFT_LEVER_M: f64 = 0.03;
+
 /// A hand joint that the starting-pose noise moves ([`World::jitter_hand_pose`]).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct HandJoint {
@@ -117,6 +126,81 @@ impl World {
             let z = &mut self.data.qpos_mut()[self.ids.object_root_qpos + 2];
             *z = lowest + size * (*z - lowest);
         }
+    }
+
+    /// Opens the hand out of an object that the episode's size scale enlarged: the pre-shapes
+    /// keep their clearance for the nominal size, so a larger object can start around or inside
+    /// the fingers. While a hand geom is more than `max_depth` (m) inside the object (at most
+    /// [`OPEN_OUT_ITERATIONS`] rounds), each such contact moves the hand's joints `joints` by the
+    /// least-norm step that takes its point out along the contact normal to `max_depth`
+    /// (Jacobian transpose, one row per contact), within their ranges. The hand's translation,
+    /// with its mount, is part of that step, weighted by [`OPEN_OUT_SHIFT_LEVER_M`]: a contact
+    /// that the joints can hardly move (on the palm) moves the hand instead. The posture servos'
+    /// targets follow their joints, so the wider posture is held. `jac` is a 3 x nv buffer.
+    /// Returns the rounds taken (0: nothing was inside). The caller runs `forward` afterwards.
+    pub fn open_out_of_object(&mut self, joints: &[HandJoint], max_depth: f64, jac: &mut [f64], step: &mut [f64]) -> usize {
+        use mujoco_rs::mujoco_c::mj_jac;
+        let nv = self.model().ffi().nv as usize;
+        assert!(jac.len() >= 3 * nv && step.len() >= nv, "open_out_of_object: buffers of 3 x nv and nv values");
+        for round in 0..OPEN_OUT_ITERATIONS {
+            self.data.fwd_position();
+            step[..nv].iter_mut().for_each(|v| *v = 0.0);
+            let mut shift = [0.0f64; 3];
+            let mut inside = false;
+            let geom_body = self.model().geom_bodyid();
+            for c in self.data.contact() {
+                let (g1, g2) = (c.geom[0] as usize, c.geom[1] as usize);
+                let (hand, dir_sign) = match (self.ids.object_geoms.contains(&g1), self.ids.object_geoms.contains(&g2)) {
+                    (false, true) => (g1, -1.0),
+                    (true, false) => (g2, 1.0),
+                    _ => continue,
+                };
+                let body = geom_body[hand] as usize;
+                if c.dist >= -max_depth || !self.ids.hand_bodies.contains(&body) {
+                    continue;
+                }
+                inside = true;
+                // the frame's normal points from geom 1 to geom 2: out of the object is -n for
+                // the hand as geom 1, +n as geom 2
+                let dir: [f64; 3] = std::array::from_fn(|a| dir_sign * c.frame[a]);
+                let depth = -max_depth - c.dist;
+                let (m, d) = (self.model().ffi() as *const _, self.data.ffi() as *const _ as *mut _);
+                // SAFETY: jac has 3 x nv entries; mj_jac only reads the data's kinematics.
+                unsafe { mj_jac(m, d, jac.as_mut_ptr(), std::ptr::null_mut(), &c.pos, body as i32) };
+                // the least-norm step of the joints and the weighted translation w t (moving the
+                // point by g_j per unit of joint j and by w per unit of t along dir)
+                let w = OPEN_OUT_SHIFT_LEVER_M;
+                let mut norm2 = w * w;
+                for j in joints {
+                    let g = (0..3).map(|a| jac[a * nv + j.dof] * dir[a]).sum::<f64>();
+                    norm2 += g * g;
+                }
+                for j in joints {
+                    let g = (0..3).map(|a| jac[a * nv + j.dof] * dir[a]).sum::<f64>();
+                    step[j.dof] += depth * g / norm2;
+                }
+                for a in 0..3 {
+                    shift[a] += depth * w * w / norm2 * dir[a];
+                }
+            }
+            if !inside {
+                return round;
+            }
+            for j in joints {
+                let v = &mut self.data.qpos_mut()[j.qpos];
+                *v = (*v + step[j.dof]).clamp(j.range[0], j.range[1]);
+            }
+            let root = self.ids.hand_root_qpos;
+            for a in 0..3 {
+                self.data.qpos_mut()[root + a] += shift[a];
+                self.data.mocap_pos_mut()[0][a] += shift[a];
+            }
+            for s in &self.ids.posture {
+                let q = self.data.qpos()[s.qpos];
+                self.data.ctrl_mut()[s.actuator] = q;
+            }
+        }
+        OPEN_OUT_ITERATIONS
     }
 
     /// Uniform noise on the starting hand pose: each joint of `joints` moves by up to +-`noise`

@@ -25,6 +25,9 @@ pub(crate) struct WorldSlot {
     /// The object's lowest point (world z) in each keyframe, nominal size.
     pub(crate) lowest_z: Vec<f64>,
     pub(crate) run: GraspRun,
+    /// Work buffers of [`World::open_out_of_object`]: a 3 x nv Jacobian and an nv step.
+    pub(crate) jac: Vec<f64>,
+    pub(crate) step: Vec<f64>,
 }
 
 impl WorldSlot {
@@ -48,7 +51,8 @@ impl WorldSlot {
         // every reset takes its scenario's grasp type; until then the first pre-shape's
         let first = crate::world::find_grasp(&world.keyframes[0].name)?;
         let run = GraspRun::from_here(&world, first, protocol);
-        Ok(WorldSlot { world, spare, nominal, joints, object_dof, lowest_z, run })
+        let nv = world.model().ffi().nv as usize;
+        Ok(WorldSlot { world, spare, nominal, joints, object_dof, lowest_z, run, jac: vec![0.0; 3 * nv], step: vec![0.0; nv] })
     }
 
     /// Sets the object's mass, size and friction to the nominal values times `[mass, size,

@@ -121,7 +121,7 @@ class EnvView:
 
             self._renderer = SceneRenderer(*self._render_args)
         info = self._native.current_infos()[self.index]
-        return self._renderer.render((info["object"], info["grasp_type"]), self.scene_xml, self.qpos(), self.mocap_pos(), self.mocap_quat())
+        return self._renderer.render((info["object"], info["grasp_type"]), self.scene_xml, self.qpos(), self.mocap_pos(), self.mocap_quat(), float(info["object_scales"][1]))
 
     def close(self) -> None:
         """Frees the renderer."""

@@ -14,8 +14,8 @@ The OpenGL backend is ``MUJOCO_GL`` where the caller set it; otherwise the first
 llvmpipe without one) and ``osmesa`` (Mesa on the CPU; ``scripts/setup`` installs it). The one
 found is kept for the rest of the process.
 
-Object randomisation of size (``size_scale_range``, off by default) changes the Rust model's
-geoms; the frame shows the nominal size.
+Object randomisation of size (``size_scale_range``) changes the Rust model's geoms: each frame
+request carries the episode's size scale, and the renderer scales the object's geoms likewise.
 """
 
 from __future__ import annotations
@@ -163,8 +163,9 @@ class SceneRenderer:
         """The ``MUJOCO_GL`` backend of the renderer process, once it has started."""
         return None if self._proc is None else self._proc.backend
 
-    def render(self, key: Any, scene_xml: Callable[[], str], qpos: np.ndarray, mocap_pos: np.ndarray, mocap_quat: np.ndarray) -> np.ndarray:
-        """An RGB frame, shape (height, width, 3), uint8, of the state given.
+    def render(self, key: Any, scene_xml: Callable[[], str], qpos: np.ndarray, mocap_pos: np.ndarray, mocap_quat: np.ndarray, size_scale: float = 1.0) -> np.ndarray:
+        """An RGB frame, shape (height, width, 3), uint8, of the state given, the object's geoms
+        scaled by ``size_scale`` about its origin (as the environment's size randomisation does).
 
         Raises:
             RenderError: no backend renders here, or the renderer process failed (a later call
@@ -176,7 +177,7 @@ class SceneRenderer:
             self._proc = _start(self.width, self.height)
             self._sent.clear()
         xml = None if key in self._sent else scene_xml()
-        request = ("frame", key, xml, np.asarray(qpos, np.float64), np.asarray(mocap_pos, np.float64), np.asarray(mocap_quat, np.float64), self.camera)
+        request = ("frame", key, xml, np.asarray(qpos, np.float64), np.asarray(mocap_pos, np.float64), np.asarray(mocap_quat, np.float64), self.camera, float(size_scale))
         try:
             pixels = self._proc.request(request, FRAME_TIMEOUT_S)
         except RenderError:

@@ -10,9 +10,10 @@ Protocol, on stdin and stdout: each message is a 4-byte little-endian length and
 Requests are tuples; every request gets one reply, ``("ok", value)`` or ``("error", message)``:
 
 - ``("init", width, height)``: makes an OpenGL context of that size; replies the backend's name.
-- ``("frame", key, xml_or_None, qpos, mocap_pos, mocap_quat, camera)``: the scene ``key``
-  (compiled from ``xml`` the first time the key is seen) in that state; replies the RGB frame's
-  bytes, ``height * width * 3`` uint8.
+- ``("frame", key, xml_or_None, qpos, mocap_pos, mocap_quat, camera, size_scale)``: the scene
+  ``key`` (compiled from ``xml`` the first time the key is seen) in that state, the geoms of the
+  body ``object`` scaled by ``size_scale`` about its origin; replies the RGB frame's bytes,
+  ``height * width * 3`` uint8.
 - ``("close",)``: frees the contexts and exits; end of input does the same.
 """
 
@@ -89,18 +90,24 @@ class _Worker:
         self.renderer = self.mj.Renderer(model, height=self.height, width=self.width)
         self.key = key
 
-    def frame(self, key, xml, qpos, mocap_pos, mocap_quat, camera):
+    def frame(self, key, xml, qpos, mocap_pos, mocap_quat, camera, size_scale):
         mj = self.mj
         if key not in self.scenes:
             if xml is None:
                 raise RuntimeError(f"scene {key!r} was never sent")
             model = mj.MjModel.from_xml_string(xml)
-            self.scenes[key] = (model, mj.MjData(model))
-        model, data = self.scenes[key]
+            body = mj.mj_name2id(model, mj.mjtObj.mjOBJ_BODY, "object")
+            geoms = [g for g in range(model.ngeom) if model.geom_bodyid[g] == body]
+            nominal = (model.geom_size[geoms].copy(), model.geom_pos[geoms].copy(), model.geom_rbound[geoms].copy())
+            self.scenes[key] = (model, mj.MjData(model), geoms, nominal)
+        model, data, geoms, (size, pos, rbound) = self.scenes[key]
         if model.nq != len(qpos) or model.nmocap != len(mocap_pos):
             raise RuntimeError(f"the scene's MJCF has nq={model.nq}, nmocap={model.nmocap}; the environment's world has nq={len(qpos)}, nmocap={len(mocap_pos)}")
         if self.key != key:
             self._use(key, model)
+        model.geom_size[geoms] = size * size_scale
+        model.geom_pos[geoms] = pos * size_scale
+        model.geom_rbound[geoms] = rbound * size_scale
         data.qpos[:] = qpos
         data.mocap_pos[:] = mocap_pos
         data.mocap_quat[:] = mocap_quat

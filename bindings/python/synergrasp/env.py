@@ -109,7 +109,9 @@ class GraspEnv(gymnasium.Env[np.ndarray, np.ndarray]):
     A scenario (object, grasp type) is drawn uniformly from the configuration's; the object's
     mass, size and friction are scaled by factors drawn from ``mass_scale_range``,
     ``size_scale_range``, ``friction_scale_range``; the hand takes the grasp type's calibrated
-    pre-shape plus uniform noise (``reset_noise_scale``), one ``mj_forward``, no settling.
+    pre-shape plus uniform noise (``reset_noise_scale``); where an enlarged object would start
+    more than 3 mm inside the hand, the hand's joints (and, for the palm, its position) open out
+    of it along the contact normals; then one ``mj_forward``, no settling.
     ``reset(seed=s)`` re-seeds the environment's generator (ChaCha8 in Rust); ``reset()`` continues
     it; the first reset without a seed draws one from the operating system. The same seed gives
     bitwise the same episode as the Rust ``GraspEnv`` (and the ``synergrasp rollout`` command).
@@ -159,9 +161,9 @@ class GraspEnv(gymnasium.Env[np.ndarray, np.ndarray]):
     | `effort_weight`        | 0.5            | w_effort                                             |
     | `drop_weight`          | 10.0           | w_drop                                               |
     | `drop_distance_m`      | 0.03           | displacement that counts as a drop (m)               |
-    | `mass_scale_range`     | `[0.8, 1.2]`   | object mass scale, uniform per episode               |
-    | `size_scale_range`     | `[1.0, 1.0]`   | object size scale (off)                              |
-    | `friction_scale_range` | `[0.9, 1.1]`   | object friction scale                                |
+    | `mass_scale_range`     | `[0.5, 2.0]`   | object mass scale, uniform per episode               |
+    | `size_scale_range`     | `[0.9, 1.1]`   | object size scale (mass also x size^3)               |
+    | `friction_scale_range` | `[0.5, 1.5]`   | object friction scale                                |
     | `reset_noise_scale`    | 0.01           | starting-pose noise half width (rad; pads and hand position x 0.1 m) |
     | `static_model`         | None           | static synergy model file (None: the shipped one)    |
     | `dynamic_model`        | None           | dynamic synergy model file (None: the shipped one)   |
@@ -283,6 +285,7 @@ class GraspEnv(gymnasium.Env[np.ndarray, np.ndarray]):
             self._native.qpos(),
             self._native.mocap_pos(),
             self._native.mocap_quat(),
+            float(info["object_scales"][1]),
         )
 
     def close(self) -> None:
