@@ -66,6 +66,11 @@ impl WorldSlot {
         let mut own = unsafe { self.world.data.swap_model_unchecked(spare) };
         let m = Arc::get_mut(&mut own).expect("a world's model is owned by its data alone");
         self.nominal.apply(m, self.world.ids.object_body, scales);
+        // the constraint solver's mass-dependent constants (body_invweight0, dof_invweight0, ...)
+        // are the compiled object's: recompute them for the changed one
+        // SAFETY: the data is of the same layout (it holds the spare); mj_setConst only uses it
+        // as scratch, and the reset loads its keyframe afterwards.
+        unsafe { mujoco_rs::mujoco_c::mj_setConst(m.ffi_mut(), self.world.data.ffi_mut()) };
         // SAFETY: as above
         self.spare = Some(unsafe { self.world.data.swap_model_unchecked(own) });
     }
