@@ -1,6 +1,7 @@
-//! The size scale's start: an object that the episode's size scale enlarged does not start
-//! inside the hand (`World::open_out_of_object` at reset), and the step changes nothing where
-//! nothing is inside.
+//! The object's randomisation at reset: an object that the episode's size scale enlarged does
+//! not start inside the hand (`World::open_out_of_object`), the opening step changes nothing where
+//! nothing is inside, and a changed mass keeps the physics stable (the solver's constants are
+//! recomputed).
 use synergrasp_env::preshape::IK_PENETRATION_M;
 use synergrasp_env::{EnvConfig, GraspEnv};
 use synergrasp_synergies::GRASP_TYPES;
@@ -74,4 +75,26 @@ fn opening_out_moves_nothing_where_nothing_is_inside_and_widens_the_posture_wher
     w.data.forward();
     let after = deepest(&env);
     assert!(after <= 0.0005 + 1e-4, "{:.2} mm inside after opening", after * 1e3);
+}
+
+#[test]
+fn a_lighter_or_heavier_object_keeps_the_physics_stable() {
+    // the card (12 g) at 0.6 and 1.5 times its mass, the human prior: with the compiled object's
+    // constants 25 and 37 of 40 such episodes went unstable
+    for mass in [0.6, 1.5] {
+        let cfg = EnvConfig { object: Some("card".into()), mass_scale_range: [mass, mass], size_scale_range: [1.0, 1.0], ..EnvConfig::default() };
+        let mut env = GraspEnv::new(cfg).unwrap();
+        let mut action = vec![0.0f32; env.action_dim()];
+        for seed in 0..12 {
+            env.reset(Some(seed)).unwrap();
+            loop {
+                env.action_map().prior_action(env.grasp_type().index, env.step_index(), &mut action);
+                let s = env.step(&action).unwrap();
+                assert!(!env.info().sim_unstable, "mass x{mass}, seed {seed}: unstable at step {}", env.step_index());
+                if s.terminated || s.truncated {
+                    break;
+                }
+            }
+        }
+    }
 }
