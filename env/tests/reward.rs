@@ -55,6 +55,7 @@ fn scaling_the_contact_forces_of_real_grasps_leaves_the_quality_unchanged() {
             object: Some(object.into()),
             grasp_type: Some(grasp.into()),
             friction_scale_range: [1.0, 1.0],
+            size_scale_range: [1.0, 1.0],
             ..EnvConfig::default()
         };
         let mut env = GraspEnv::new(cfg).unwrap();
