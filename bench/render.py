@@ -28,7 +28,7 @@ frames, sizes = int(sys.argv[1]), [tuple(map(int, s.split("x"))) for s in sys.ar
 out = {}
 for w, h in sizes:
     env = synergrasp.GraspEnv(action_type="static", object="can", grasp_type="large_diameter", render_mode="rgb_array", width=w, height=h,
-                              mass_scale_range=[1, 1], friction_scale_range=[1, 1], reset_noise_scale=0.0)
+                              mass_scale_range=[1, 1], size_scale_range=[1, 1], friction_scale_range=[1, 1], reset_noise_scale=0.0)
     env.reset(seed=0)
     t = time.perf_counter(); env.render(); start = time.perf_counter() - t
     import mujoco  # after synergrasp's renderer started: the direct renderer of the same scene

@@ -42,7 +42,7 @@ os.environ["MUJOCO_GL"] = "disable"
 
 
 def env_kwargs(action_type: str) -> dict:
-    return dict(action_type=action_type, mass_scale_range=[1.0, 1.0], friction_scale_range=[1.0, 1.0])
+    return dict(action_type=action_type, mass_scale_range=[1.0, 1.0], size_scale_range=[1.0, 1.0], friction_scale_range=[1.0, 1.0])
 
 
 def measure_env(action_type: str, episodes: int) -> dict:

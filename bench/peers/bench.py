@@ -50,7 +50,7 @@ from machine import cpu_model  # noqa: E402
 
 #: (suite, gymnasium id, make keywords): the environments timed, in table order.
 ENVS = [
-    ("synergrasp", "synergrasp/Grasp-v1", {"mass_scale_range": [1.0, 1.0], "friction_scale_range": [1.0, 1.0]}),
+    ("synergrasp", "synergrasp/Grasp-v1", {"mass_scale_range": [1.0, 1.0], "size_scale_range": [1.0, 1.0], "friction_scale_range": [1.0, 1.0]}),
     ("MyoSuite", "myoHandObjHoldRandom-v0", {}),
     ("MyoSuite", "myoHandReorient8-v0", {}),
     ("Gymnasium-Robotics (Adroit)", "AdroitHandRelocate-v1", {}),

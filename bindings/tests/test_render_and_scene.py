@@ -27,7 +27,8 @@ def test_scene_xml_is_the_current_scene_with_its_preshape_as_keyframe_0():
 
 
 def test_rgb_array_frames_show_the_lift():
-    env = synergrasp.GraspEnv(action_type="static", object="hammer", grasp_type="small_diameter", render_mode="rgb_array", width=120, height=90)
+    nominal = dict(mass_scale_range=[1, 1], size_scale_range=[1, 1], friction_scale_range=[1, 1])
+    env = synergrasp.GraspEnv(action_type="static", object="hammer", grasp_type="small_diameter", render_mode="rgb_array", width=120, height=90, **nominal)
     env.reset(seed=0)
     first = env.render()
     assert first.shape == (90, 120, 3) and first.dtype == np.uint8
@@ -37,13 +38,34 @@ def test_rgb_array_frames_show_the_lift():
         if term or trunc:
             break
     # the zero action (the static space's centre, the shipped data set's mean pattern) holds the
-    # hammer in a small-diameter wrap (it depends on the shipped models: which pairs it holds is
+    # nominal hammer in a small-diameter wrap (it depends on the shipped models: which pairs it holds is
     # printed by checking each with np.zeros(8) as here)
     assert info["is_success"]
     last = env.render()
     assert np.abs(first.astype(int) - last).mean() > 1  # hand and hammer rose 10 cm
     env.close()
     env.close()  # twice is fine
+
+
+def test_a_frame_shows_the_episode_s_object_size():
+    from synergrasp._render import SceneRenderer
+
+    env = synergrasp.GraspEnv(object="can", grasp_type="large_diameter", size_scale_range=[1, 1])
+    env.reset(seed=0)
+    state = (env.qpos(), env.mocap_pos(), env.mocap_quat())
+    renderer = SceneRenderer(120, 90, None)
+    try:
+        key = ("can", "large_diameter")
+        nominal = renderer.render(key, env.scene_xml, *state)
+        again = renderer.render(key, env.scene_xml, *state, size_scale=1.0)
+        larger = renderer.render(key, env.scene_xml, *state, size_scale=1.3)
+        back = renderer.render(key, env.scene_xml, *state)
+    finally:
+        renderer.close()
+    assert np.array_equal(nominal, again) and np.array_equal(nominal, back)
+    # the can's blue covers more of the frame when it is larger
+    blue = lambda f: int(np.sum((f[..., 2].astype(int) - f[..., 0]) > 60))  # noqa: E731
+    assert blue(larger) > 1.2 * blue(nominal), (blue(larger), blue(nominal))
 
 
 def test_render_without_render_mode_returns_none():
