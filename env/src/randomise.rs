@@ -6,7 +6,7 @@ use mujoco_rs::prelude::*;
 use crate::world::World;
 
 /// The most rounds [`World::open_out_of_object`] takes; each removes the linearised depth of
-/// every contact, so two or three suffice for the few millimetres a size scale adds.
+/// every contact (enough for every pair at size 1.1, env/tests/randomisation.rs).
 pub const OPEN_OUT_ITERATIONS: usize = 8;
 
 /// How [`World::open_out_of_object`] shares a step between the joints and the hand's
