@@ -451,8 +451,10 @@ impl GraspEnv {
         w.data.reset_keyframe(s.keyframe).expect("keyframe index checked at construction");
         w.keep_object_lowest(slot.lowest_z[s.keyframe], scales[1]);
         w.jitter_hand_pose(&slot.joints, noise, &mut self.rng);
+        // only a larger object can start inside the hand; a nominal or smaller one starts as
+        // calibrated (an IK-placed pad may start up to IK_PENETRATION_M inside, plus the noise)
         if scales[1] > 1.0 {
-            w.open_out_of_object(&slot.joints, IK_PENETRATION_M, &mut slot.jac, &mut slot.step);
+            w.open_out_of_object(&slot.joints, IK_PENETRATION_M, &mut slot.open_out);
         }
         w.data.forward();
         slot.run.restart(w, s.grasp);

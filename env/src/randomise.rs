@@ -3,6 +3,7 @@
 
 use mujoco_rs::prelude::*;
 
+use crate::contacts::{HandContact, object_contacts};
 use crate::world::World;
 
 /// The most rounds [`World::open_out_of_object`] takes; each removes the linearised depth of
@@ -13,6 +14,22 @@ pub const OPEN_OUT_ITERATIONS: usize = 8;
 /// translation: one radian of a joint counts as much as this translation (m), about a phalanx's
 /// length, so a fingertip inside the object opens its finger and a palm inside moves the hand.
 pub const OPEN_OUT_SHIFT_LEVER_M: f64 = 0.03;
+
+/// The work buffers of [`World::open_out_of_object`], made once per world.
+pub struct OpenOutBuffers {
+    /// A 3 x nv point Jacobian.
+    jac: Vec<f64>,
+    /// The joints' step, nv values.
+    step: Vec<f64>,
+    contacts: Vec<HandContact>,
+}
+
+impl OpenOutBuffers {
+    /// Buffers for a model of `nv` dofs.
+    pub fn new(nv: usize) -> OpenOutBuffers {
+        OpenOutBuffers { jac: vec![0.0; 3 * nv], step: vec![0.0; nv], contacts: Vec::new() }
+    }
+}
 
 /// A hand joint that the starting-pose noise moves ([`World::jitter_hand_pose`]).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -136,48 +153,38 @@ impl World {
     /// (Jacobian transpose, one row per contact), within their ranges. The hand's translation,
     /// with its mount, is part of that step, weighted by [`OPEN_OUT_SHIFT_LEVER_M`]: a contact
     /// that the joints can hardly move (on the palm) moves the hand instead. The posture servos'
-    /// targets follow their joints, so the wider posture is held. `jac` is a 3 x nv buffer.
-    /// Returns the rounds taken (0: nothing was inside). The caller runs `forward` afterwards.
-    pub fn open_out_of_object(&mut self, joints: &[HandJoint], max_depth: f64, jac: &mut [f64], step: &mut [f64]) -> usize {
+    /// targets follow their joints, so the wider posture is held. Returns the rounds taken (0:
+    /// nothing was inside). The caller runs `forward` afterwards.
+    pub fn open_out_of_object(&mut self, joints: &[HandJoint], max_depth: f64, buf: &mut OpenOutBuffers) -> usize {
         use mujoco_rs::mujoco_c::mj_jac;
         let nv = self.model().ffi().nv as usize;
-        assert!(jac.len() >= 3 * nv && step.len() >= nv, "open_out_of_object: buffers of 3 x nv and nv values");
+        let OpenOutBuffers { jac, step, contacts } = buf;
+        assert!(jac.len() == 3 * nv && step.len() == nv, "open_out_of_object: buffers of another model");
         for round in 0..OPEN_OUT_ITERATIONS {
             self.data.fwd_position();
-            step[..nv].iter_mut().for_each(|v| *v = 0.0);
+            step.iter_mut().for_each(|v| *v = 0.0);
             let mut shift = [0.0f64; 3];
+            object_contacts(&self.data, self.ids.object_body, &self.ids.hand_bodies, contacts);
             let mut inside = false;
-            let geom_body = self.model().geom_bodyid();
-            for c in self.data.contact() {
-                let (g1, g2) = (c.geom[0] as usize, c.geom[1] as usize);
-                let (hand, dir_sign) = match (self.ids.object_geoms.contains(&g1), self.ids.object_geoms.contains(&g2)) {
-                    (false, true) => (g1, -1.0),
-                    (true, false) => (g2, 1.0),
-                    _ => continue,
-                };
-                let body = geom_body[hand] as usize;
-                if c.dist >= -max_depth || !self.ids.hand_bodies.contains(&body) {
+            for h in contacts.iter() {
+                let dist = self.data.contact()[h.index].dist;
+                if dist >= -max_depth {
                     continue;
                 }
                 inside = true;
-                // the frame's normal points from geom 1 to geom 2: out of the object is -n for
-                // the hand as geom 1, +n as geom 2
-                let dir: [f64; 3] = std::array::from_fn(|a| dir_sign * c.frame[a]);
-                let depth = -max_depth - c.dist;
+                // the contact's normal is the direction the hand pushes: out of the object is -n
+                let dir: [f64; 3] = h.contact.normal.map(|v| -v);
+                let depth = -max_depth - dist;
                 let (m, d) = (self.model().ffi() as *const _, self.data.ffi() as *const _ as *mut _);
                 // SAFETY: jac has 3 x nv entries; mj_jac only reads the data's kinematics.
-                unsafe { mj_jac(m, d, jac.as_mut_ptr(), std::ptr::null_mut(), &c.pos, body as i32) };
-                // the least-norm step of the joints and the weighted translation w t (moving the
-                // point by g_j per unit of joint j and by w per unit of t along dir)
+                unsafe { mj_jac(m, d, jac.as_mut_ptr(), std::ptr::null_mut(), &h.contact.position, h.hand_body as i32) };
+                // the least-norm step of the joints and the weighted translation w t: the point
+                // moves along dir by g_j per unit of joint j and by w per unit of t
+                let g = |j: &HandJoint| (0..3).map(|a| jac[a * nv + j.dof] * dir[a]).sum::<f64>();
                 let w = OPEN_OUT_SHIFT_LEVER_M;
-                let mut norm2 = w * w;
+                let norm2 = joints.iter().fold(w * w, |n, j| n + g(j) * g(j));
                 for j in joints {
-                    let g = (0..3).map(|a| jac[a * nv + j.dof] * dir[a]).sum::<f64>();
-                    norm2 += g * g;
-                }
-                for j in joints {
-                    let g = (0..3).map(|a| jac[a * nv + j.dof] * dir[a]).sum::<f64>();
-                    step[j.dof] += depth * g / norm2;
+                    step[j.dof] += depth * g(j) / norm2;
                 }
                 for a in 0..3 {
                     shift[a] += depth * w * w / norm2 * dir[a];

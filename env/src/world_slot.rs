@@ -6,7 +6,7 @@ use mujoco_rs::prelude::*;
 
 use crate::episode::{GraspRun, Protocol};
 use crate::error::{EnvError, Result};
-use crate::randomise::{HandJoint, ObjectNominal};
+use crate::randomise::{HandJoint, ObjectNominal, OpenOutBuffers};
 use crate::world::World;
 
 /// The hand's joints in the observation (`hand_qpos`, `hand_qvel`).
@@ -25,9 +25,8 @@ pub(crate) struct WorldSlot {
     /// The object's lowest point (world z) in each keyframe, nominal size.
     pub(crate) lowest_z: Vec<f64>,
     pub(crate) run: GraspRun,
-    /// Work buffers of [`World::open_out_of_object`]: a 3 x nv Jacobian and an nv step.
-    pub(crate) jac: Vec<f64>,
-    pub(crate) step: Vec<f64>,
+    /// The work buffers of [`World::open_out_of_object`].
+    pub(crate) open_out: OpenOutBuffers,
 }
 
 impl WorldSlot {
@@ -52,7 +51,7 @@ impl WorldSlot {
         let first = crate::world::find_grasp(&world.keyframes[0].name)?;
         let run = GraspRun::from_here(&world, first, protocol);
         let nv = world.model().ffi().nv as usize;
-        Ok(WorldSlot { world, spare, nominal, joints, object_dof, lowest_z, run, jac: vec![0.0; 3 * nv], step: vec![0.0; nv] })
+        Ok(WorldSlot { world, spare, nominal, joints, object_dof, lowest_z, run, open_out: OpenOutBuffers::new(nv) })
     }
 
     /// Sets the object's mass, size and friction to the nominal values times `[mass, size,

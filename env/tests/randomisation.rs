@@ -2,25 +2,18 @@
 //! not start inside the hand (`World::open_out_of_object`), the opening step changes nothing where
 //! nothing is inside, and a changed mass keeps the physics stable (the solver's constants are
 //! recomputed).
+use synergrasp_env::contacts::object_contacts;
 use synergrasp_env::preshape::IK_PENETRATION_M;
+use synergrasp_env::randomise::OpenOutBuffers;
 use synergrasp_env::{EnvConfig, GraspEnv};
 use synergrasp_synergies::GRASP_TYPES;
 
 /// The deepest hand-object contact (m, positive inside) in the env's current state.
 fn deepest(env: &GraspEnv) -> f64 {
     let w = env.world();
-    let geom_body = w.model().geom_bodyid();
-    w.data
-        .contact()
-        .iter()
-        .filter(|c| {
-            let (a, b) = (c.geom[0] as usize, c.geom[1] as usize);
-            let (obj_a, obj_b) = (w.ids.object_geoms.contains(&a), w.ids.object_geoms.contains(&b));
-            let hand = if obj_b { a } else { b };
-            obj_a != obj_b && w.ids.hand_bodies.contains(&(geom_body[hand] as usize))
-        })
-        .map(|c| -c.dist)
-        .fold(0.0, f64::max)
+    let mut hand = Vec::new();
+    object_contacts(&w.data, w.ids.object_body, &w.ids.hand_bodies, &mut hand);
+    hand.iter().map(|h| -w.data.contact()[h.index].dist).fold(0.0, f64::max)
 }
 
 fn all_types() -> Vec<String> {
@@ -54,11 +47,11 @@ fn opening_out_moves_nothing_where_nothing_is_inside_and_widens_the_posture_wher
     env.reset(Some(0)).unwrap();
     let joints = env.world().hand_joints();
     let nv = env.world().model().ffi().nv as usize;
-    let (mut jac, mut step) = (vec![0.0; 3 * nv], vec![0.0; nv]);
+    let mut buf = OpenOutBuffers::new(nv);
     let w = env.world_mut();
     let (qpos, ctrl) = (w.data.qpos().to_vec(), w.data.ctrl().to_vec());
     // nothing is 5 cm inside: no round, no change
-    assert_eq!(w.open_out_of_object(&joints, 0.05, &mut jac, &mut step), 0);
+    assert_eq!(w.open_out_of_object(&joints, 0.05, &mut buf), 0);
     assert_eq!(w.data.qpos(), &qpos[..]);
     assert_eq!(w.data.ctrl(), &ctrl[..]);
     // the tripod's pads start up to 3 mm inside the ball (placed by inverse kinematics): held to
@@ -66,7 +59,7 @@ fn opening_out_moves_nothing_where_nothing_is_inside_and_widens_the_posture_wher
     let before = deepest(&env);
     assert!(before > 0.001, "the tripod's pads start {:.2} mm inside the ball", before * 1e3);
     let w = env.world_mut();
-    let rounds = w.open_out_of_object(&joints, 0.0005, &mut jac, &mut step);
+    let rounds = w.open_out_of_object(&joints, 0.0005, &mut buf);
     assert!(rounds >= 1);
     assert_ne!(w.data.qpos(), &qpos[..]);
     for s in &w.ids.posture {
