@@ -31,7 +31,8 @@ pub struct DemosArgs {
     /// Attempts per type at most this times its quota (plus 8).
     #[arg(long, default_value_t = RecordConfig::default().max_attempts_factor)]
     pub max_attempts_factor: usize,
-    /// Fix max_force_n (N) instead of the largest measured force.
+    /// Fix max_force_n (N) instead of the 99th percentile of the grasps' peak readings (it must be
+    /// at least the largest reading).
     #[arg(long)]
     pub max_force_n: Option<f64>,
     /// Demonstrator settings as a JSON file (fields of DemoConfig; missing ones default).

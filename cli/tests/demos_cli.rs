@@ -30,7 +30,7 @@ fn short_demos_run_is_a_valid_data_set_deterministic_across_threads_and_evaluate
     assert_eq!(ds.len(), 24);
     ds.validate().unwrap();
     let largest = ds.frames().flatten().fold(0.0f32, |m, &v| m.max(v));
-    assert_eq!(largest, 1.0, "normalised by the largest measured force");
+    assert_eq!(largest, 1.0, "normalised by the 99th percentile of the grasps' peaks: the largest peak saturates at 1");
     assert!(ds.max_force_n > 1.0 && ds.max_force_n < 100.0);
     assert!(ds.seed.as_ref().unwrap().len() == 24 && ds.final_contacts.as_ref().unwrap().len() == 24);
     let sum: serde_json::Value = serde_json::from_slice(&std::fs::read(&summary).unwrap()).unwrap();

@@ -69,6 +69,15 @@ impl Default for Protocol {
     }
 }
 
+impl Protocol {
+    /// The lift's largest upward acceleration (m/s^2) with physics steps of `timestep` s: the
+    /// smoothstep's 6 h / T^2 at the lift's start (1.7 m/s^2 by default, a sixth of gravity).
+    pub fn lift_peak_acceleration(&self, timestep: f64) -> f64 {
+        let t = (self.control_steps.saturating_sub(self.lift_from_step)).max(1) as f64 * self.frame_skip as f64 * timestep;
+        6.0 * self.lift_height_m / (t * t)
+    }
+}
+
 /// One running grasp episode on a world: the force controller, the step counter and the lift.
 pub struct GraspRun {
     /// The protocol.

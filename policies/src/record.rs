@@ -19,9 +19,11 @@
 //!    `max_attempts_factor x quota + 8` attempts are spent. Grasps in which the object was not held
 //!    (or the physics became unstable: a MuJoCo warning) are dropped and counted. A type that
 //!    spends its attempts short of its quota hands the rest to the other reliable types. The result depends on the seed only, not on the number of threads.
-//! 3. **Normalisation.** `max_force_n` is the largest touch reading of the kept grasps (the
-//!    DESIGN's "largest force of the data set"), unless [`RecordConfig::max_force_n`] fixes it
-//!    (e.g. the paper's 32.4 N; then a larger reading is an error).
+//! 3. **Normalisation.** `max_force_n` is the [`MAX_FORCE_PERCENTILE`]th percentile of the kept
+//!    grasps' peaks (each grasp's largest touch reading), a property of the data set that one
+//!    grasp cannot move far; the few readings above it saturate at 1, as a glove's sensors do
+//!    at the top of their range ([`GripSummary::saturated_share`]). [`RecordConfig::max_force_n`]
+//!    fixes it instead (e.g. the paper's 32.4 N; then a larger reading is an error).
 //!
 //! Each grasp is the 46 control steps of the episode protocol from the pre-shape (step 0 is the
 //! first control step after the pre-shape, not a detected first contact: the pre-shapes place
@@ -50,6 +52,16 @@ use synergrasp_synergies::{Dataset, NUM_CHANNELS, NUM_STEPS};
 
 use crate::demonstrator::{DemoConfig, Demonstration, demonstrate};
 use crate::error::{PolicyError, Result};
+
+/// The percentile of the grasps' peak readings that is the data set's `max_force_n`.
+pub const MAX_FORCE_PERCENTILE: f64 = 99.0;
+
+/// The control steps before the lift whose mean is a grasp's plateau grip force in
+/// [`GripSummary`] (the last 10 before the protocol's lift at step 31).
+pub const PLATEAU_STEPS: std::ops::Range<usize> = 21..31;
+
+/// A touch reading above this (N) counts as contact in [`GripSummary`].
+pub const CONTACT_N: f64 = 0.3;
 
 /// Grasps per type in the default data set of 466 (study shape), by taxonomy name.
 pub const QUOTAS: [(&str, usize); 16] = [
@@ -85,7 +97,8 @@ pub struct RecordConfig {
     pub pilot: usize,
     /// Attempts per type at most this times its quota, plus 8 (default 4).
     pub max_attempts_factor: usize,
-    /// Fix max_force_n (N) instead of the largest measured force (default `None`).
+    /// Fix max_force_n (N) instead of the [`MAX_FORCE_PERCENTILE`]th percentile of the grasps'
+    /// peaks (default `None`); it must be at least the largest reading.
     pub max_force_n: Option<f64>,
     /// The demonstrator's settings (default [`DemoConfig::default`]).
     pub demo: DemoConfig,
@@ -137,6 +150,119 @@ pub struct TypeSummary {
     pub not_holding: Vec<String>,
 }
 
+/// How the recorded grips behave (the demonstrator's human grip rules, measured).
+#[derive(Clone, Debug, Default, Serialize, Deserialize)]
+pub struct GripSummary {
+    /// Spearman's rank correlation across (object, grasp type) pairs between the mean plateau
+    /// grip force (the touch readings' sum over [`PLATEAU_STEPS`]) and the object's weight.
+    pub weight_spearman: f64,
+    /// Pairs in `weight_spearman`.
+    pub pairs: usize,
+    /// Per grasp type: the safety margin's 10th, 50th and 90th percentiles (the final contacts'
+    /// normal forces over the smallest sum at the same contacts that holds the weight:
+    /// [`Demonstration::final_min_normal_n`]), and the grasps it is defined for.
+    pub safety_margin_by_type: Vec<(String, [f64; 3], usize)>,
+    /// Share of grasps whose grip was planned from the grasp-force optimum (the others kept their
+    /// closing commands).
+    pub planned_share: f64,
+    /// Share of grasps with at least one slip response during the lift.
+    pub slip_share: f64,
+    /// Share of grasps with a touch reading above [`CONTACT_N`] at step 0.
+    pub contact_at_step0_share: f64,
+    /// The median step at which the readings' sum first reaches 90 % of its value at the last
+    /// step.
+    pub rise90_step_median: f64,
+    /// The 99.9th percentile of all touch readings, N.
+    pub reading_p999_n: f64,
+    /// The largest touch reading, N.
+    pub reading_max_n: f64,
+    /// Share of the readings above `max_force_n` (saturated at 1 in the data set).
+    pub saturated_share: f64,
+}
+
+/// Spearman's rank correlation of two equally long series (ties get their mean rank); 0 for
+/// fewer than two values or a constant series.
+pub fn spearman(a: &[f64], b: &[f64]) -> f64 {
+    fn ranks(v: &[f64]) -> Vec<f64> {
+        let mut idx: Vec<usize> = (0..v.len()).collect();
+        idx.sort_by(|&i, &j| v[i].total_cmp(&v[j]));
+        let mut r = vec![0.0; v.len()];
+        let mut i = 0;
+        while i < idx.len() {
+            let mut j = i;
+            while j + 1 < idx.len() && v[idx[j + 1]] == v[idx[i]] {
+                j += 1;
+            }
+            for &k in &idx[i..=j] {
+                r[k] = (i + j) as f64 / 2.0;
+            }
+            i = j + 1;
+        }
+        r
+    }
+    let n = a.len().min(b.len());
+    if n < 2 {
+        return 0.0;
+    }
+    let (ra, rb) = (ranks(&a[..n]), ranks(&b[..n]));
+    let mean = (n - 1) as f64 / 2.0;
+    let (mut sab, mut saa, mut sbb) = (0.0, 0.0, 0.0);
+    for (x, y) in ra.iter().zip(&rb) {
+        sab += (x - mean) * (y - mean);
+        saa += (x - mean).powi(2);
+        sbb += (y - mean).powi(2);
+    }
+    if saa > 0.0 && sbb > 0.0 { sab / (saa * sbb).sqrt() } else { 0.0 }
+}
+
+/// The `q`th percentile (0..100) of `v` by linear interpolation between order statistics; 0 for
+/// none.
+pub fn percentile(v: &[f64], q: f64) -> f64 {
+    if v.is_empty() {
+        return 0.0;
+    }
+    let mut s = v.to_vec();
+    s.sort_by(f64::total_cmp);
+    let x = (q / 100.0).clamp(0.0, 1.0) * (s.len() - 1) as f64;
+    let (lo, hi) = (x.floor() as usize, x.ceil() as usize);
+    s[lo] + (x - lo as f64) * (s[hi] - s[lo])
+}
+
+/// The grip figures of the kept demonstrations, with `max_force_n` the data set's.
+pub fn grip_summary(demos: &[&Demonstration], max_force_n: f64) -> GripSummary {
+    let total = |row: &[f64; NUM_CHANNELS]| row.iter().sum::<f64>();
+    let mut pairs: std::collections::BTreeMap<(&str, &str), (f64, f64, usize)> = Default::default();
+    let mut margins: std::collections::BTreeMap<&str, Vec<f64>> = Default::default();
+    let (mut at_zero, mut rise90) = (0usize, Vec::new());
+    for d in demos {
+        let plateau = PLATEAU_STEPS.filter_map(|i| d.forces_n.get(i)).map(total).sum::<f64>() / PLATEAU_STEPS.len() as f64;
+        let e = pairs.entry((d.object.as_str(), d.grasp.as_str())).or_default();
+        *e = (e.0 + plateau, e.1 + d.mass_kg * 9.81, e.2 + 1);
+        if let Some(min) = d.final_min_normal_n.filter(|m| *m > 0.0) {
+            margins.entry(d.grasp.as_str()).or_default().push(d.final_normal_n / min);
+        }
+        at_zero += d.forces_n.first().is_some_and(|r| r.iter().any(|&v| v > CONTACT_N)) as usize;
+        if let Some(last) = d.forces_n.last().map(total) {
+            rise90.push(d.forces_n.iter().position(|r| total(r) >= 0.9 * last).unwrap_or(0) as f64);
+        }
+    }
+    let (grip, weight): (Vec<f64>, Vec<f64>) = pairs.values().map(|(g, w, n)| (g / *n as f64, w / *n as f64)).unzip();
+    let readings: Vec<f64> = demos.iter().flat_map(|d| d.forces_n.iter().flatten().copied()).collect();
+    let n = demos.len().max(1) as f64;
+    GripSummary {
+        weight_spearman: spearman(&grip, &weight),
+        pairs: grip.len(),
+        safety_margin_by_type: margins.into_iter().map(|(g, m)| (g.to_string(), [percentile(&m, 10.0), percentile(&m, 50.0), percentile(&m, 90.0)], m.len())).collect(),
+        planned_share: demos.iter().filter(|d| d.gfo_total_n.is_some()).count() as f64 / n,
+        slip_share: demos.iter().filter(|d| d.slips > 0).count() as f64 / n,
+        contact_at_step0_share: at_zero as f64 / n,
+        rise90_step_median: percentile(&rise90, 50.0),
+        reading_p999_n: percentile(&readings, 99.9),
+        reading_max_n: readings.iter().copied().fold(0.0, f64::max),
+        saturated_share: readings.iter().filter(|&&v| v > max_force_n).count() as f64 / readings.len().max(1) as f64,
+    }
+}
+
 /// What a recording did (`synergrasp demos --save-summary` writes it as JSON).
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct Summary {
@@ -156,6 +282,8 @@ pub struct Summary {
     pub pilot: Vec<(String, String, usize, usize)>,
     /// Per grasp type, in taxonomy order.
     pub types: Vec<TypeSummary>,
+    /// How the kept grips behave.
+    pub grip: GripSummary,
 }
 
 /// A recorded data set and what the recording did.
@@ -418,21 +546,27 @@ pub fn record_dataset(cfg: &RecordConfig, progress: &dyn RecordProgress) -> Resu
         wall_s: t0.elapsed().as_secs_f64(),
         pilot: pilot_table,
         types,
+        grip: grip_summary(&all, ds.max_force_n),
     };
     Ok(Recording { dataset: ds, summary, not_recordable: dead.iter().map(|s| s.to_string()).collect() })
 }
 
 /// The data set of `demos`, in their order: forces and targets normalised by `max_force_n`
-/// (default: the largest touch reading among them; one below it is an error), with seeds,
-/// durations, object scales, final contacts and their channels.
+/// (default: the [`MAX_FORCE_PERCENTILE`]th percentile of their peaks, the readings above it
+/// saturating at 1; a given one below the largest reading is an error), with seeds, durations,
+/// object scales, final contacts and their channels.
 pub fn dataset_of(demos: &[&Demonstration], max_force_n: Option<f64>) -> Result<Dataset> {
     let objs = objects();
-    let measured_max = demos.iter().flat_map(|d| d.forces_n.iter().flatten()).fold(0.0f64, |a, &b| a.max(b));
+    let peaks: Vec<f64> = demos.iter().map(|d| d.forces_n.iter().flatten().fold(0.0f64, |a, &b| a.max(b))).collect();
+    let measured_max = peaks.iter().copied().fold(0.0f64, f64::max);
     let max_force_n = match max_force_n {
         Some(m) if m < measured_max => return Err(invalid("max_force_n", format!("{m} N is below the largest measured force {measured_max:.3} N"))),
         Some(m) => m,
-        None => measured_max,
+        None => percentile(&peaks, MAX_FORCE_PERCENTILE),
     };
+    if !(max_force_n.is_finite() && max_force_n > 0.0) {
+        return Err(invalid("max_force_n", format!("the grasps' peak readings give {max_force_n} N: no grasp touched")));
+    }
     let mut ds = Dataset::new(max_force_n);
     let mut seeds = Vec::new();
     let mut durations = Vec::new();

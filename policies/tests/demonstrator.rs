@@ -53,7 +53,7 @@ fn records_the_touch_sensors_in_range_on_the_types_channels() {
     for (row, target) in d.forces_n.iter().zip(&d.targets_n) {
         for c in 0..NUM_CHANNELS {
             assert!(row[c].is_finite() && row[c] >= 0.0 && row[c] < 100.0, "channel {c}: {}", row[c]);
-            assert!(target[c] >= 0.0 && target[c] <= DemoConfig::default().max_target_n * 1.25 + 1e-9);
+            assert!(target[c] >= 0.0 && target[c] <= DemoConfig::default().max_target_n + 1e-9);
             if !g.channels.contains(c) {
                 assert_eq!(target[c], 0.0, "channel {c} is not loaded by a palmar pinch");
             }
@@ -63,36 +63,74 @@ fn records_the_touch_sensors_in_range_on_the_types_channels() {
     // business: the box also presses on the proximal thumb phalanx)
     let last = d.forces_n.last().unwrap();
     assert!(g.channels.iter().any(|c| last[c] > 1.0), "{last:?}");
-    // the loaded channels rise from (nearly) nothing to a plateau of at least the floor
+    // the loaded channels rise from (nearly) nothing to a plateau
     let c = g.channels.iter().max_by(|&a, &b| last[a].total_cmp(&last[b])).unwrap();
     let ch: Vec<f64> = d.forces_n.iter().map(|r| r[c]).collect();
     assert!(ch[0] < 0.5 * ch[30], "channel {c}: {ch:?}");
-    assert!(d.level_n >= DemoConfig::default().floor_n.0);
+    assert!(d.grip_n > 0.0 && d.final_normal_n > 0.0);
     // the mass and friction were varied for the episode and restored afterwards
     assert!(d.mass_kg != base_mass && d.friction != base_friction);
     assert_eq!(w.model().body_mass()[w.ids.object_body], base_mass);
     assert_eq!(w.model().geom_friction()[w.ids.object_geoms[0]][0], base_friction);
 }
 
-/// The plateau is max(floor, margin * gfo / n): with a low floor it follows the optimum. (With
-/// no floor at all nothing presses before the optimum is known, and a pre-shape that does not
-/// already touch never finds one.) On the box's parallel extension, whose first contacts are
-/// the same in the light and the heavy run (on its palmar pinch they are not: seed 1's light run
-/// took its optimum from first contacts that needed 24 N, the heavy run 9.4 N).
+/// The grip is the margin times the grasp-force optimum at the hand's contacts, and it follows
+/// the mass: on the box's parallel extension, whose first contacts are the same in the light and
+/// the heavy run.
 #[test]
-fn above_a_low_floor_the_level_follows_the_grasp_force_optimum_and_the_weight() {
-    let (object, grasp, floor) = ("box", "parallel_extension", 0.5);
-    let n = synergrasp_env::world::find_grasp(grasp).unwrap().channels.len() as f64;
+fn the_grip_follows_the_grasp_force_optimum_and_the_weight() {
+    let (object, grasp) = ("box", "parallel_extension");
     let mut w = world(object);
-    let cfg = DemoConfig { floor_n: (floor, floor), margin: (2.0, 2.0), gfo_cap_n: 100.0, mass_scale: (1.0, 1.0), friction_scale: (1.0, 1.0), ..DemoConfig::default() };
+    let cfg = DemoConfig { margin: (2.0, 2.0), gfo_cap_n: 100.0, mass_scale: (1.0, 1.0), friction_scale: (1.0, 1.0), size_scale: (1.0, 1.0), ..DemoConfig::default() };
     let d = demonstrate(&mut w, grasp, 1, &cfg).unwrap();
     let gfo = d.gfo_total_n.expect("the box's first contacts can hold its weight");
-    assert!(gfo > 0.5 * d.mass_kg * 9.81 / d.friction / n, "gfo {gfo}");
-    assert!(2.0 * gfo / n > floor, "the optimum {gfo} N is under the floor: the test shows nothing");
-    assert!((d.level_n - 2.0 * gfo / n).abs() < 1e-9, "level {} gfo {gfo}", d.level_n);
+    // at least the weight over twice the friction (two opposed contacts), with the lift's inertia
+    assert!(gfo > d.mass_kg * 9.81 / (2.0 * d.friction), "gfo {gfo}");
+    assert_eq!(d.planned_grip_n, 2.0 * gfo);
+    // the plateaus of the channels in touch share the grip before the lift (none is capped here)
+    let before_lift: f64 = d.targets_n[30].iter().sum();
+    assert!(before_lift >= 0.999 * d.planned_grip_n, "targets {before_lift} N for a grip of {} N", d.planned_grip_n);
+    // each slip response raised it by SLIP_GRIP_GAIN, up to max_target_n per channel
+    let raised = d.planned_grip_n * synergrasp_policies::demonstrator::SLIP_GRIP_GAIN.powi(d.slips as i32);
+    assert!(d.grip_n <= raised + 1e-9 && (d.grip_n == raised || d.grip_n % DemoConfig::default().max_target_n == 0.0), "{} after {} slips from {}", d.grip_n, d.slips, d.planned_grip_n);
     let heavy = DemoConfig { mass_scale: (2.0, 2.0), ..cfg };
     let h = demonstrate(&mut w, grasp, 1, &heavy).unwrap();
-    assert!(h.level_n > 1.5 * d.level_n, "{} vs {}", h.level_n, d.level_n);
+    assert!(h.planned_grip_n > 1.5 * d.planned_grip_n, "{} vs {}", h.planned_grip_n, d.planned_grip_n);
+    // the safety margin's parts: the final contacts' normal forces and the least at them
+    let min = d.final_min_normal_n.expect("the box's final contacts can hold its weight");
+    let sum: f64 = d.final_contacts.iter().map(|c| c.force).sum();
+    assert!(min > 0.0 && d.final_normal_n == sum, "{} N, least {min} N", d.final_normal_n);
+}
+
+/// Force sharing: half to the thumb side, half to the fingers in Kinoshita's proportions, a
+/// digit's phalanges equally, each times its factors; only the channels in the mask.
+#[test]
+fn channel_shares_follow_the_human_proportions() {
+    use synergrasp_policies::demonstrator::{FINGER_SHARE, channel_shares};
+    let g = grasp_by_name("prismatic_4_finger").unwrap();
+    let weight: [f64; NUM_CHANNELS] = std::array::from_fn(|c| if g.channels.contains(c) { 1.0 } else { 0.0 });
+    let all = [true; NUM_CHANNELS];
+    let s = channel_shares(&weight, &all);
+    assert!((s.iter().sum::<f64>() - 1.0).abs() < 1e-12);
+    let digit = |r: usize| (0..NUM_CHANNELS).filter(|&c| CHANNELS[c].region as usize == r).map(|c| s[c]).sum::<f64>();
+    assert!((digit(0) - 0.5).abs() < 1e-12, "thumb {}", digit(0));
+    for f in 0..4 {
+        assert!((digit(f + 1) - 0.5 * FINGER_SHARE[f] / FINGER_SHARE.iter().sum::<f64>()).abs() < 1e-12, "finger {f}: {}", digit(f + 1));
+    }
+    // a digit's factor moves its share within its side; the other side keeps its half
+    let mut heavy_index = weight;
+    for c in (0..NUM_CHANNELS).filter(|&c| CHANNELS[c].region as usize == 1) {
+        heavy_index[c] *= 1.2;
+    }
+    let h = channel_shares(&heavy_index, &all);
+    let hd = |r: usize| (0..NUM_CHANNELS).filter(|&c| CHANNELS[c].region as usize == r).map(|c| h[c]).sum::<f64>();
+    assert!(hd(1) > digit(1) && hd(2) < digit(2) && (hd(0) - 0.5).abs() < 1e-12);
+    // masked out channels get nothing; a side alone takes the whole grip
+    let fingers_only: [bool; NUM_CHANNELS] = std::array::from_fn(|c| CHANNELS[c].region as usize != 0);
+    let f = channel_shares(&weight, &fingers_only);
+    assert!((f.iter().sum::<f64>() - 1.0).abs() < 1e-12);
+    assert!((0..NUM_CHANNELS).filter(|&c| CHANNELS[c].region as usize == 0).all(|c| f[c] == 0.0));
+    assert_eq!(channel_shares(&weight, &[false; NUM_CHANNELS]), [0.0; NUM_CHANNELS]);
 }
 
 #[test]
@@ -105,7 +143,7 @@ fn thumb_and_index_start_first_and_draws_vary() {
         for late in [3, 4, 5] {
             assert!(first(0) < first(late) && first(1) < first(late), "seed {seed}: {:?}", p.onset);
         }
-        assert!(p.margin >= 1.5 && p.margin < 3.0);
+        assert!(p.margin >= cfg.margin.0 && p.margin < cfg.margin.1);
         assert!(p.weight.iter().all(|&w| w > 0.0), "a small diameter loads every channel");
         onsets.push(p.onset[0]);
     }

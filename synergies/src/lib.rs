@@ -1,7 +1,7 @@
 //! synergrasp-synergies: the science of force synergies, without MuJoCo.
 //!
 //! A grasp is a pattern of 18 normal contact forces ([`channels`]) over 46 time steps, from first
-//! contact (t = 0) to the stable grasp (t = 1), normalised to 0..1 of the data set's largest force
+//! contact (t = 0) to the stable grasp (t = 1), normalised to 0..1 of the data set's force scale `max_force_n`
 //! ([`dataset`]). Raw recordings of any length and rate are cut and resampled by [`import`].
 //!
 //! **Static synergies** ([`pca`]). Over all M = N x 46 frames f_n with mean mu and covariance

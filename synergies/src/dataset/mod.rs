@@ -5,7 +5,7 @@
 //! | `forces` | float32 | `[N, 46, 18]` | normal forces, normalised by `max_force_n`, in 0..1; channel order of [`crate::channels`] |
 //! | `grasp_type` | int64 | `[N]` | Feix id of the grasp type ([`crate::taxonomy::GRASP_TYPES`]) |
 //! | `object_id` | int64 | `[N]` | index into the object list (`synergrasp list objects`), 0..[`NUM_OBJECTS`] |
-//! | `max_force_n` | float64 | `[] (0-d)` | the force in newtons that 1.0 stands for (the data set's largest force) |
+//! | `max_force_n` | float64 | `[] (0-d)` | the force in newtons that 1.0 stands for (a recording's: the 99th percentile of its grasps' peaks, readings above it saturating at 1) |
 //! | `targets` | float32 | `[N, 46, 18]` | optional: the force targets commanded at each step (a demonstrator's, or a glove study's instructed levels), normalised by `max_force_n` like `forces`; finite and >= 0 (they may exceed 1) |
 //! | `seed` | int64 | `[N]` | optional: seed (or subject id) of each demonstration |
 //! | `duration_s` | float64 | `[N]` | optional: seconds from first contact to stable grasp |
