@@ -31,7 +31,7 @@ pub struct CalibrateArgs {
     #[arg(long, value_parser = crate::coactivation_values(), default_value = "pad-grasps")]
     pub coactivation: synergrasp_env::control::Coactivation,
     /// Calibrate only this object's grasps (repeat for several); the other objects' entries are
-    /// copied from the table the library embeds. Default: every object (in parallel: 13 min on 2 cores).
+    /// copied from the table the library embeds. Default: every object (in parallel: 29 min on 2 cores).
     #[arg(long = "object", value_name = "NAME")]
     pub objects: Vec<String>,
 }

@@ -165,7 +165,7 @@ fn reproduce(args: &ReproduceArgs) -> Result<(), String> {
     }
     let (demos, dynamic, temporal, stat) = (p("demos.npz"), p("dynamic.safetensors"), p("dynamic_temporal.safetensors"), p("static.safetensors"));
     let err = &mut std::io::stderr();
-    let check = cmd_check::CheckArgs { target_force: TRIAL_FORCE_N, extensors: false, coactivation: Default::default(), object: None, save_json: Some(p("world_check.json")), force: true, tracking: false };
+    let check = cmd_check::CheckArgs { target_force: TRIAL_FORCE_N, extensors: false, coactivation: Default::default(), object: None, save_json: Some(p("world_check.json")), force: true, tracking: false, starts: 1, start_noise: 0.0 };
     let d = synergrasp_policies::record::RecordConfig::default();
     let demos_args = cmd_demos::DemosArgs { out: demos.clone(), seed: d.seed, grasps: d.grasps, pilot: d.pilot, max_attempts_factor: d.max_attempts_factor, max_force_n: None, config: None, save_summary: Some(p("demos_summary.json")), force: true, threads: None };
     let c = DynamicConfig::default();

@@ -58,3 +58,23 @@ fn calibrating_one_object_reproduces_the_shipped_table_and_bad_names_exit_2() {
     }
     std::fs::remove_dir_all(&dir).ok();
 }
+
+#[test]
+fn check_with_jittered_starts_counts_each_pairs_holds_and_refuses_bad_counts() {
+    let dir = std::env::temp_dir().join(format!("synergrasp-check-starts-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let json = dir.join("check.json");
+    let o = synergrasp(&["check", "--object", "box", "--starts", "3", "--save-json", json.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let stdout = String::from_utf8_lossy(&o.stdout);
+    assert!(stdout.contains("of 3 starts held") && stdout.contains("trials held over 3 starts per grasp"), "{stdout}");
+    let v: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    let (pre, jit) = (v["preshape"].as_array().unwrap(), v["jittered"].as_array().unwrap());
+    assert_eq!(jit.len(), 2 * pre.len());
+    // a jittered start is not the pre-shape: its trial differs
+    assert_ne!(pre[0]["displacement"], jit[0]["displacement"]);
+    for bad in [&["check", "--starts", "0"][..], &["check", "--start-noise", "nan"][..]] {
+        assert_eq!(synergrasp(bad).status.code(), Some(2), "{bad:?}");
+    }
+    std::fs::remove_dir_all(&dir).ok();
+}

@@ -18,10 +18,10 @@
 //! than [`OUTSIDE_ZONES_MAX`] of its force outside every touch zone: a grasp that holds on the
 //! backs of its fingers is not its type); the one whose held demonstrations most often carry every contact that the
 //! grasp type's taxonomy entry requires (`GraspType::missing_contacts_at_end`); one that holds on
-//! the grasp's own pattern (`HoldTrial::on_pattern`); the one whose held demonstrations' forces
-//! spread least (a place where the same phalanges touch from one grasp to the next); then the
-//! single trial's order. Every criterion is physical: holding, the contacts made, robustness;
-//! none is a figure of the synergy evaluation. The rule-based place is kept when none
+//! the grasp's own pattern (`HoldTrial::on_pattern`); then the single trial's order. Every
+//! criterion is physical: holding, the contacts made, robustness; none is a figure of the
+//! synergy evaluation (how much the demonstrations' forces spread, which lowers the synergies'
+//! reproduction error, is not one: `docs/decisions/calibration.md`). The rule-based place is kept when none
 //! holds. The figures behind each constant: `docs/decisions/calibration.md`.
 
 use synergrasp_env::World;
@@ -31,7 +31,7 @@ use synergrasp_env::hand::HandSpec;
 use synergrasp_env::scene::Keyframe;
 use synergrasp_synergies::NUM_CHANNELS;
 
-use crate::demonstrator::{DemoConfig, demonstrate, force_spread};
+use crate::demonstrator::{DemoConfig, demonstrate};
 use crate::error::Result;
 
 /// How the calibration runs its trials.
@@ -55,8 +55,8 @@ pub const MIN_SUPPORT: usize = 2;
 pub const ROBUSTNESS_DEMOS: u64 = 8;
 
 /// Demonstrations (of [`ROBUSTNESS_DEMOS`]) a candidate must hold in for the calibration to
-/// rank it by the consistency of its forces rather than by how often it holds: the data set
-/// keeps only held grasps, and the static synergies reproduce it by what its grasps share.
+/// rank it by the contacts it makes rather than by how often it holds: the data set keeps only
+/// held grasps.
 pub const ENOUGH_HELD: u64 = 6;
 
 /// How many of a pair's candidates, best first by the single trial ([`Candidate::trial_key`]),
@@ -100,9 +100,6 @@ pub struct Candidate {
     pub demos_held: u64,
     /// Of those, how many carried every required contact at the end (0 before they ran).
     pub demos_complete: u64,
-    /// The spread of the held demonstrations' recorded forces: the RMS distance of their 46 x 18
-    /// values from their mean pattern, N (infinite before they ran or with fewer than two held).
-    pub spread_n: f64,
 }
 
 impl Candidate {
@@ -116,27 +113,24 @@ impl Candidate {
 
     /// The calibration's order: tracking first, then the most held demonstrations up to
     /// [`ENOUGH_HELD`] (more do not count), then pressing with its palmar surfaces (the
-    /// single trial), then the most of them with every required contact,
-    /// then on pattern, then the smallest spread of their forces, then the single trial's order
-    /// ([`trial_key`](Self::trial_key)), then the smallest displacement; on a tie the earlier
-    /// candidate stays.
+    /// single trial), then the most of them with every required contact, then on pattern, then
+    /// the single trial's order ([`trial_key`](Self::trial_key)), then the smallest
+    /// displacement; on a tie the earlier candidate stays.
     pub fn better_than(&self, other: &Candidate) -> bool {
         let key = |c: &Candidate| (c.tracks, c.demos_held.min(ENOUGH_HELD), c.palmar, c.demos_complete, c.on);
         key(self)
             .cmp(&key(other))
-            .then(other.spread_n.total_cmp(&self.spread_n))
             .then(self.trial_key().cmp(&other.trial_key()))
             .then(other.displacement.total_cmp(&self.displacement))
             .is_gt()
     }
 }
 
-/// What a candidate's demonstrations show: how many held, how many of those carried every
-/// required contact at the end, and the spread of the held ones' forces.
+/// What a candidate's demonstrations show: how many held, and how many of those carried every
+/// required contact at the end.
 struct Robustness {
     held: u64,
     complete: u64,
-    spread_n: f64,
 }
 
 /// Runs [`ROBUSTNESS_DEMOS`] demonstrations of `grasp` from `key` (see [`Robustness`]). The
@@ -153,7 +147,7 @@ fn robustness(world: &mut World, grasp: &str, key: &Keyframe) -> Result<Robustne
         }
     }
     let complete = held.iter().filter(|f| g.missing_contacts_at_end(f).is_empty()).count() as u64;
-    Ok(Robustness { held: held.len() as u64, complete, spread_n: force_spread(&held) })
+    Ok(Robustness { held: held.len() as u64, complete })
 }
 
 
@@ -233,7 +227,6 @@ pub fn calibrate_object(settings: &CalibrationSettings, object: &str) -> Result<
                         displacement: t.displacement,
                         demos_held: 0,
                         demos_complete: 0,
-                        spread_n: f64::INFINITY,
                     });
                 }
             }
@@ -246,7 +239,7 @@ pub fn calibrate_object(settings: &CalibrationSettings, object: &str) -> Result<
         for c in &mut holding {
             let key = world.preshape_with_offset(g, c.offset)?;
             let r = robustness(&mut world, g, &key)?;
-            (c.demos_held, c.demos_complete, c.spread_n) = (r.held, r.complete, r.spread_n);
+            (c.demos_held, c.demos_complete) = (r.held, r.complete);
         }
         world.set_preshape(g, &original)?;
         let mut best: Option<Candidate> = None;
@@ -257,7 +250,7 @@ pub fn calibrate_object(settings: &CalibrationSettings, object: &str) -> Result<
         }
         let result = best.map(|c| {
             let line = format!(
-                "{object:<12} {g:<20} held from {}; offset {:?} m ({}{}{} holding neighbours){}, displacement {:.1} mm, {} of {ROBUSTNESS_DEMOS} demonstrations held, {} with every required contact, spread {:.2} N",
+                "{object:<12} {g:<20} held from {}; offset {:?} m ({}{}{} holding neighbours){}, displacement {:.1} mm, {} of {ROBUSTNESS_DEMOS} demonstrations held, {} with every required contact",
                 summary.join(", "),
                 c.offset,
                 if c.tracks { "tracks, " } else { "" },
@@ -266,8 +259,7 @@ pub fn calibrate_object(settings: &CalibrationSettings, object: &str) -> Result<
                 if c.palmar { "" } else { ", not on its palmar surfaces" },
                 1e3 * c.displacement,
                 c.demos_held,
-                c.demos_complete,
-                c.spread_n
+                c.demos_complete
             );
             ChosenOffset { offset: c.offset, report: line }
         });
@@ -281,35 +273,31 @@ mod tests {
     use super::*;
 
     fn c(tracks: bool, on: bool, support: usize, displacement: f64) -> Candidate {
-        Candidate { offset: [0.0; 3], tracks, on, support, missing: 0, palmar: true, displacement, demos_held: 0, demos_complete: 0, spread_n: f64::INFINITY }
+        Candidate { offset: [0.0; 3], tracks, on, support, missing: 0, palmar: true, displacement, demos_held: 0, demos_complete: 0 }
     }
 
-    fn d(demos_held: u64, spread_n: f64, support: usize) -> Candidate {
-        Candidate { demos_held, spread_n, ..c(true, true, support, 0.005) }
+    fn d(demos_held: u64, support: usize) -> Candidate {
+        Candidate { demos_held, ..c(true, true, support, 0.005) }
     }
 
     #[test]
-    fn candidates_rank_tracking_then_demonstrations_then_palmar_surfaces_then_required_contacts_then_pattern_then_spread_then_the_single_trial() {
+    fn candidates_rank_tracking_then_demonstrations_then_palmar_surfaces_then_required_contacts_then_pattern_then_the_single_trial() {
         // tracking beats a well-supported offset that does not track, even with more held demonstrations
-        assert!(c(true, false, 0, 0.009).better_than(&Candidate { demos_held: 8, spread_n: 0.5, ..c(false, true, 6, 0.001) }));
+        assert!(c(true, false, 0, 0.009).better_than(&Candidate { demos_held: 8, ..c(false, true, 6, 0.001) }));
         // then more held demonstrations, whatever the pattern and the lattice support, up to
-        // ENOUGH_HELD: beyond it more do not count, and the pattern and the spread decide
-        assert!(Candidate { demos_held: ENOUGH_HELD, ..c(true, false, 0, 0.009) }.better_than(&Candidate { demos_held: ENOUGH_HELD - 1, spread_n: 0.5, ..c(true, true, 6, 0.001) }));
+        // ENOUGH_HELD: beyond it more do not count, and the contacts decide
+        assert!(Candidate { demos_held: ENOUGH_HELD, ..c(true, false, 0, 0.009) }.better_than(&Candidate { demos_held: ENOUGH_HELD - 1, ..c(true, true, 6, 0.001) }));
         assert!(Candidate { demos_held: ENOUGH_HELD, ..c(true, true, 0, 0.009) }.better_than(&Candidate { demos_held: 8, ..c(true, false, 6, 0.001) }));
-        assert!(d(ENOUGH_HELD, 1.0, 0).better_than(&d(8, 1.5, 6)));
-        assert!(d(8, 1.0, 0).better_than(&d(ENOUGH_HELD, 1.5, 6)));
+        assert!(d(8, 0).better_than(&d(ENOUGH_HELD - 1, 6)));
         // then pressing with the palmar surfaces, before the required contacts
-        assert!(Candidate { demos_complete: 0, ..d(8, 2.0, 0) }.better_than(&Candidate { palmar: false, demos_complete: 8, ..d(8, 0.5, 6) }));
-        // then more held demonstrations with every required contact, before the pattern and
-        // the spread
-        assert!(Candidate { demos_complete: 3, spread_n: 2.0, ..d(8, 2.0, 0) }.better_than(&Candidate { demos_complete: 2, ..d(8, 0.5, 6) }));
+        assert!(Candidate { demos_complete: 0, ..d(8, 0) }.better_than(&Candidate { palmar: false, demos_complete: 8, ..d(8, 6) }));
+        // then more held demonstrations with every required contact, before the pattern
         assert!(Candidate { demos_complete: 3, ..c(true, false, 0, 0.009) }.better_than(&Candidate { demos_complete: 2, ..c(true, true, 6, 0.001) }));
         // then on pattern
-        assert!(Candidate { demos_held: 8, spread_n: 2.0, ..c(true, true, 0, 0.009) }.better_than(&Candidate { demos_held: 8, spread_n: 0.5, ..c(true, false, 6, 0.001) }));
-        // then the smaller spread, whatever the lattice support
-        assert!(d(8, 1.0, 0).better_than(&d(8, 1.5, 6)));
-        // without demonstrations (or on a tie of theirs): the single trial's order, tracking,
-        // not a knife edge, on pattern, more support, then the smaller displacement
+        assert!(Candidate { demos_held: 8, ..c(true, true, 0, 0.009) }.better_than(&Candidate { demos_held: 8, ..c(true, false, 6, 0.001) }));
+        // then (the demonstrations tied) the single trial's order: tracking, not a knife edge,
+        // on pattern, more support, then the smaller displacement
+        assert!(d(ENOUGH_HELD, 6).better_than(&d(8, 0)));
         assert!(c(true, false, 2, 0.009).better_than(&c(true, false, 1, 0.001)));
         assert!(c(true, true, 3, 0.009).better_than(&c(true, true, 2, 0.001)));
         // the single trial's order (which picks the candidates that get demonstrations): fewer
@@ -319,6 +307,6 @@ mod tests {
         assert!(c(true, true, 3, 0.002).better_than(&c(true, true, 3, 0.004)));
         // a tie keeps the earlier candidate
         assert!(!c(true, true, 3, 0.002).better_than(&c(true, true, 3, 0.002)));
-        assert!(!d(8, 1.0, 3).better_than(&d(8, 1.0, 3)));
+        assert!(!d(8, 3).better_than(&d(8, 3)));
     }
 }

@@ -694,9 +694,8 @@ fn run_episode(
 }
 
 /// How far recorded force patterns (control steps x channels, N) spread: the RMS distance of
-/// their values from their mean pattern, N (infinite for fewer than two). The calibration ranks
-/// palm offsets by it (`synergrasp calibrate`): a place where the same phalanges touch from one
-/// demonstration to the next spreads little.
+/// their values from their mean pattern, N (infinite for fewer than two): how consistent the
+/// grasps of one place are (the `offset_sweep` tool; the calibration does not rank by it).
 pub fn force_spread(patterns: &[Vec<[f64; NUM_CHANNELS]>]) -> f64 {
     let n = patterns.len();
     if n < 2 {
