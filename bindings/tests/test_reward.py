@@ -11,7 +11,8 @@ import pytest
 import synergrasp
 from synergrasp import InvalidValueError
 
-CAN = dict(action_type="raw", object="can", grasp_type="large_diameter")
+# a pair that holds under the raw space's zero action (half of F_max on every loaded channel)
+BOTTLE = dict(action_type="raw", object="bottle", grasp_type="large_diameter")
 TERMS = ("reward_quality", "reward_epsilon", "reward_hold", "reward_effort", "reward_drop")
 
 
@@ -40,8 +41,8 @@ def test_the_ids_and_their_reward_versions():
 
 
 def test_v0_and_v1_differ_only_in_the_reward_and_their_terms_sum():
-    v1 = gymnasium.make("synergrasp/Grasp-v1", **CAN)
-    v0 = gymnasium.make("synergrasp/Grasp-v0", **CAN)
+    v1 = gymnasium.make("synergrasp/Grasp-v1", **BOTTLE)
+    v0 = gymnasium.make("synergrasp/Grasp-v0", **BOTTLE)
     r1, i1, o1 = _episode(v1, 0)
     r0, i0, o0 = _episode(v0, 0)
     assert len(o1) == len(o0) and all(np.array_equal(a, b) for a, b in zip(o1, o0))
