@@ -135,7 +135,7 @@ pub struct DemoConfig {
     /// feasible, up to this control step (default 12); the plateau then moves to the new level
     /// over `replan_steps`.
     pub plan_step_max: usize,
-    /// Steps over which the plateaus move from the anticipated grip to the planned one
+    /// Steps over which the plateaus move from the closing commands to the planned grip
     /// (smoothstep, default 6).
     pub replan_steps: f64,
     /// Record each control step's touch readings as their mean over its physics steps (a light

@@ -237,7 +237,8 @@ pub fn grip_summary(demos: &[&Demonstration], max_force_n: f64) -> GripSummary {
     for d in demos {
         let plateau = PLATEAU_STEPS.filter_map(|i| d.forces_n.get(i)).map(total).sum::<f64>() / PLATEAU_STEPS.len() as f64;
         let e = pairs.entry((d.object.as_str(), d.grasp.as_str())).or_default();
-        *e = (e.0 + plateau, e.1 + d.mass_kg * 9.81, e.2 + 1);
+        // the mass ranks as the weight does
+        *e = (e.0 + plateau, e.1 + d.mass_kg, e.2 + 1);
         if let Some(min) = d.final_min_normal_n.filter(|m| *m > 0.0) {
             margins.entry(d.grasp.as_str()).or_default().push(d.final_normal_n / min);
         }
@@ -649,6 +650,19 @@ mod tests {
         assert_eq!(small.iter().map(|x| x.1).sum::<usize>(), 24);
         assert_ne!(mix(&[1, 2, 3]), mix(&[1, 2, 4]));
         assert_eq!(mix(&[1, 2, 3]), mix(&[1, 2, 3]));
+    }
+
+    #[test]
+    fn spearman_and_percentile_on_closed_form_cases() {
+        let a = [1.0, 2.0, 3.0, 4.0];
+        assert!((spearman(&a, &[10.0, 20.0, 35.0, 90.0]) - 1.0).abs() < 1e-12);
+        assert!((spearman(&a, &[4.0, 3.0, 2.0, 1.0]) + 1.0).abs() < 1e-12);
+        // ties take their mean rank: ranks 0, 1.5, 1.5, 3 against 0..3 give 4.5 / sqrt(5 * 4.5)
+        assert!((spearman(&a, &[1.0, 2.0, 2.0, 3.0]) - 4.5 / (5.0f64 * 4.5).sqrt()).abs() < 1e-12);
+        assert_eq!(spearman(&a, &[1.0; 4]), 0.0);
+        assert_eq!(percentile(&[3.0, 1.0, 2.0], 50.0), 2.0);
+        assert_eq!(percentile(&[0.0, 10.0], 99.0), 9.9);
+        assert_eq!(percentile(&[], 50.0), 0.0);
     }
 
     #[test]
